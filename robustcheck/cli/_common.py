@@ -1,0 +1,97 @@
+"""Shared pieces of the command line: argument types, output, error handling.
+
+Conventions: results go to stdout, warnings and progress to stderr, and
+``--json`` prints exactly one JSON object on stdout. Every expected error is
+one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from typing import Any
+
+from ..errors import InvalidParameter
+
+__all__ = ["ArgumentParser", "add_graph_arguments", "load_from_args", "emit_json", "warn",
+           "command_line", "parse_labels", "time_limit"]
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with a one-line error and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def warn(message: str) -> None:
+    print(f"robustcheck: warning: {message}", file=sys.stderr)
+
+
+def emit_json(obj: Any) -> None:
+    json.dump(obj, sys.stdout, indent=2, default=str)
+    sys.stdout.write("\n")
+
+
+def command_line(argv: list[str]) -> str:
+    return "robustcheck " + " ".join(shlex.quote(a) for a in argv)
+
+
+def time_limit(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"time limit must be a number of seconds, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"time limit must be positive, got {text!r}")
+    return value
+
+
+def add_graph_arguments(parser: argparse.ArgumentParser, leaders: bool = True) -> None:
+    """GRAPH, --format, --undirected (and --leaders)."""
+    from ..io import FORMATS
+
+    parser.add_argument("graph", metavar="GRAPH", help="graph file (format from the extension, or --format)")
+    parser.add_argument("--format", choices=sorted(FORMATS), help="file format, overriding the extension")
+    parser.add_argument("--undirected", action="store_true",
+                        help="read an edge list or adjacency list as undirected (each line adds both directions)")
+    if leaders:
+        parser.add_argument("--leaders", metavar="LIST",
+                            help="leader labels, comma-separated; integer ranges such as 22..28 allowed "
+                                 "(default: nodes whose boolean attribute 'leader' is true)")
+
+
+def parse_labels(D, text: str, what: str) -> list:
+    """Resolve a comma-separated label list (with integer ranges a..b) against D's labels."""
+    from ..io import parse_node_list
+
+    return parse_node_list(D, text, what)
+
+
+def load_from_args(args: argparse.Namespace):
+    """Load the graph named on the command line, printing loader warnings to stderr.
+
+    Returns (loaded, leaders) where leaders is a label list or None.
+    """
+    from ..io import load_graph
+
+    loaded = load_graph(args.graph, args.format, undirected=args.undirected)
+    for message in loaded.warnings:
+        warn(message)
+    leaders = None
+    if getattr(args, "leaders", None) is not None:
+        try:
+            leaders = parse_labels(loaded.digraph, args.leaders, "--leaders")
+        except InvalidParameter as error:
+            raise InvalidParameter(f"{loaded.path}: {error}") from None
+    elif loaded.leaders is not None:
+        leaders = list(loaded.leaders)
+    return loaded, leaders
+
+
+def require_int(value: Any, name: str) -> int:
+    if value is None:
+        raise InvalidParameter(f"{name} is required")
+    return value

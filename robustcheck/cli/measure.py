@@ -1,0 +1,36 @@
+"""``robustcheck measure``: r(D), s*(r(D)), F_total, F_local (and leader values)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+
+from ..api import measure
+from ..engines import ENGINE_NAMES
+from ._common import add_graph_arguments, command_line, emit_json, load_from_args, time_limit
+from .text import format_measurement
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("measure", help="compute r(D), s*(r(D)), F_total and F_local with witnesses",
+                       description="Measure the robustness of a graph. Each value comes with the counterexample "
+                                   "one level up; with a time limit, proved bounds are reported instead.")
+    add_graph_arguments(p)
+    p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
+    p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report bounds after this long")
+    p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+
+
+def run(args: argparse.Namespace, argv: list[str]) -> int:
+    loaded, leaders = load_from_args(args)
+    D = loaded.digraph
+    result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders)
+    graph = dict(result.graph)
+    graph.update(file=loaded.path, format=loaded.format)
+    result = replace(result, graph=graph, command=command_line(argv))
+    if args.json:
+        emit_json(result.to_dict())
+    else:
+        sys.stdout.write(format_measurement(result))
+    return 0

@@ -1,0 +1,57 @@
+"""``robustcheck verify``: decide one property and print the verdict with its certificate."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+
+from ..api import verify
+from ..engines import ENGINE_NAMES
+from ..properties import PROPERTIES
+from ..result import EXIT_CODES, Result
+from ..errors import InvalidParameter
+from ._common import add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from .text import format_result
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("verify", help="decide a property of a graph file",
+                       description="Decide a property. Exit status: 0 holds, 1 fails, 3 unknown (limit), 2 error.")
+    add_graph_arguments(p)
+    p.add_argument("--property", required=True, choices=list(PROPERTIES), help="the property to decide")
+    p.add_argument("-r", type=int, help="r (r-reachable, r-robust, rs-robust, strong)")
+    p.add_argument("-s", type=int, help="s (rs-robust)")
+    p.add_argument("-F", type=int, help="F (tlf)")
+    p.add_argument("--set", metavar="LIST", help="the set S for r-reachable, as labels a,b,c")
+    p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
+    p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
+    p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+
+
+def run(args: argparse.Namespace, argv: list[str]) -> int:
+    loaded, leaders = load_from_args(args)
+    D = loaded.digraph
+    S = parse_labels(D, args.set, "--set") if args.set is not None else None
+    if args.property not in ("strong", "tlf"):
+        if args.leaders is not None:
+            warn(f"--leaders is ignored for property {args.property}")
+        leaders = None
+    elif leaders is None:
+        raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
+                               "or mark nodes with the boolean attribute 'leader' in the file")
+    result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
+                    engine=args.engine, time_limit=args.time_limit)
+    result = with_source(result, loaded, argv)
+    if args.json:
+        emit_json(result.to_dict())
+    else:
+        sys.stdout.write(format_result(result, D))
+    return EXIT_CODES[result.verdict]
+
+
+def with_source(result: Result, loaded, argv: list[str]) -> Result:
+    """Add the file, its format and the reproducing command to a result."""
+    graph = dict(result.graph)
+    graph.update(file=loaded.path, format=loaded.format)
+    return replace(result, graph=graph, command=command_line(argv))

@@ -1,0 +1,49 @@
+"""Exceptions raised by robustcheck.
+
+Every exception subclasses :class:`RobustcheckError` and, where it fits, a
+builtin, so callers may catch either ``RobustcheckError`` or ``ValueError``.
+The command line turns each of them into a one-line message and exit status 2,
+except :class:`InternalError`, which signals a bug in robustcheck itself.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "RobustcheckError",
+    "GraphInputError",
+    "InvalidParameter",
+    "EngineUnavailable",
+    "InternalError",
+]
+
+
+class RobustcheckError(Exception):
+    """Base class of every error robustcheck raises on purpose."""
+
+
+class GraphInputError(RobustcheckError, ValueError):
+    """A graph file is missing, unreadable or malformed.
+
+    The message names the file (``path``) and the problem.
+    """
+
+    def __init__(self, path: object, problem: str) -> None:
+        self.path = str(path)
+        self.problem = problem
+        super().__init__(f"{self.path}: {problem}")
+
+
+class InvalidParameter(RobustcheckError, ValueError):
+    """A property parameter (r, s, F, a set or a leader set) is out of range."""
+
+
+class EngineUnavailable(RobustcheckError, ValueError):
+    """The requested engine does not exist, is not installed, does not support
+    the property, or refuses the instance (for example, it is too large)."""
+
+
+class InternalError(RobustcheckError, RuntimeError):
+    """An engine produced a certificate that the trusted definitions reject.
+
+    This is a bug in robustcheck, never a verdict about the user's graph.
+    """

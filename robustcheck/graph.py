@@ -1,0 +1,175 @@
+"""The immutable digraph model every other module works on.
+
+Nodes are stored by internal index ``0..n-1``; ``labels[i]`` is the label the
+node had in its file. Only the I/O layer and the result layer ever look at
+labels: the definitions and engines work with indices.
+
+Conventions (``DEFINITIONS.md``, section *Graphs*): an edge ``(j, i)`` means
+j -> i, agent i receives j's value, and ``V_i`` is the set of in-neighbours of
+i. Self-loops carry no information and are removed here; parallel edges
+collapse.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import networkx as nx
+
+__all__ = ["Digraph"]
+
+
+@dataclass(frozen=True, eq=False)
+class Digraph:
+    """A finite simple digraph with labelled nodes.
+
+    Parameters
+    ----------
+    labels
+        The node labels, in node order (the order of the file).
+    in_neighbors
+        ``in_neighbors[i]`` is ``V_i`` as a frozenset of node indices.
+    directed
+        False when the graph came from an undirected description; the arc set
+        is then symmetric. It only affects how edges are counted and shown.
+
+    Use :meth:`from_edges` or :meth:`from_networkx` rather than the
+    constructor.
+    """
+
+    labels: tuple[Hashable, ...]
+    in_neighbors: tuple[frozenset[int], ...]
+    directed: bool = True
+    self_loops_dropped: int = field(default=0, compare=False)
+
+    # -- construction -----------------------------------------------------
+    @classmethod
+    def from_edges(
+        cls,
+        labels: Iterable[Hashable],
+        edges: Iterable[tuple[Hashable, Hashable]],
+        *,
+        directed: bool = True,
+    ) -> "Digraph":
+        """Build a digraph from labels and ``(u, v)`` edges meaning u -> v.
+
+        Every endpoint must be among ``labels``. With ``directed=False`` each
+        edge is added in both directions. Self-loops are dropped and counted
+        in ``self_loops_dropped``.
+
+        Examples
+        --------
+        >>> D = Digraph.from_edges("abc", [("a", "b"), ("b", "c"), ("c", "c")])
+        >>> D.n, D.arc_count, D.self_loops_dropped
+        (3, 2, 1)
+        >>> sorted(D.labels[j] for j in D.in_neighbors[D.index["c"]])
+        ['b']
+        """
+        labels = tuple(labels)
+        index: dict[Hashable, int] = {}
+        for position, label in enumerate(labels):
+            if label in index:
+                raise ValueError(f"duplicate node label {label!r}")
+            index[label] = position
+        incoming: list[set[int]] = [set() for _ in labels]
+        loops = 0
+        for u, v in edges:
+            try:
+                j, i = index[u], index[v]
+            except KeyError as missing:
+                raise ValueError(f"edge ({u!r}, {v!r}) names an unknown node {missing.args[0]!r}") from None
+            if i == j:
+                loops += 1
+                continue
+            incoming[i].add(j)
+            if not directed:
+                incoming[j].add(i)
+        return cls(
+            labels=labels,
+            in_neighbors=tuple(frozenset(s) for s in incoming),
+            directed=directed,
+            self_loops_dropped=loops,
+        )
+
+    @classmethod
+    def from_networkx(cls, G: nx.Graph) -> "Digraph":
+        """Convert a networkx graph; undirected graphs become symmetric digraphs."""
+        return cls.from_edges(G.nodes, G.edges, directed=G.is_directed())
+
+    @classmethod
+    def from_in_neighbors(
+        cls, in_neighbors: Sequence[Iterable[int]], *, labels: Sequence[Hashable] | None = None,
+        directed: bool = True,
+    ) -> "Digraph":
+        """Build from index-based in-neighbour lists (labels default to 0..n-1)."""
+        n = len(in_neighbors)
+        labels = tuple(range(n)) if labels is None else tuple(labels)
+        edges = [(labels[j], labels[i]) for i, vs in enumerate(in_neighbors) for j in vs]
+        return cls.from_edges(labels, edges, directed=directed)
+
+    # -- basic quantities -------------------------------------------------
+    @property
+    def n(self) -> int:
+        return len(self.labels)
+
+    @cached_property
+    def index(self) -> dict[Hashable, int]:
+        """Map from label to node index."""
+        return {label: i for i, label in enumerate(self.labels)}
+
+    @cached_property
+    def arc_count(self) -> int:
+        """Number of arcs (directed edges) after collapsing and loop removal."""
+        return sum(len(s) for s in self.in_neighbors)
+
+    @property
+    def edge_count(self) -> int:
+        """Edges as the file's model counts them: arcs, or undirected pairs."""
+        return self.arc_count if self.directed else self.arc_count // 2
+
+    @cached_property
+    def out_neighbors(self) -> tuple[frozenset[int], ...]:
+        out: list[set[int]] = [set() for _ in range(self.n)]
+        for i, sources in enumerate(self.in_neighbors):
+            for j in sources:
+                out[j].add(i)
+        return tuple(frozenset(s) for s in out)
+
+    @cached_property
+    def in_masks(self) -> tuple[int, ...]:
+        """``V_i`` as an integer bitmask (bit j set iff j -> i)."""
+        return tuple(sum(1 << j for j in s) for s in self.in_neighbors)
+
+    @cached_property
+    def in_degrees(self) -> tuple[int, ...]:
+        return tuple(len(s) for s in self.in_neighbors)
+
+    def arcs(self) -> list[tuple[int, int]]:
+        """All arcs ``(j, i)`` (j -> i) as index pairs, in a stable order."""
+        return [(j, i) for i in range(self.n) for j in sorted(self.in_neighbors[i])]
+
+    def to_networkx(self) -> nx.DiGraph:
+        """A networkx DiGraph on the labels, with every arc."""
+        G = nx.DiGraph()
+        G.add_nodes_from(self.labels)
+        G.add_edges_from((self.labels[j], self.labels[i]) for j, i in self.arcs())
+        return G
+
+    # -- label <-> index --------------------------------------------------
+    def indices(self, labels: Iterable[Hashable]) -> frozenset[int]:
+        """Node indices of ``labels`` (KeyError on an unknown label)."""
+        return frozenset(self.index[label] for label in labels)
+
+    def label_list(self, nodes: Iterable[int]) -> list[Hashable]:
+        """Labels of node indices, in node order."""
+        return [self.labels[i] for i in sorted(nodes)]
+
+    def summary(self) -> dict[str, object]:
+        """The ``graph`` object of the JSON output."""
+        return {"nodes": self.n, "edges": self.edge_count, "directed": self.directed}
+
+    def __repr__(self) -> str:
+        kind = "directed" if self.directed else "undirected"
+        return f"<Digraph n={self.n} edges={self.edge_count} {kind}>"

@@ -1,0 +1,173 @@
+"""The single result type of a verification, and the measurement type.
+
+A :class:`Result` is a frozen record of one decided question: what was asked,
+the verdict, the certificate (by node label), the engine, the time and the
+engine's statistics. It refuses to be used as a boolean, so nobody writes
+``if result:`` and mistakes an object for a verdict.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from enum import Enum
+from typing import Any
+
+__all__ = ["Verdict", "Result", "Bound", "Measurement", "EXIT_CODES"]
+
+
+class Verdict(str, Enum):
+    """``holds``: proved. ``fails``: re-checked counterexample. ``unknown``: a limit hit."""
+
+    HOLDS = "holds"
+    FAILS = "fails"
+    UNKNOWN = "unknown"
+
+    def __str__(self) -> str:
+        return self.value
+
+
+#: Exit status of ``robustcheck verify`` for each verdict (2 is input/usage error).
+EXIT_CODES = {Verdict.HOLDS: 0, Verdict.FAILS: 1, Verdict.UNKNOWN: 3}
+
+
+def _no_bool(self: object) -> bool:
+    raise TypeError(
+        f"{type(self).__name__} has no truth value; compare its verdict, "
+        "e.g. result.verdict is Verdict.HOLDS"
+    )
+
+
+@dataclass(frozen=True)
+class Result:
+    """The outcome of deciding one property on one graph.
+
+    Attributes
+    ----------
+    property, params
+        The question, parameters JSON-ready (sets as label lists).
+    verdict
+        :class:`Verdict`.
+    certificate
+        JSON-ready, by label: ``{"S1": [...], "S2": [...]}`` for r-robust and
+        rs-robust failures, ``{"C": [...]}`` for strong and tlf failures,
+        ``{"order": [...]}`` for order-certified ``holds``, the witness node
+        (or None) for r-reachable, otherwise None.
+    engine
+        The engine that decided it (never ``auto``).
+    seconds
+        Wall time of the engine's search.
+    graph
+        ``{"nodes": n, "edges": m, "directed": bool}`` plus, when the graph
+        came from a file, ``file``, ``format`` and ``undirected``.
+    stats
+        Engine statistics (JSON-ready).
+    command
+        The command line that reproduces the result, when it came from one.
+    """
+
+    property: str
+    params: Mapping[str, Any]
+    verdict: Verdict
+    certificate: Any
+    engine: str
+    seconds: float
+    graph: Mapping[str, Any]
+    stats: Mapping[str, Any] = field(default_factory=dict)
+    command: str | None = None
+
+    __bool__ = _no_bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of ``verify --json``."""
+        out = asdict(self)
+        out["verdict"] = self.verdict.value
+        out["seconds"] = round(self.seconds, 6)
+        if self.command is None:
+            del out["command"]
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "Result":
+        """Inverse of :meth:`to_dict` (for ``replay`` and ``report``)."""
+        return cls(
+            property=data["property"],
+            params=dict(data["params"]),
+            verdict=Verdict(data["verdict"]),
+            certificate=data.get("certificate"),
+            engine=data["engine"],
+            seconds=float(data["seconds"]),
+            graph=dict(data["graph"]),
+            stats=dict(data.get("stats") or {}),
+            command=data.get("command"),
+        )
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A measured quantity: proved ``lower <= value <= upper``.
+
+    ``witness`` is the re-checked counterexample showing the value cannot be
+    higher (the certificate at level ``upper + 1``, with ``witness_params``),
+    or None when ``upper`` is the largest value the quantity can take.
+    """
+
+    name: str
+    lower: int
+    upper: int
+    witness: Any = None
+    witness_params: Mapping[str, Any] | None = None
+    engine: str = ""
+    seconds: float = 0.0
+    note: str | None = None
+
+    __bool__ = _no_bool
+
+    @property
+    def exact(self) -> bool:
+        return self.lower == self.upper
+
+    @property
+    def value(self) -> int | None:
+        return self.lower if self.exact else None
+
+    def to_dict(self) -> dict[str, Any]:
+        out = {
+            "value": self.value,
+            "exact": self.exact,
+            "lower": self.lower,
+            "upper": self.upper,
+            "witness": self.witness,
+            "witness_params": dict(self.witness_params) if self.witness_params is not None else None,
+            "engine": self.engine,
+            "seconds": round(self.seconds, 6),
+        }
+        if self.note:
+            out["note"] = self.note
+        return out
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """The values ``robustcheck measure`` reports, each a :class:`Bound`."""
+
+    graph: Mapping[str, Any]
+    values: Mapping[str, Bound]
+    leaders: list[Any] | None = None
+    command: str | None = None
+
+    __bool__ = _no_bool
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "graph": dict(self.graph),
+            "nodes": self.graph["nodes"],
+            "edges": self.graph["edges"],
+        }
+        if self.leaders is not None:
+            out["leaders"] = self.leaders
+        for name, bound in self.values.items():
+            out[name] = bound.to_dict()
+        if self.command is not None:
+            out["command"] = self.command
+        return out
