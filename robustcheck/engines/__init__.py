@@ -29,6 +29,8 @@ ENGINE_NAMES = ("auto", "exhaustive", "sat", "ilp", "ilp:cbc", "ilp:highs", "pee
 ENGINE_MODULES = (
     "robustcheck.engines.exhaustive",
     "robustcheck.engines.naive",
+    "robustcheck.engines.sat",
+    "robustcheck.engines.ilp",
 )
 
 _REGISTRY: dict[str, Engine] = {}

@@ -1,0 +1,385 @@
+"""The SAT engine: "is there a counterexample?" as a CNF formula, with python-sat.
+
+A counterexample to r-robustness (DEFINITIONS.md) is a pair of nonempty
+disjoint sets S1, S2 in which every member i of S1 has at most r-1
+in-neighbours outside S1, and likewise for S2. This module writes that
+statement as clauses over one Boolean per (set, node) and lets a CDCL solver
+either find such a pair (a certificate, re-checked by the front end) or prove
+there is none (an UNSAT answer is a proof that D is r-robust).
+
+Encoding
+--------
+Variables are named by meaning in a :class:`pysat.formula.IDPool`:
+``("in", k, i)`` is "node i is in S_k" (k = 1, 2). For each node i and side k
+a totalizer (:class:`pysat.card.ITotalizer`) counts the in-neighbours of i
+outside S_k (the literals ``-("in", k, j)`` for j in V_i); its output
+``rhs[t]`` is forced true as soon as at least t+1 of them are outside. Then
+
+* disjoint: ``¬in(1,i) ∨ ¬in(2,i)``; nonempty: ``∨_i in(k,i)``;
+* "S_k is not (t+1)-reachable" (every member has at most t outside
+  in-neighbours): ``¬in(k,i) ∨ ¬rhs_{k,i}[t]`` for every i with d_i > t.
+
+The level t varies between solver calls, so its clauses are guarded by a
+selector literal ``("level", t)`` and switched on by an assumption. One solver
+answers every level of a search and keeps the clauses it learned.
+
+For (r,s)-robustness (r fixed per formula), ``("X", k, i)`` is forced true
+when i is in S_k and has at least r outside in-neighbours (i in X_{S_k}^r);
+``("stuck", k, i)`` picks a member of S_k with at most r-1 (so (a) and (b)
+fail); a totalizer over all X variables bounds |X_S1^r| + |X_S2^r| <= s-1
+(so (c) fails), again switched by an assumption on its output.
+
+Constraints that hold without loss of generality
+-------------------------------------------------
+*Symmetry between S1 and S2.* Every condition in both definitions is
+symmetric under swapping S1 and S2 (conditions (a) and (b) swap, (c) is a
+sum). So if any counterexample exists, one exists in which the smallest node
+of S1 ∪ S2 lies in S1; the formula requires this (``("first", i)`` is "some
+node <= i is in S1").
+
+*Maximality (r-robustness only).* If (S1, S2) is a counterexample at level t
+and a node k outside both sets has at most t in-neighbours outside S1, then
+(S1 ∪ {k}, S2) is one too: adding k can only lower the outside counts of
+S1's members, and k itself has at most t. Repeating this reaches a pair
+where no outside node can join either set, and swapping the sets keeps that
+property, so it combines with the symmetry break. The formula therefore
+requires every node outside S1 ∪ S2 to have at least t+1 in-neighbours
+outside S1 and at least t+1 outside S2, i.e. at most d_k - t - 1 inside each
+(a second totalizer per node over ``("in", k, j)``). It is not used for
+(r,s): adding a node can increase |X_S^r| and break condition (c).
+
+Neither constraint can change an answer, only shrink the search; the tests
+compare against the exhaustive engine with them on.
+
+Searches
+--------
+r(D) is ``min over pairs of max(reach(S1), reach(S2))`` where
+``reach(S) = max_{i in S} |V_i \\ S|``. The search starts from cheap pairs
+(a node of least in-degree against the rest, and a bisection, which keeps
+the value at most ⌈n/2⌉), then asks "is there a pair of value <= upper-1?"
+on the same solver; each answer's own value becomes the new upper bound, and
+the first UNSAT proves the optimum. s*(r) is searched the same way over
+|X_S1^r| + |X_S2^r|.
+
+Time limits
+-----------
+Solvers that can be interrupted from a timer thread (Glucose, MiniSat family)
+are interrupted; the others (CaDiCaL) run under conflict budgets in a loop
+that checks the deadline. A limit is reported as ``limit``, never a guess.
+kissat is never used: it does not take assumptions.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterable
+
+from ..graph import Digraph
+from ..properties import Property
+from . import define_engine
+from .base import Deadline, Extremum, Search
+
+__all__ = ["SOLVER_NAME", "PairFormula", "RSFormula", "solve_within", "pair_value", "rs_value"]
+
+#: The backend, chosen by measurement (see reports/benchmarks.md).
+SOLVER_NAME = "cadical195"
+
+#: Backends that honour ``interrupt()`` from another thread.
+_INTERRUPTIBLE = {"glucose3", "glucose4", "glucose42", "minisat22", "minisatgh", "maplechrono", "maplecm",
+                  "maplesat", "mergesat3", "minicard", "gluecard3", "gluecard4"}
+
+ENGINE = define_engine("sat", "CDCL SAT search for counterexamples (python-sat), any size", requires=("pysat",))
+
+
+# -- exact values of a pair (used to tighten bounds from a model) -------------
+
+def _outside(D: Digraph, i: int, S: frozenset[int]) -> int:
+    return len(D.in_neighbors[i] - S)
+
+
+def _reach(D: Digraph, S: frozenset[int]) -> int:
+    return max(_outside(D, i, S) for i in S)
+
+
+def pair_value(D: Digraph, S1: frozenset[int], S2: frozenset[int]) -> int:
+    """max(reach(S1), reach(S2)): the pair refutes (v+1)-robustness for this v and every larger one."""
+    return max(_reach(D, S1), _reach(D, S2))
+
+
+def rs_value(D: Digraph, r: int, S1: frozenset[int], S2: frozenset[int]) -> int:
+    """|X_S1^r| + |X_S2^r| for a pair in which neither set is fully r-reachable."""
+    return sum(1 for S in (S1, S2) for i in S if _outside(D, i, S) >= r)
+
+
+# -- solving under a deadline ---------------------------------------------------
+
+def solve_within(solver, assumptions: list[int], deadline: Deadline, name: str = SOLVER_NAME) -> bool | None:
+    """``solver.solve(assumptions)`` that gives up (None) when the deadline passes."""
+    remaining = deadline.remaining()
+    if remaining is None:
+        return solver.solve(assumptions=assumptions)
+    if remaining <= 0:
+        return None
+    if name in _INTERRUPTIBLE:
+        timer = threading.Timer(remaining, solver.interrupt)
+        timer.start()
+        try:
+            answer = solver.solve_limited(assumptions=assumptions, expect_interrupt=True)
+        finally:
+            timer.cancel()
+            solver.clear_interrupt()
+        return answer
+    # CaDiCaL cannot be interrupted from a timer: run in conflict budgets,
+    # checking the clock between them; learned clauses survive each restart.
+    budget = 2000
+    while True:
+        solver.conf_budget(budget)
+        answer = solver.solve_limited(assumptions=assumptions)
+        if answer is not None:
+            return answer
+        if deadline.expired():
+            return None
+        budget = min(budget * 2, 200_000)
+
+
+# -- formulas -------------------------------------------------------------------
+
+class _Formula:
+    """The part shared by both formulas: sets, disjointness, nonemptiness, symmetry."""
+
+    def __init__(self, D: Digraph, solver_name: str = SOLVER_NAME) -> None:
+        from pysat.formula import IDPool
+        from pysat.solvers import Solver
+
+        self.D = D
+        self.pool = IDPool()
+        self.reserved_top = 0
+        self.solver_name = solver_name
+        self.solver = Solver(name=solver_name)
+        n = D.n
+        for i in range(n):
+            self.add([-self.member(1, i), -self.member(2, i)])
+        for k in (1, 2):
+            self.add([self.member(k, i) for i in range(n)])
+        # Symmetry break (module docstring): the smallest node of S1 ∪ S2 is in S1.
+        first = lambda i: self.pool.id(("first", i))  # "some node <= i is in S1"
+        for i in range(n):
+            self.add([-first(i), self.member(1, i)] + ([first(i - 1)] if i else []))
+            self.add([-self.member(2, i)] + ([first(i - 1)] if i else []))
+
+    def top_variable(self) -> int:
+        """The largest variable id in use, named or auxiliary."""
+        return max(self.pool.top, self.reserved_top)
+
+    def member(self, k: int, i: int) -> int:
+        return self.pool.id(("in", k, i))
+
+    def add(self, clause: Iterable[int]) -> None:
+        self.solver.add_clause(list(clause))
+
+    def counter(self, literals: list[int], bound: int):
+        """A totalizer over ``literals``: ``rhs[t]`` is forced true when at least t+1 are true."""
+        from pysat.card import ITotalizer
+
+        top = self.top_variable()
+        totalizer = ITotalizer(lits=literals, ubound=bound, top_id=top)
+        # Reserve the totalizer's auxiliary variables, so named variables created later skip them.
+        self.pool.occupy(top + 1, totalizer.top_id)
+        self.reserved_top = max(self.reserved_top, totalizer.top_id)
+        self.solver.append_formula(totalizer.cnf.clauses)
+        return totalizer
+
+    def pair(self, model: list[int]) -> tuple[frozenset[int], frozenset[int]]:
+        true = {lit for lit in model if lit > 0}
+        return tuple(frozenset(i for i in range(self.D.n) if self.member(k, i) in true) for k in (1, 2))
+
+    def solve(self, assumptions: list[int], deadline: Deadline) -> tuple[str, tuple | None]:
+        answer = solve_within(self.solver, assumptions, deadline, self.solver_name)
+        if answer is None:
+            return "limit", None
+        if not answer:
+            return "none", None
+        return "violation", self.pair(self.solver.get_model())
+
+    def close(self) -> None:
+        self.solver.delete()
+
+
+class PairFormula(_Formula):
+    """Counterexamples to r-robustness, for every level t = r - 1 up to ``max_level``.
+
+    Assume :meth:`level` (t) to ask for a pair in which neither set is
+    (t+1)-reachable.
+    """
+
+    def __init__(self, D: Digraph, max_level: int, maximal: bool = True, solver_name: str = SOLVER_NAME) -> None:
+        super().__init__(D, solver_name)
+        self.maximal = maximal
+        self.max_level = max_level
+        self.outside: dict[tuple[int, int], object] = {}
+        self.inside: dict[tuple[int, int], object] = {}
+        self.levels: set[int] = set()
+        for i in range(D.n):
+            d = len(D.in_neighbors[i])
+            for k in (1, 2):
+                if d > 0:
+                    neighbours = sorted(D.in_neighbors[i])
+                    self.outside[k, i] = self.counter([-self.member(k, j) for j in neighbours], min(d, max_level + 1))
+                    if maximal:
+                        self.inside[k, i] = self.counter([self.member(k, j) for j in neighbours], d)
+
+    def level(self, t: int) -> int:
+        """The selector literal for level t, adding its clauses on first use."""
+        selector = self.pool.id(("level", t))
+        if t in self.levels:
+            return selector
+        self.levels.add(t)
+        for i in range(self.D.n):
+            d = len(self.D.in_neighbors[i])
+            for k in (1, 2):
+                if d > t:
+                    # Not (t+1)-reachable: a member has at most t outside in-neighbours.
+                    self.add([-selector, -self.member(k, i), -self.outside[k, i].rhs[t]])
+            if self.maximal:
+                # Maximality: a node outside both sets could not join either.
+                clause = [-selector, self.member(1, i), self.member(2, i)]
+                if d <= t:
+                    self.add(clause)  # it could join S1: at most d <= t outside in-neighbours
+                else:
+                    for k in (1, 2):  # at most d - t - 1 in-neighbours inside S_k
+                        self.add(clause + [-self.inside[k, i].rhs[d - t - 1]])
+        return selector
+
+
+class RSFormula(_Formula):
+    """Counterexamples to (r,s)-robustness for one r >= 1 and any s.
+
+    Assume :meth:`at_most` (m) to ask for a pair with |X_S1^r| + |X_S2^r| <= m.
+    """
+
+    def __init__(self, D: Digraph, r: int, solver_name: str = SOLVER_NAME) -> None:
+        super().__init__(D, solver_name)
+        self.r = r
+        reached = []
+        for k in (1, 2):
+            stuck = []
+            for i in range(D.n):
+                d = len(D.in_neighbors[i])
+                is_stuck = self.pool.id(("stuck", k, i))
+                stuck.append(is_stuck)
+                self.add([-is_stuck, self.member(k, i)])
+                if d >= r:
+                    outside = self.counter([-self.member(k, j) for j in sorted(D.in_neighbors[i])], r)
+                    at_least_r = outside.rhs[r - 1]
+                    # i in S_k with >= r outside in-neighbours must be counted in X_{S_k}^r.
+                    in_x = self.pool.id(("X", k, i))
+                    self.add([-self.member(k, i), -at_least_r, in_x])
+                    reached.append(in_x)
+                    self.add([-is_stuck, -at_least_r])
+            # Not (a) / not (b): some member of S_k has at most r-1 outside in-neighbours.
+            self.add(stuck)
+        self.reached = reached
+        self.total = self.counter(reached, len(reached)) if reached else None
+
+    def at_most(self, m: int) -> list[int]:
+        """Assumptions bounding |X_S1^r| + |X_S2^r| <= m (not (c) for s = m + 1)."""
+        if m < 0:
+            return [self.pool.id("false"), -self.pool.id("false")]  # contradictory: no pair below 0
+        if self.total is None or m >= len(self.reached):
+            return []
+        return [-self.total.rhs[m]]
+
+
+# -- deciders and optimizers ------------------------------------------------------
+
+def _cheap_pairs(D: Digraph) -> list[tuple[frozenset[int], frozenset[int]]]:
+    """Pairs whose value bounds r(D) from above: a least in-degree node vs the rest, and a bisection."""
+    n = D.n
+    everyone = frozenset(range(n))
+    low = min(range(n), key=lambda i: len(D.in_neighbors[i]))
+    half = frozenset(range(n // 2))
+    return [(frozenset([low]), everyone - {low}), (half, everyone - half)]
+
+
+def _stats(formula: _Formula, calls: int) -> dict[str, object]:
+    return {"solver": formula.solver_name, "solver_calls": calls, "variables": formula.top_variable(),
+            "clauses": formula.solver.nof_clauses()}
+
+
+@ENGINE.decider("r-robust")
+def decide_r_robust(D: Digraph, prop: Property, deadline: Deadline) -> Search:
+    if prop.r == 0 or D.n < 2:
+        return Search("none", stats={"solver_calls": 0})  # 0-robust always; no pair when n = 1
+    formula = PairFormula(D, prop.r - 1)
+    try:
+        status, pair = formula.solve([formula.level(prop.r - 1)], deadline)
+        witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+        return Search(status, witness, _stats(formula, 1))
+    finally:
+        formula.close()
+
+
+@ENGINE.decider("rs-robust")
+def decide_rs_robust(D: Digraph, prop: Property, deadline: Deadline) -> Search:
+    if prop.r == 0 or D.n < 2:
+        return Search("none", stats={"solver_calls": 0})  # X_S^0 = S: (a) always holds
+    formula = RSFormula(D, prop.r)
+    try:
+        status, pair = formula.solve(formula.at_most(prop.s - 1), deadline)
+        witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+        return Search(status, witness, _stats(formula, 1))
+    finally:
+        formula.close()
+
+
+@ENGINE.optimizer("r")
+def robustness(D: Digraph, deadline: Deadline) -> Extremum:
+    """r(D) by descending search from the best cheap pair; each model's own value is the next bound."""
+    if D.n == 1:
+        return Extremum(1, 1, None, {})
+    best = min(_cheap_pairs(D), key=lambda pair: pair_value(D, *pair))
+    upper, lower = pair_value(D, *best), 0
+    formula = PairFormula(D, max(upper - 1, 0))
+    calls = 0
+    try:
+        while lower < upper:
+            calls += 1
+            status, pair = formula.solve([formula.level(upper - 1)], deadline)
+            if status == "limit":
+                break
+            if status == "none":
+                lower = upper  # no pair of value <= upper - 1: D is upper-robust
+            else:
+                best, upper = pair, pair_value(D, *pair)
+        return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, _stats(formula, calls))
+    finally:
+        formula.close()
+
+
+@ENGINE.optimizer("s")
+def s_star(D: Digraph, deadline: Deadline, r: int) -> Extremum:
+    """s*(r): the least |X_S1^r| + |X_S2^r| over pairs with neither set fully r-reachable (n if none)."""
+    n = D.n
+    if r == 0 or n < 2:
+        return Extremum(n, n, None, {"solver_calls": 0})
+    formula = RSFormula(D, r)
+    try:
+        status, pair = formula.solve([], deadline)
+        calls = 1
+        if status == "limit":
+            return Extremum(0, n, None, _stats(formula, calls))
+        if status == "none":
+            return Extremum(n, n, None, _stats(formula, calls))  # no pair at all: (r, n)-robust
+        best, upper, lower = pair, rs_value(D, r, *pair), 0
+        while lower < upper:
+            calls += 1
+            status, pair = formula.solve(formula.at_most(upper - 1), deadline)
+            if status == "limit":
+                break
+            if status == "none":
+                lower = upper
+            else:
+                best, upper = pair, rs_value(D, r, *pair)
+        return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, _stats(formula, calls))
+    finally:
+        formula.close()
