@@ -84,6 +84,11 @@ __all__ = ["SOLVER_NAME", "PairFormula", "RSFormula", "solve_within", "pair_valu
 #: The backend, chosen by measurement (see reports/benchmarks.md).
 SOLVER_NAME = "cadical195"
 
+#: Whether r-robustness formulas carry the maximality constraints. They are
+#: valid (module docstring) and tested, but measured slower on dense G(n, p)
+#: graphs (n = 40, p = 0.5: 54 s with, 43 s without, CaDiCaL 1.9.5), so off by default.
+MAXIMALITY = False
+
 #: Backends that honour ``interrupt()`` from another thread.
 _INTERRUPTIBLE = {"glucose3", "glucose4", "glucose42", "minisat22", "minisatgh", "maplechrono", "maplecm",
                   "maplesat", "mergesat3", "minicard", "gluecard3", "gluecard4"}
@@ -212,9 +217,10 @@ class PairFormula(_Formula):
     (t+1)-reachable.
     """
 
-    def __init__(self, D: Digraph, max_level: int, maximal: bool = True, solver_name: str = SOLVER_NAME) -> None:
+    def __init__(self, D: Digraph, max_level: int, maximal: bool | None = None, solver_name: str = SOLVER_NAME) -> None:
         super().__init__(D, solver_name)
-        self.maximal = maximal
+        self.maximal = MAXIMALITY if maximal is None else maximal
+        maximal = self.maximal
         self.max_level = max_level
         self.outside: dict[tuple[int, int], object] = {}
         self.inside: dict[tuple[int, int], object] = {}
