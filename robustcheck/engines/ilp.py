@@ -200,7 +200,7 @@ def solve_program(prob, backend: str, deadline: Deadline) -> ProgramAnswer:
     else:
         with tempfile.TemporaryDirectory(prefix="robustcheck-cbc-") as folder:
             log_path = os.path.join(folder, "cbc.log")
-            limit = None if remaining is None else max(1, math.ceil(remaining))
+            limit = None if remaining is None else max(0.01, remaining)
             solver = pulp.PULP_CBC_CMD(msg=False, timeLimit=limit, logPath=log_path, keepFiles=False)
             with _quiet_stdout():
                 prob.solve(solver)
