@@ -167,6 +167,7 @@ def main() -> int:
     parser.add_argument("--other-limit", type=float, default=60.0, help="limit for exhaustive and naive")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--only", nargs="*", help="instance names to run (default: all)")
+    parser.add_argument("--engines", nargs="*", help="engines to (re)run, keeping the other results (default: all)")
     parser.add_argument("--render-only", action="store_true", help="rewrite the report from results.jsonl")
     args = parser.parse_args()
     command = "python benchmarks/bench_robustness.py " + " ".join(sys.argv[1:])
@@ -176,17 +177,22 @@ def main() -> int:
         paths = sorted(INSTANCES.glob("*.graphml"))
         if args.only:
             paths = [p for p in paths if p.stem in args.only]
-        RAW.unlink(missing_ok=True) if not args.only else None
+        engines = tuple(args.engines or ENGINES)
+        if args.only or args.engines:  # partial rerun: drop only the runs being redone
+            kept = [x for x in _load_raw() if not (x["engine"] in engines and (not args.only or x["instance"] in args.only))]
+            RAW.write_text("".join(json.dumps(x) + "\n" for x in kept))
+        else:
+            RAW.unlink(missing_ok=True)
+        r_values = {x["instance"]: x["lower"] for x in _load_raw() if x["quantity"] == "r" and x["exact"]}
         limits = {"sat": args.sat_limit, "ilp:highs": args.ilp_limit, "ilp:cbc": args.ilp_limit}
         r_tasks = []
         for path in paths:
             n = load_graph(path).digraph.n
-            for engine in ENGINES:
+            for engine in engines:
                 if n <= SIZE_LIMIT.get(engine, 10**9):
                     r_tasks.append((str(path), engine, "r", limits.get(engine, args.other_limit), None, args.repeats))
         with ProcessPoolExecutor(args.workers) as pool:
             futures = [pool.submit(run_task, *task) for task in r_tasks]
-            r_values = {}
             with RAW.open("a") as raw:
                 for future in as_completed(futures):
                     result = future.result()
@@ -199,7 +205,7 @@ def main() -> int:
                 n = load_graph(path).digraph.n
                 if n > RS_MAX_NODES or path.stem not in r_values:
                     continue
-                for engine in RS_ENGINES:
+                for engine in (e for e in RS_ENGINES if e in engines):
                     if n <= SIZE_LIMIT.get(engine, 10**9):
                         s_tasks.append((str(path), engine, "s", limits.get(engine, args.other_limit),
                                         r_values[path.stem], args.repeats))
