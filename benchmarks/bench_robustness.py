@@ -34,6 +34,7 @@ __all__ = ["main"]
 
 INSTANCES = ROOT / "instances" / "bench"
 RAW = ROOT / "benchmarks" / "results.jsonl"
+RUNS = ROOT / "benchmarks" / "runs.txt"  # one line per run that produced results.jsonl: date, command
 REPORT = ROOT / "reports" / "benchmarks.md"
 ENGINES = ("sat", "ilp:highs", "ilp:cbc", "exhaustive", "naive")
 SIZE_LIMIT = {"exhaustive": 22, "naive": 14}
@@ -103,15 +104,18 @@ def _ratio(result: dict | None, reference: dict | None) -> str:
     return f"> {reference['limit'] / mine:.3g}"
 
 
-def render(command: str, started: str, seconds: float) -> str:
+def render(command: str, started: str) -> str:
     raw = _load_raw()
     table = {(x["instance"], x["engine"], x["quantity"]): x for x in raw}
     names = sorted({x["instance"] for x in raw}, key=lambda s: (load_graph(INSTANCES / f"{s}.graphml").digraph.n, s))
     lines = [
         "# Benchmark: r(D) and s*(r(D))", "",
-        f"- Command: `{command}`",
+        "- Commands that produced these results (UTC start time; a later partial run replaces the "
+        "earlier results of the engines it names):",
+        *[f"  - {line.split('  ', 1)[0]}: `{line.split('  ', 1)[1]}`"
+          for line in (RUNS.read_text().splitlines() if RUNS.exists() else []) if "  " in line],
+        f"- Report written by `{command}` at {started} UTC",
         f"- Machine: {_machine()}",
-        f"- Date (UTC): {started}; total wall time {seconds / 60:.1f} min",
         "- Each cell is the median wall time of `robustcheck.api.optimize` (model building, solving and the "
         "certificate re-check included) over up to 3 runs (runs under 2 s are repeated, slower ones run once). "
         "`> L s` means the run hit its limit L without proving the value: it is not a time.",
@@ -172,12 +176,13 @@ def main() -> int:
     args = parser.parse_args()
     command = "python benchmarks/bench_robustness.py " + " ".join(sys.argv[1:])
     started = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")
-    begin = time.monotonic()
     if not args.render_only:
         paths = sorted(INSTANCES.glob("*.graphml"))
         if args.only:
             paths = [p for p in paths if p.stem in args.only]
         engines = tuple(args.engines or ENGINES)
+        previous = RUNS.read_text() if RUNS.exists() and (args.only or args.engines) else ""
+        RUNS.write_text(previous + f"{started}  {command}\n")
         if args.only or args.engines:  # partial rerun: drop only the runs being redone
             kept = [x for x in _load_raw() if not (x["engine"] in engines and (not args.only or x["instance"] in args.only))]
             RAW.write_text("".join(json.dumps(x) + "\n" for x in kept))
@@ -215,7 +220,7 @@ def main() -> int:
                     raw.write(json.dumps(future.result()) + "\n")
                     raw.flush()
     REPORT.parent.mkdir(exist_ok=True)
-    REPORT.write_text(render(command, started, time.monotonic() - begin))
+    REPORT.write_text(render(command, started))
     return 0
 
 

@@ -18,16 +18,18 @@ So a row ``(L b)_i <= t`` with t >= 0 binds only members of S, and
 outside S", i.e. S is not (t+1)-reachable. (t >= 0 holds at every feasible
 point, because a nonempty S has a member with (L b)_i >= 0.)
 
-* **r(D)** (the paper's first program):
+* **r(D)** (the paper's program for r(D)):
   ``min t  s.t.  L b1 <= t·1,  L b2 <= t·1,  b1 + b2 <= 1,
   1 <= 1ᵀb1 <= n-1,  1 <= 1ᵀb2 <= n-1``, t integer. The optimum is
   ``min over pairs of max(reach(S1), reach(S2)) = r(D)``.
-* **s*(r)** (the paper's second program, r fixed, big-M = n-1):
+* **s*(r)** (the paper's (r,s) program with indicators y1, y2; r fixed, big-M = n-1):
   ``min 1ᵀy1 + 1ᵀy2  s.t.  L b_k <= (r-1)·1 + (n-1)·y_k,  y_k <= b_k,
   1ᵀy_k <= 1ᵀb_k - 1,  b1 + b2 <= 1,  1 <= 1ᵀb_k <= n-1`` (k = 1, 2).
   y_k is forced to 1 on members with at least r outside in-neighbours
   (the nodes of X_{S_k}^r), and ``1ᵀy_k <= 1ᵀb_k - 1`` says S_k is not fully
-  r-reachable. M = n-1 is large enough since (L b)_i <= d_i <= n-1. The
+  r-reachable. M = n-1 is large enough since (L b)_i <= d_i <= n-1.
+  ``y_k <= b_k`` keeps y_k the indicator of X_{S_k}^r; it cannot change the
+  optimum, because the big-M rows force y only on members. The
   optimum is s*(r) (at most n-2); an infeasible program means every pair
   has a fully r-reachable set, so D is (r,n)-robust.
 * Decisions use the same programs with the objective bounded:
