@@ -157,7 +157,8 @@ def render(command: str, started: str) -> str:
         D = load_graph(INSTANCES / f"{name}.graphml").digraph
         some = next(c for c in cells.values() if c)
         exact = [c for c in cells.values() if c and c["exact"]]
-        value = str(exact[0]["lower"]) if exact else f"{max(c['lower'] for c in cells.values() if c)}..?"
+        known = [c for c in cells.values() if c]
+        value = str(exact[0]["lower"]) if exact else f"{max(c['lower'] for c in known)}..{min(c['upper'] for c in known)}"
         lines.append(f"| {name} | {D.n} | {some['r']} | {value} | " + " | ".join(_cell(cells[e]) for e in RS_ENGINES)
                      + f" | {_ratio(cells['sat'], cells['ilp:highs'])} |")
     return "\n".join(lines) + "\n"
