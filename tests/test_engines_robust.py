@@ -73,18 +73,14 @@ def test_r_matches_exhaustive(engine, batch):
 
 # -- s*(r) at every r from 1 to ⌈n/2⌉ + 1 -------------------------------------------------
 # SAT on all 300 graphs; the ILP engines pay 50-100 ms per PuLP solve, so they
-# get a seeded 25-graph (HiGHS) and 10-graph (CBC) share of the same cases.
+# get a seeded 50-graph (HiGHS) and 25-graph (CBC) share of the same cases.
 
-S_SHARE = {"sat": BATCHES, "ilp:highs": 1, "ilp:cbc": 1}
-S_STRIDE = {"sat": 1, "ilp:highs": 2, "ilp:cbc": 5}
+S_PLAN = [("sat", batch, 1) for batch in range(BATCHES)] + [("ilp:highs", 0, 1), ("ilp:cbc", 0, 2)]
 
 
-@pytest.mark.parametrize("batch", range(BATCHES))
-@pytest.mark.parametrize("engine", ("sat", "ilp:highs", "ilp:cbc"))
-def test_s_star_matches_exhaustive_at_every_r(engine, batch):
-    if batch >= S_SHARE[engine]:
-        pytest.skip(f"{engine} checks s*(r) on the first {S_SHARE[engine]} batch(es) only (time budget)")
-    for D in graphs(BATCH[batch])[::S_STRIDE[engine]]:
+@pytest.mark.parametrize("engine, batch, stride", S_PLAN)
+def test_s_star_matches_exhaustive_at_every_r(engine, batch, stride):
+    for D in graphs(BATCH[batch])[::stride]:
         for r in range(1, min(D.n, top(D) + 1) + 1):
             check_s(D, engine, r)
 
