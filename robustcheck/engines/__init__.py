@@ -29,6 +29,10 @@ ENGINE_NAMES = ("auto", "exhaustive", "sat", "ilp", "ilp:cbc", "ilp:highs", "pee
 ENGINE_MODULES = (
     "robustcheck.engines.exhaustive",
     "robustcheck.engines.naive",
+    "robustcheck.engines.peel",
+    "robustcheck.engines.leader_exhaustive",
+    "robustcheck.engines.leader_sat",
+    "robustcheck.engines.leader_ilp",
 )
 
 _REGISTRY: dict[str, Engine] = {}

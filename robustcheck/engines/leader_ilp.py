@@ -1,0 +1,154 @@
+"""ILP encodings of strong r-robustness and TLF robustness (PuLP: CBC or HiGHS).
+
+A direct transcription of the definitions (DEFINITIONS.md, section
+*Leaders*). One binary ``x_i`` per follower i says i is in C:
+
+* C is nonempty: ``sum_i x_i >= 1``;
+* C is not r-reachable: for each follower i,
+  ``|V_i ∩ L| + sum_{j in V_i \\ L} (1 - x_j) <= r - 1 + M_i (1 - x_i)``:
+  when i is in C its in-neighbours outside C (the leaders and the followers
+  not in C) number at most r-1. ``M_i = |V_i|`` makes the row void when i is
+  out;
+* TLF with parameter F: the same with r = 2F+1, and ``x_i = 0`` for a
+  follower with |V_i ∩ L| >= F+1.
+
+A feasible point is a counterexample; infeasibility proved by the solver
+means there is none. The solver's ``sol_status`` is respected: a time limit
+without a solution is ``limit``, never ``none``.
+
+Engine names: ``ilp:cbc`` (CBC, shipped with PuLP), ``ilp:highs`` (HiGHS via
+highspy) and ``ilp`` (HiGHS when highspy is installed, else CBC). HiGHS
+prints a banner on stdout the first time a solver object is made; library
+code never prints, so that first construction runs with file descriptor 1
+pointed at the null device (:func:`silence_highs_banner`).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+
+from .. import definitions as defs
+from ..graph import Digraph
+from ..properties import Property
+from . import define_engine
+from .base import Deadline, Search
+
+__all__ = ["BACKENDS", "counterexample_model", "solve", "silence_highs_banner", "default_backend"]
+
+#: Engine name -> PuLP backend.
+BACKENDS = {"ilp:cbc": "cbc", "ilp:highs": "highs", "ilp": "auto"}
+
+ENGINES = {
+    "ilp:cbc": define_engine("ilp:cbc", "ILP with PuLP and the CBC solver", requires=("pulp",)),
+    "ilp:highs": define_engine("ilp:highs", "ILP with PuLP and the HiGHS solver", requires=("pulp", "highspy")),
+    "ilp": define_engine("ilp", "ILP with PuLP: HiGHS if highspy is installed, else CBC", requires=("pulp",)),
+}
+
+_banner_silenced = False
+
+
+def silence_highs_banner() -> None:
+    """Make the first ``highspy.Highs()`` with stdout (fd 1) sent to the null device.
+
+    HiGHS writes its copyright banner from C, once per process, when the
+    first solver object is created, before any option can switch output
+    off. Python-level redirection cannot catch it, so the descriptor itself
+    is redirected for that one call.
+    """
+    global _banner_silenced
+    if _banner_silenced:
+        return
+    import highspy
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as sink:
+            os.dup2(sink.fileno(), 1)
+            highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+    _banner_silenced = True
+
+
+def default_backend() -> str:
+    """``highs`` when highspy is installed, else ``cbc``."""
+    return "highs" if importlib.util.find_spec("highspy") is not None else "cbc"
+
+
+def solve(problem, backend: str, deadline: Deadline) -> tuple[int, int]:
+    """Solve a PuLP problem quietly within the deadline; return (status, sol_status)."""
+    import pulp
+
+    backend = default_backend() if backend == "auto" else backend
+    remaining = deadline.remaining()
+    limit = None if remaining is None else max(remaining, 0.01)
+    if backend == "highs":
+        silence_highs_banner()
+        solver = pulp.HiGHS(msg=False, timeLimit=limit, threads=1)
+    else:
+        solver = pulp.PULP_CBC_CMD(msg=False, timeLimit=limit, threads=1)
+    problem.solve(solver)
+    return problem.status, problem.sol_status
+
+
+def counterexample_model(D: Digraph, leaders: frozenset[int], threshold: int, barred: frozenset[int] = frozenset()):
+    """The PuLP model whose feasible points are the counterexamples, and its x variables."""
+    import pulp
+
+    problem = pulp.LpProblem("counterexample", pulp.LpMaximize)
+    followers = [i for i in range(D.n) if i not in leaders]
+    x = {i: pulp.LpVariable(f"x_{i}", cat="Binary") for i in followers}
+    # Feasibility is all that matters; the objective is constant.
+    problem += pulp.lpSum([])
+    problem += pulp.lpSum(x.values()) >= 1, "nonempty"
+    for i in followers:
+        if i in barred:
+            problem += x[i] == 0, f"leader_fed_{i}"
+            continue
+        big_m = len(D.in_neighbors[i])
+        leader_sources = len(D.in_neighbors[i] & leaders)
+        outside = pulp.lpSum(1 - x[j] for j in D.in_neighbors[i] if j in x)
+        problem += leader_sources + outside <= threshold - 1 + big_m * (1 - x[i]), f"not_reaching_{i}"
+    return problem, x
+
+
+def _decide(D: Digraph, leaders: frozenset[int], threshold: int, barred: frozenset[int], backend: str,
+            deadline: Deadline, is_counterexample) -> Search:
+    import pulp
+
+    problem, x = counterexample_model(D, leaders, threshold, barred)
+    stats = {"variables": len(x), "constraints": len(problem.constraints)}
+    if not x:  # no follower: the model is the single row 0 >= 1
+        return Search("none", stats=stats)
+    status, sol_status = solve(problem, backend, deadline)
+    if status == pulp.LpStatusInfeasible:
+        return Search("none", stats=stats)
+    if sol_status in (pulp.LpSolutionOptimal, pulp.LpSolutionIntegerFeasible):
+        C = frozenset(i for i, var in x.items() if var.value() is not None and var.value() > 0.5)
+        # A time-limited run may hand back a point that is not a solution.
+        if is_counterexample(C):
+            return Search("violation", {"C": C}, stats)
+    return Search("limit", stats=stats)
+
+
+def _register(engine_name: str) -> None:
+    engine, backend = ENGINES[engine_name], BACKENDS[engine_name]
+
+    @engine.decider("strong")
+    def decide_strong(D: Digraph, prop: Property, deadline: Deadline) -> Search:
+        return _decide(D, prop.leaders, prop.r, frozenset(), backend, deadline,
+                       lambda C: defs.is_strong_counterexample(D, prop.r, prop.leaders, C))
+
+    @engine.decider("tlf")
+    def decide_tlf(D: Digraph, prop: Property, deadline: Deadline) -> Search:
+        barred = frozenset(i for i in range(D.n) if len(D.in_neighbors[i] & prop.leaders) >= prop.F + 1)
+        return _decide(D, prop.leaders, 2 * prop.F + 1, barred, backend, deadline,
+                       lambda C: defs.is_tlf_counterexample(D, prop.F, prop.leaders, C))
+
+
+for _name in BACKENDS:
+    _register(_name)
