@@ -20,6 +20,8 @@ __all__ = ["main", "COMMANDS"]
 COMMANDS = {
     "verify": "verify",
     "measure": "measure",
+    "leaders": "leaders",
+    "theorem": "theorem",
 }
 
 
