@@ -93,7 +93,8 @@ def choose_engine(D: Digraph, property_name: str) -> str:
         for name in ("peel", "exhaustive"):
             if name in _REGISTRY and property_name in _REGISTRY[name].deciders:
                 return name
-    if D.n > AUTO_EXHAUSTIVE_MAX_NODES and "sat" in _REGISTRY and _REGISTRY["sat"].unavailable_reason() is None:
+    if (D.n > AUTO_EXHAUSTIVE_MAX_NODES and "sat" in _REGISTRY and property_name in _REGISTRY["sat"].deciders
+            and _REGISTRY["sat"].unavailable_reason() is None):
         return "sat"
     return "exhaustive"
 
