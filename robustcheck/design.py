@@ -244,16 +244,18 @@ def _add_order_constraints(model, D: Digraph, property: str, level: int, y, z) -
     """
     import pulp
 
+    from .engines.leader_ilp import new_variable
+
     n = D.n
     need = level if property == "strong" else 2 * level + 1
     if need == 0:
         return
-    p = {i: pulp.LpVariable(f"p_{i}", lowBound=0, upBound=n) for i in range(n)}
+    p = {i: new_variable(model, f"p_{i}", 0, n) for i in range(n)}
     for i in range(n):
         counted = []
         for j in D.in_neighbors[i]:
-            a = pulp.LpVariable(f"a_{j}_{i}", cat="Binary")
-            b = pulp.LpVariable(f"b_{j}_{i}", cat="Binary")
+            a = new_variable(model, f"a_{j}_{i}", cat="Binary")
+            b = new_variable(model, f"b_{j}_{i}", cat="Binary")
             model += a <= y[j] + b, f"counts_{j}_{i}"
             model += p[j] + 1 <= p[i] + (n + 1) * (1 - b), f"before_{j}_{i}"
             counted.append(a)
@@ -335,7 +337,7 @@ def minimum_leaders(
     """
     import pulp
 
-    from .engines.leader_ilp import default_backend, solve
+    from .engines.leader_ilp import default_backend, new_variable, solve
 
     if property not in ("strong", "tlf"):
         raise InvalidParameter(f"leader design supports properties strong and tlf, not {property!r}")
@@ -372,7 +374,7 @@ def minimum_leaders(
     best = greedy
 
     model = pulp.LpProblem("minimum_leaders", pulp.LpMinimize)
-    y = {i: pulp.LpVariable(f"y_{i}", cat="Binary") for i in range(D.n)}
+    y = {i: new_variable(model, f"y_{i}", cat="Binary") for i in range(D.n)}
     model += pulp.lpSum(y.values())
     for i in range(D.n):
         if i in fixed_set:
@@ -383,7 +385,7 @@ def minimum_leaders(
     if property == "tlf":
         for i in range(D.n):
             if len(D.in_neighbors[i]) >= level + 1:
-                z[i] = pulp.LpVariable(f"z_{i}", cat="Binary")
+                z[i] = new_variable(model, f"z_{i}", cat="Binary")
                 # z_i = 1 only if i has at least F+1 leader in-neighbours
                 model += (level + 1) * z[i] <= pulp.lpSum(y[j] for j in D.in_neighbors[i]), f"fed_{i}"
 

@@ -28,6 +28,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import sys
+import warnings
 
 from .. import definitions as defs
 from ..graph import Digraph
@@ -35,7 +36,7 @@ from ..properties import Property
 from . import define_engine
 from .base import Deadline, Search
 
-__all__ = ["BACKENDS", "counterexample_model", "solve", "silence_highs_banner", "default_backend"]
+__all__ = ["BACKENDS", "new_variable", "counterexample_model", "solve", "silence_highs_banner", "default_backend"]
 
 #: Engine name -> PuLP backend.
 BACKENDS = {"ilp:cbc": "cbc", "ilp:highs": "highs", "ilp": "auto"}
@@ -90,9 +91,22 @@ def solve(problem, backend: str, deadline: Deadline) -> tuple[int, int]:
         silence_highs_banner()
         solver = pulp.HiGHS(msg=False, timeLimit=limit, threads=1)
     else:
-        solver = pulp.PULP_CBC_CMD(msg=False, timeLimit=limit, threads=1)
+        with warnings.catch_warnings():
+            # PuLP 3 deprecates its bundled CBC in favour of a separate install;
+            # the bundled one is what a plain `pip install pulp` provides.
+            warnings.simplefilter("ignore", DeprecationWarning)
+            solver = pulp.PULP_CBC_CMD(msg=False, timeLimit=limit, threads=1)
     problem.solve(solver)
     return problem.status, problem.sol_status
+
+
+def new_variable(problem, name: str, low=None, high=None, cat: str = "Continuous"):
+    """A variable attached to ``problem`` (PuLP >= 3.3 API when present, else the older constructor)."""
+    import pulp
+
+    if hasattr(problem, "add_variable"):
+        return problem.add_variable(name, low, high, cat=cat)
+    return pulp.LpVariable(name, lowBound=low, upBound=high, cat=cat)
 
 
 def counterexample_model(D: Digraph, leaders: frozenset[int], threshold: int, barred: frozenset[int] = frozenset()):
@@ -101,7 +115,7 @@ def counterexample_model(D: Digraph, leaders: frozenset[int], threshold: int, ba
 
     problem = pulp.LpProblem("counterexample", pulp.LpMaximize)
     followers = [i for i in range(D.n) if i not in leaders]
-    x = {i: pulp.LpVariable(f"x_{i}", cat="Binary") for i in followers}
+    x = {i: new_variable(problem, f"x_{i}", cat="Binary") for i in followers}
     # Feasibility is all that matters; the objective is constant.
     problem += pulp.lpSum([])
     problem += pulp.lpSum(x.values()) >= 1, "nonempty"
@@ -121,7 +135,7 @@ def _decide(D: Digraph, leaders: frozenset[int], threshold: int, barred: frozens
     import pulp
 
     problem, x = counterexample_model(D, leaders, threshold, barred)
-    stats = {"variables": len(x), "constraints": len(problem.constraints)}
+    stats = {"variables": len(x), "constraints": problem.numConstraints()}
     if not x:  # no follower: the model is the single row 0 >= 1
         return Search("none", stats=stats)
     status, sol_status = solve(problem, backend, deadline)

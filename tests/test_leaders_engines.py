@@ -1,0 +1,101 @@
+"""Every engine decides strong r-robustness and TLF robustness exactly.
+
+The reference is the naive engine, which enumerates every nonempty
+C ⊆ V \\ L and applies the definitions of DEFINITIONS.md (section *Leaders*)
+through :mod:`robustcheck.definitions`. 600 seeded random (graph, leader set,
+r or F) cases with n <= 10 are split into batches so each engine is one
+parametrized test per batch; every certificate (counterexample C, or order)
+is re-checked against the definitions by the front end and again here.
+"""
+
+from __future__ import annotations
+
+import random
+from functools import lru_cache
+
+import pytest
+
+from conftest import random_digraph
+from robustcheck import definitions as defs
+from robustcheck.api import verify
+from robustcheck.result import Verdict
+
+ENGINES = ["peel", "exhaustive", "sat", "ilp", "ilp:cbc", "ilp:highs"]
+CASES = 600
+BATCH = 100
+
+
+@lru_cache(maxsize=None)
+def case(index: int):
+    """Case ``index``: (digraph, property, parameters, leader labels), seeded by the index."""
+    rng = random.Random(1000 + index)
+    n = rng.randint(1, 10)
+    D = random_digraph(n, rng.choice((0.15, 0.3, 0.5, 0.7, 0.85, 1.0)), rng.randrange(10**9))
+    leader_share = rng.choice((0.0, 0.2, 0.4, 0.6, 1.0))
+    leaders = [v for v in range(n) if rng.random() < leader_share]
+    if rng.random() < 0.5:
+        return D, "strong", {"r": rng.randint(0, min(n, 5))}, leaders
+    return D, "tlf", {"F": rng.randint(0, min(n, 3))}, leaders
+
+
+@lru_cache(maxsize=None)
+def reference(index: int) -> Verdict:
+    D, name, params, leaders = case(index)
+    return verify(D, name, leaders=leaders, engine="naive", **params).verdict
+
+
+def _recheck(D, name, params, leaders, result) -> None:
+    L = D.indices(leaders)
+    if result.verdict is Verdict.FAILS:
+        C = D.indices(result.certificate["C"])
+        if name == "strong":
+            assert defs.is_strong_counterexample(D, params["r"], L, C)
+        else:
+            assert defs.is_tlf_counterexample(D, params["F"], L, C)
+    elif result.certificate and "order" in result.certificate:
+        order = [D.index[v] for v in result.certificate["order"]]
+        check = defs.is_strong_order if name == "strong" else defs.is_tlf_order
+        assert check(D, params.get("r", params.get("F")), L, order)
+
+
+@pytest.mark.parametrize("batch", range(CASES // BATCH))
+@pytest.mark.parametrize("engine", ENGINES)
+def test_engine_agrees_with_definitions(engine, batch):
+    """Verdicts equal the naive enumeration of the definitions on every case of the batch."""
+    for index in range(batch * BATCH, (batch + 1) * BATCH):
+        D, name, params, leaders = case(index)
+        result = verify(D, name, leaders=leaders, engine=engine, **params)
+        assert result.verdict is reference(index), (index, engine, name, params, leaders)
+        _recheck(D, name, params, leaders, result)
+
+
+@pytest.mark.parametrize("batch", range(CASES // BATCH))
+def test_peel_returns_the_largest_counterexample(batch):
+    """Counterexamples are closed under union (peel module docstring), so the largest is unique:
+    peel's C must equal the largest one the exhaustive engine finds by enumeration."""
+    for index in range(batch * BATCH, (batch + 1) * BATCH):
+        D, name, params, leaders = case(index)
+        peel = verify(D, name, leaders=leaders, engine="peel", **params)
+        exhaustive = verify(D, name, leaders=leaders, engine="exhaustive", **params)
+        assert peel.verdict is exhaustive.verdict
+        if peel.verdict is Verdict.FAILS:
+            assert peel.certificate == exhaustive.certificate
+        else:
+            assert "order" in peel.certificate  # holds always comes with a checkable order
+
+
+def test_union_closure_on_enumerated_counterexamples():
+    """Directly: the union of any two counterexamples is one (DEFINITIONS.md, strong and TLF)."""
+    from robustcheck.engines.naive import follower_sets
+
+    for index in range(60):
+        D, name, params, leaders = case(index)
+        L = D.indices(leaders)
+        if name == "strong":
+            is_cx = lambda C: defs.is_strong_counterexample(D, params["r"], L, C)  # noqa: E731
+        else:
+            is_cx = lambda C: defs.is_tlf_counterexample(D, params["F"], L, C)  # noqa: E731
+        found = [C for C in follower_sets(D.n, L) if is_cx(C)][:12]
+        for A in found:
+            for B in found:
+                assert is_cx(A | B)
