@@ -20,6 +20,7 @@ __all__ = ["main", "COMMANDS"]
 COMMANDS = {
     "verify": "verify",
     "measure": "measure",
+    "report": "report",
 }
 
 

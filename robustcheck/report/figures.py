@@ -1,0 +1,317 @@
+"""The report's figures: the graph with the certificate, and a replay's trajectories.
+
+matplotlib is imported inside the functions, so importing robustcheck (and
+running the command line without ``--report``) never pays for it. Figures
+are built on :class:`matplotlib.figure.Figure` directly, never through
+``pyplot``, so no global backend or figure state is touched; the Agg canvas
+renders PNG and the SVG canvas renders SVG.
+
+Every figure renders to the same bytes each time: layouts use fixed seeds,
+the SVG hash salt is fixed, and the date and software stamps are removed
+from the file metadata.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from collections.abc import Hashable, Mapping, Sequence
+from typing import Any
+
+from ..graph import Digraph
+
+__all__ = ["ROLE_COLOURS", "MATRIX_THRESHOLD", "render", "graph_figure", "trajectory_figure", "node_order",
+           "node_blocks"]
+
+#: Fill colour of each certificate set (Okabe-Ito palette, readable for colour-blind readers).
+ROLE_COLOURS = {
+    "S1": "#0072B2",
+    "S2": "#E69F00",
+    "C": "#CC79A7",
+    "S": "#009E73",
+    "order": "#56B4E9",
+    "leaders": "#F0E442",
+    "adversaries": "#D55E00",
+    "other": "#D9D9D9",
+}
+
+#: Above this many nodes a drawing is unreadable, so the adjacency matrix is shown instead.
+MATRIX_THRESHOLD = 200
+
+#: Above this many arcs arrowheads are dropped: thousands of patches are slow and illegible.
+ARROW_LIMIT = 2500
+
+_RC = {
+    "svg.hashsalt": "robustcheck-report",  # fixed ids, so two SVG renders are identical
+    "svg.fonttype": "path",  # glyphs as paths: the SVG needs no font on the reader's machine
+    "font.size": 10,
+    "path.simplify": True,
+}
+
+SET_ORDER = ("S1", "S2", "C", "S")
+
+
+def render(figure: Any) -> dict[str, bytes]:
+    """PNG and SVG bytes of ``figure``, without dates or software stamps."""
+    import matplotlib
+
+    out = {}
+    with matplotlib.rc_context(_RC):
+        for fmt, metadata in (("png", {"Software": None}),
+                              ("svg", {"Date": None, "Creator": None})):
+            buffer = io.BytesIO()
+            figure.savefig(buffer, format=fmt, metadata=metadata, dpi=100, bbox_inches=None)
+            out[fmt] = buffer.getvalue()
+    return out
+
+
+def _new_figure(width: float, height: float) -> Any:
+    import matplotlib
+
+    with matplotlib.rc_context(_RC):
+        from matplotlib.figure import Figure
+
+        return Figure(figsize=(width, height), layout=None)
+
+
+def node_blocks(D: Digraph, roles: Mapping[str, Sequence[Hashable]]) -> list[tuple[str, list[int]]]:
+    """Node indices grouped as contiguous blocks: each certificate set, the leaders, then the others."""
+    seen: set[int] = set()
+    blocks: list[tuple[str, list[int]]] = []
+    for key in (*SET_ORDER, "leaders"):
+        block = [D.index[label] for label in roles.get(key, ()) if D.index[label] not in seen]
+        seen.update(block)
+        if block:
+            blocks.append((key, block))
+    rest = [i for i in range(D.n) if i not in seen]
+    if rest:
+        blocks.append(("others", rest))
+    return blocks
+
+
+def node_order(D: Digraph, roles: Mapping[str, Sequence[Hashable]]) -> list[int]:
+    """Node indices with each certificate set, then the leaders, as a contiguous block."""
+    return [i for _, block in node_blocks(D, roles) for i in block]
+
+
+def _layout(D: Digraph) -> tuple[list[tuple[float, float]], str]:
+    """Node positions and the name of the layout used."""
+    from ..theorems import recognise_circulant
+
+    n = D.n
+    if n == 1:
+        return [(0.0, 0.0)], "single node"
+    circ = recognise_circulant(D)
+    if circ is not None:
+        # Node t of the file order at angle 90° - 360°·t/n: agent 1 on top, then clockwise,
+        # so the consecutive windows of Theorems 3 and 4 are arcs of the circle.
+        positions = [(math.cos(math.pi / 2 - 2 * math.pi * t / n), math.sin(math.pi / 2 - 2 * math.pi * t / n))
+                     for t in range(n)]
+        sign = "" if circ.kind == "directed" else "±"
+        return positions, f"circular layout: the circulant C_{n}({sign}1..{sign}{circ.k}) in file order"
+    import networkx as nx
+
+    G = nx.Graph()
+    G.add_nodes_from(range(n))
+    G.add_edges_from((j, i) for i in range(n) for j in D.in_neighbors[i])
+    # A fixed seed makes the layout, and so the figure, the same on every run.
+    layout = nx.spring_layout(G, seed=7, iterations=100)
+    return [(float(layout[i][0]), float(layout[i][1])) for i in range(n)], "spring layout (seed 7)"
+
+
+def _node_role(i: int, D: Digraph, roles: Mapping[str, Sequence[Hashable]]) -> str:
+    label = D.labels[i]
+    for key in (*SET_ORDER, "order"):
+        if label in roles.get(key, ()):
+            return key
+    return "other"
+
+
+def graph_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], *, adversaries: Sequence[Hashable] = (),
+                 title: str = "") -> tuple[Any, str]:
+    """The figure of D with its certificate sets (or its adjacency matrix above :data:`MATRIX_THRESHOLD`).
+
+    Returns the figure and a one-line caption that says how to read it.
+    """
+    if D.n > MATRIX_THRESHOLD:
+        return _matrix_figure(D, roles, adversaries, title)
+    return _drawing(D, roles, adversaries, title)
+
+
+def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: Sequence[Hashable],
+             title: str) -> tuple[Any, str]:
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import FancyArrowPatch
+
+    n = D.n
+    positions, layout_name = _layout(D)
+    figure = _new_figure(7.5, 7.0)
+    ax = figure.add_axes((0.02, 0.08, 0.96, 0.86))
+    ax.set_axis_off()
+    ax.set_aspect("equal")
+    if title:
+        figure.suptitle(title, fontsize=12)
+    node_role = [_node_role(i, D, roles) for i in range(n)]
+    sets = {key: D.indices(roles[key]) for key in SET_ORDER if key in roles}
+
+    # An arc j -> i counts for a certificate when i is in a set and j is outside it:
+    # those are exactly the "in-neighbours outside the set" of the tables.
+    counted, ordinary = [], []
+    for j, i in D.arcs():
+        key = next((k for k, members in sets.items() if i in members and j not in members), None)
+        (counted if key else ordinary).append((j, i, key))
+    if not D.directed:
+        # draw each undirected pair once, coloured if either direction counts
+        seen: dict[tuple[int, int], tuple[int, int, str | None]] = {}
+        for j, i, key in counted + ordinary:
+            pair = (min(i, j), max(i, j))
+            if pair not in seen or (seen[pair][2] is None and key):
+                seen[pair] = (j, i, key)
+        counted = [arc for arc in seen.values() if arc[2]]
+        ordinary = [arc for arc in seen.values() if not arc[2]]
+    thin = 0.4 if D.arc_count > 800 else 0.8
+    arrows = D.directed and D.arc_count <= ARROW_LIMIT
+    size = 260 if n <= 40 else (120 if n <= 100 else 50)
+    shrink = math.sqrt(size) / 2 + 1
+    for arcs, colour_of, width, alpha, z in ((ordinary, lambda k: "#9A9A9A", thin, 0.45, 1),
+                                            (counted, lambda k: ROLE_COLOURS[k], 1.6, 0.95, 2)):
+        if arrows:
+            for j, i, key in arcs:
+                ax.add_patch(FancyArrowPatch(positions[j], positions[i], arrowstyle="-|>", mutation_scale=9,
+                                             shrinkA=shrink, shrinkB=shrink, linewidth=width,
+                                             color=colour_of(key), alpha=alpha, zorder=z))
+        elif arcs:
+            ax.add_collection(LineCollection([(positions[j], positions[i]) for j, i, _ in arcs],
+                                             colors=[colour_of(key) for *_, key in arcs], linewidths=width,
+                                             alpha=alpha, zorder=z))
+    leaders = set(roles.get("leaders", ()))
+    bad = set(adversaries)
+    for marker, chosen in (("o", [i for i in range(n) if D.labels[i] not in leaders]),
+                           ("s", [i for i in range(n) if D.labels[i] in leaders])):
+        if not chosen:
+            continue
+        fill = [ROLE_COLOURS["leaders"] if (D.labels[i] in leaders and node_role[i] == "other")
+                else ROLE_COLOURS[node_role[i]] for i in chosen]
+        edge = [ROLE_COLOURS["adversaries"] if D.labels[i] in bad else "#222222" for i in chosen]
+        widths = [3.0 if D.labels[i] in bad else 0.8 for i in chosen]
+        ax.scatter([positions[i][0] for i in chosen], [positions[i][1] for i in chosen], s=size, c=fill,
+                   marker=marker, edgecolors=edge, linewidths=widths, zorder=3)
+    if n <= 100:
+        font = 9 if n <= 40 else 6
+        for i in range(n):
+            ax.text(positions[i][0], positions[i][1], str(D.labels[i]), ha="center", va="center",
+                    fontsize=font, zorder=4)
+    xs, ys = [p[0] for p in positions], [p[1] for p in positions]
+    pad = 0.12 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
+    ax.set_xlim(min(xs) - pad, max(xs) + pad)
+    ax.set_ylim(min(ys) - pad, max(ys) + pad)
+
+    handles = []
+    for key in (*SET_ORDER, "order"):
+        if key in roles:
+            name = "ordered non-leaders" if key == "order" else key
+            handles.append(Line2D([], [], marker="o", linestyle="", markersize=10, markerfacecolor=ROLE_COLOURS[key],
+                                  markeredgecolor="#222222", label=name))
+    if leaders:
+        handles.append(Line2D([], [], marker="s", linestyle="", markersize=10, markerfacecolor=ROLE_COLOURS["leaders"],
+                              markeredgecolor="#222222", label="leader (square)"))
+    if bad:
+        handles.append(Line2D([], [], marker="o", linestyle="", markersize=10, markerfacecolor="white",
+                              markeredgecolor=ROLE_COLOURS["adversaries"], markeredgewidth=3,
+                              label="misbehaving in the replay (red ring)"))
+    if counted:
+        handles.append(Line2D([], [], color="#444444", linewidth=1.6, label="arc into a set from outside it"))
+    if handles:
+        figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 3), frameon=False, fontsize=9)
+    caption = (f"{layout_name}; " + ("arrows point from sender to receiver; " if arrows else "")
+               + "coloured arcs enter a certificate set from outside it (the in-neighbours counted in the tables).")
+    return figure, caption
+
+
+def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: Sequence[Hashable],
+                   title: str) -> tuple[Any, str]:
+    import numpy as np
+    from matplotlib.colors import to_rgb
+
+    n = D.n
+    order = node_order(D, roles)
+    position = {node: p for p, node in enumerate(order)}
+    sets = {key: D.indices(roles[key]) for key in (*SET_ORDER, "leaders") if key in roles}
+    image = np.ones((n, n, 3))
+    ordinary = to_rgb("#555555")
+    for j, i in D.arcs():
+        key = next((k for k, members in sets.items() if k != "leaders" and i in members and j not in members), None)
+        image[position[i], position[j]] = to_rgb(ROLE_COLOURS[key]) if key else ordinary
+    figure = _new_figure(8.0, 8.0)
+    ax = figure.add_axes((0.12, 0.10, 0.84, 0.82))
+    if title:
+        figure.suptitle(title, fontsize=12)
+    ax.imshow(image, interpolation="nearest", aspect="equal")
+    ticks, names, start = [], [], 0
+    for key, block in node_blocks(D, roles):
+        size = len(block)
+        ticks.append(start + size / 2 - 0.5)
+        names.append(f"{key} ({size})")
+        if start:
+            ax.axhline(start - 0.5, color="#000000", linewidth=0.6)
+            ax.axvline(start - 0.5, color="#000000", linewidth=0.6)
+        start += size
+    ax.set_xticks(ticks, names, fontsize=8, rotation=30)
+    ax.set_yticks(ticks, names, fontsize=8)
+    ax.set_xlabel("sender j (column)")
+    ax.set_ylabel("receiver i (row)")
+    bad = [position[D.index[a]] for a in adversaries if a in D.index]
+    if bad:
+        ax.scatter(bad, [-0.02 * n] * len(bad), marker="v", color=ROLE_COLOURS["adversaries"], s=18, clip_on=False)
+    caption = (f"adjacency matrix ({n} nodes is too many to draw): a mark at row i, column j is the arc j -> i; "
+               "nodes are reordered so that each set is a contiguous block, and coloured marks are in-neighbours "
+               "outside the row's set" + ("; red triangles mark misbehaving agents of the replay" if bad else "") + ".")
+    return figure, caption
+
+
+def trajectory_figure(replay: Mapping[str, Any]) -> tuple[Any, str]:
+    """Each agent's value over time from a replay's trajectory, with the reference x_r.
+
+    Normal agents are thin solid lines, leaders dashed green, misbehaving
+    agents dotted red, and x_r solid black (a step function).
+    """
+    from matplotlib.lines import Line2D
+
+    trajectory = replay["trajectory"]
+    steps = list(trajectory["steps"])
+    agents = list(trajectory["agents"])
+    values = trajectory["values"]
+    roles = {str(k): v for k, v in (trajectory.get("roles") or {}).items()}
+    figure = _new_figure(8.0, 4.5)
+    ax = figure.add_axes((0.09, 0.12, 0.88, 0.78))
+    styles = {"normal": dict(color="#0072B2", linestyle="-", linewidth=0.9, alpha=0.7, zorder=2),
+              "leader": dict(color="#009E73", linestyle="--", linewidth=1.2, alpha=0.9, zorder=3),
+              "adversary": dict(color="#D62728", linestyle=":", linewidth=1.6, alpha=0.95, zorder=4)}
+    for column, agent in enumerate(agents):
+        role = roles.get(str(agent), "normal")
+        ax.plot(steps, [row[column] for row in values], **styles.get(role, styles["normal"]))
+    reference = sorted((int(step), float(value)) for step, value in replay.get("reference") or [])
+    if reference:
+        last = max(steps[-1] if steps else 0, int(replay.get("steps") or 0))
+        xs, ys = [], []
+        for index, (step, value) in enumerate(reference):
+            end = reference[index + 1][0] if index + 1 < len(reference) else last
+            xs += [step, end]
+            ys += [value, value]
+        ax.plot(xs, ys, color="#000000", linewidth=2.0, zorder=5)
+    ax.set_xlabel("step t")
+    ax.set_ylabel("value x_i[t]")
+    ax.grid(True, color="#E5E5E5", linewidth=0.6)
+    handles = [Line2D([], [], **styles["normal"], label="normal agent")]
+    if "leader" in roles.values():
+        handles.append(Line2D([], [], **styles["leader"], label="leader"))
+    if "adversary" in roles.values():
+        handles.append(Line2D([], [], **styles["adversary"], label="misbehaving agent"))
+    if reference:
+        handles.append(Line2D([], [], color="#000000", linewidth=2.0, label="reference x_r"))
+    ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
+    figure.suptitle(f"replay: {replay.get('attack', '')} ({replay.get('behavior', '')} behaviour)", fontsize=11)
+    caption = ("values of every agent at each recorded step: normal agents solid blue, leaders dashed green, "
+               "misbehaving agents dotted red, the reference x_r solid black.")
+    return figure, caption

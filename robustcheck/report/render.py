@@ -1,0 +1,477 @@
+"""Render a result or a measurement as report.html, report.md and result.json.
+
+:func:`render_report` is pure: it returns file names and their bytes.
+:func:`write_report` puts them in a directory without ever losing a file it
+did not write: a directory that holds anything else is refused unless
+``force`` is given, and even then only the report's own file names are
+replaced. A small manifest (``.robustcheck-report.json``, names and SHA-256 of
+the files written) lets the same command rewrite its own report, and tells a
+report file the user edited since (its hash changed) from one it may replace.
+
+Templates are Jinja2 files in ``templates/`` (autoescaped for HTML). The HTML
+page is self-contained: figures are embedded as ``data:`` URIs and the style
+sheet is inline, so it opens offline from disk. Nothing in the output
+depends on the clock, so two renders of one result are byte-identical.
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import json
+import os
+from collections.abc import Hashable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import GraphInputError, InvalidParameter
+from ..graph import Digraph
+from .explain import Explanation, explain, is_measurement, resolve_labels
+
+__all__ = ["MANIFEST", "ReportFiles", "render_report", "write_report", "load_result", "load_result_graph",
+           "describe_property"]
+
+#: Name of the manifest that records what a report directory holds.
+MANIFEST = ".robustcheck-report.json"
+
+#: Measured quantity -> (meaning, property whose counterexample is the witness).
+QUANTITIES = {
+    "r": ("r(D): the largest r for which D is r-robust", "r-robust"),
+    "s": ("s*(r(D)): the largest s for which D is (r(D), s)-robust", "rs-robust"),
+    "F_total": ("F-total: the largest F with D (F+1, F+1)-robust", "rs-robust"),
+    "F_local": ("F-local: the largest F with D (2F+1)-robust", "r-robust"),
+    "strong_r": ("the largest r with D strongly r-robust w.r.t. the leaders", "strong"),
+    "tlf_F": ("the largest F with D TLF robust w.r.t. the leaders", "tlf"),
+}
+
+
+@dataclass(frozen=True)
+class ReportFiles:
+    """The files of one written report (paths inside ``directory``)."""
+
+    directory: Path
+    names: tuple[str, ...]
+
+    @property
+    def html(self) -> Path:
+        return self.directory / "report.html"
+
+    @property
+    def markdown(self) -> Path:
+        return self.directory / "report.md"
+
+
+def describe_property(name: str, params: Mapping[str, Any]) -> str:
+    """The property in words, e.g. ``(2,3)-robust`` or ``TLF robust with F = 2``."""
+    return {
+        "r-reachable": lambda: f"the set S is {params.get('r')}-reachable",
+        "r-robust": lambda: f"{params.get('r')}-robust",
+        "rs-robust": lambda: f"({params.get('r')},{params.get('s')})-robust",
+        "strong": lambda: f"strongly {params.get('r')}-robust with respect to the leaders",
+        "tlf": lambda: f"TLF robust with F = {params.get('F')} with respect to the leaders",
+    }[name]()
+
+
+# -- loading ----------------------------------------------------------------
+
+def load_result(path: str | os.PathLike) -> dict[str, Any]:
+    """Read the JSON object of ``verify --json`` or ``measure --json``.
+
+    Raises
+    ------
+    GraphInputError
+        When the file is missing, is not JSON, or is neither kind of object.
+    """
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as handle:
+            data = json.load(handle)
+    except FileNotFoundError:
+        raise GraphInputError(path, "no such file") from None
+    except IsADirectoryError:
+        raise GraphInputError(path, "is a directory, not a result file") from None
+    except UnicodeDecodeError as error:
+        raise GraphInputError(path, f"not UTF-8 text (byte {error.start})") from None
+    except json.JSONDecodeError as error:
+        raise GraphInputError(path, f"not JSON: {error.msg} at line {error.lineno}") from None
+    except OSError as error:
+        raise GraphInputError(path, f"cannot be read: {error.strerror or error}") from None
+    check_result(data, path)
+    return data
+
+
+def check_result(data: Any, path: str = "the result") -> None:
+    """Raise GraphInputError unless ``data`` looks like a verify or measure result."""
+    if not isinstance(data, dict):
+        raise GraphInputError(path, "is not a robustcheck result (expected a JSON object)")
+    if "error" in data and "graph" not in data:
+        raise GraphInputError(path, f"records an error, not a result: {data['error']}")
+    if not isinstance(data.get("graph"), dict) or "nodes" not in data["graph"]:
+        raise GraphInputError(path, "is not a robustcheck result (no 'graph' object with 'nodes')")
+    if is_measurement(data):
+        return
+    missing = [key for key in ("property", "params", "verdict", "engine") if key not in data]
+    if missing:
+        raise GraphInputError(path, f"is not a robustcheck result (missing {', '.join(missing)})")
+    if data["verdict"] not in ("holds", "fails", "unknown"):
+        raise GraphInputError(path, f"has an unknown verdict {data['verdict']!r}")
+
+
+def load_result_graph(data: Mapping[str, Any], base_dir: str | os.PathLike | None = None) -> Digraph:
+    """Reload the graph a result names (``graph.file`` with ``graph.format``).
+
+    A relative path is tried from the current directory (where the command
+    ran), then from ``base_dir`` (where the result file lies).
+
+    Raises
+    ------
+    GraphInputError
+        When the result names no file, the file cannot be read, or it is not
+        the graph the result describes (different node or edge count).
+    """
+    from ..io import load_graph
+
+    graph = data["graph"]
+    name = graph.get("file")
+    if not name:
+        raise GraphInputError("the result", "names no graph file (it was computed on a graph in memory); "
+                                            "give the graph with --graph")
+    path = Path(name)
+    if not path.is_absolute() and not path.exists() and base_dir is not None and (Path(base_dir) / path).exists():
+        path = Path(base_dir) / path
+    loaded = load_graph(path, graph.get("format"), undirected=bool(graph.get("undirected", False)))
+    D = loaded.digraph
+    if D.n != graph["nodes"] or ("edges" in graph and D.edge_count != graph["edges"]):
+        raise GraphInputError(path, f"has {D.n} nodes and {D.edge_count} edges, but the result was computed on "
+                                    f"{graph['nodes']} nodes and {graph.get('edges')} edges; was the file changed?")
+    return D
+
+
+# -- context for the templates -------------------------------------------------
+
+def _data_uri(payload: bytes, mime: str) -> str:
+    return f"data:{mime};base64,{base64.b64encode(payload).decode('ascii')}"
+
+
+def _graph_facts(data: Mapping[str, Any], leaders: list[Hashable] | None) -> list[tuple[str, str]]:
+    graph = data["graph"]
+    facts = [("graph file", str(graph.get("file", "(in memory)")))]
+    if graph.get("format"):
+        facts.append(("format", str(graph["format"])))
+    facts += [("nodes n", str(graph["nodes"])), ("edges m", str(graph.get("edges", "?"))),
+              ("directed", "yes" if graph.get("directed", True) else "no (each edge both ways)")]
+    if leaders is not None:
+        facts.append(("leaders", "{" + ", ".join(str(x) for x in leaders) + "}" if leaders else "none"))
+    return facts
+
+
+def _figure_entry(name: str, figure: Any, caption: str, files: dict[str, bytes], alt: str) -> dict[str, str]:
+    from .figures import render
+
+    rendered = render(figure)
+    files[f"{name}.png"] = rendered["png"]
+    files[f"{name}.svg"] = rendered["svg"]
+    return {"png": f"{name}.png", "svg": f"{name}.svg", "caption": caption, "alt": alt,
+            "uri": _data_uri(rendered["png"], "image/png")}
+
+
+def _replay_context(replay: Mapping[str, Any], D: Digraph, files: dict[str, bytes]) -> dict[str, Any]:
+    from .figures import trajectory_figure
+
+    measured = replay.get("measured") or {}
+    facts = [("attack", str(replay.get("attack", ""))), ("F", str(replay.get("F", ""))),
+             ("misbehaving agents", "{" + ", ".join(str(x) for x in replay.get("adversaries") or []) + "}"),
+             ("their behaviour", str(replay.get("behavior", ""))),
+             ("leaders", "{" + ", ".join(str(x) for x in replay.get("leaders") or []) + "}"),
+             ("reference x_r", ", ".join(f"{v} from step {s}" for s, v in replay.get("reference") or []) or "none"),
+             ("steps", str(replay.get("steps", "")))]
+    def number(value: Any, digits: int = 6) -> str:
+        return "—" if value is None else (f"{value:.{digits}g}" if isinstance(value, float) else str(value))
+    facts += [("final spread of the normal agents", number(measured.get("final_spread"))),
+              ("maximum tracking error |x_i - x_r| at the end", number(measured.get("max_error"))),
+              ("converged at step", number(measured.get("converged_step")) if measured.get("converged_step") is not None
+               else "did not converge"),
+              ("normal agents stayed in the hull of the initial values", "yes" if measured.get("in_hull") else "no")]
+    context: dict[str, Any] = {"facts": facts, "failure_shown": bool(replay.get("failure_shown")),
+                               "failure": replay.get("failure") or ""}
+    if replay.get("trajectory") and replay["trajectory"].get("steps"):
+        figure, caption = trajectory_figure(replay)
+        context["figure"] = _figure_entry("trajectory", figure, caption, files, "trajectories of the replay")
+    return context
+
+
+def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]) -> dict[str, Any]:
+    from .figures import graph_figure
+
+    params = data.get("params") or {}
+    explanation = explain(data, D)
+    leaders = list(explanation.roles.get("leaders", ())) if "leaders" in params else None
+    adversaries: list[Hashable] = []
+    replay = data.get("replay")
+    if replay:
+        adversaries = resolve_labels(D, replay.get("adversaries") or [], "the replay's misbehaving agents")
+    parameter_text = ", ".join(f"{k} = {_text(v)}" for k, v in params.items()) or "none"
+    description = describe_property(data["property"], params)
+    verdict = data["verdict"]
+    question = [("property", f"{data['property']} ({description})"), ("parameters", parameter_text)]
+    answer = [("verdict", verdict.upper()), ("engine", str(data.get("engine", ""))),
+              ("time", f"{float(data.get('seconds', 0.0)):.6f} s")]
+    title = f"{description}: {verdict.upper()}"
+    figure, caption = graph_figure(D, explanation.roles, adversaries=adversaries, title=title)
+    context = {
+        "kind": "result",
+        "title": f"robustcheck report: is the graph {description}?",
+        "verdict": verdict,
+        "headline": explanation.headline,
+        "graph_facts": _graph_facts(data, leaders),
+        "question": question,
+        "answer": answer,
+        "command": data.get("command"),
+        "explanation": explanation,
+        "tables": set_tables(explanation, data["property"], params),
+        "roles": {k: list(v) for k, v in explanation.roles.items()},
+        "property": data["property"],
+        "graph_figure": _figure_entry("graph", figure, caption, files, "the graph with the certificate sets coloured"),
+        "stats": [(str(k), _text(v)) for k, v in (data.get("stats") or {}).items()],
+        "replay": _replay_context(replay, D, files) if replay else None,
+    }
+    return context
+
+
+def _join(labels: Any) -> str:
+    return ", ".join(str(x) for x in labels) if labels else "none"
+
+
+def set_tables(explanation: Explanation, property_name: str, params: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """One table per certificate set: headers, and per node its cells and whether it meets a threshold.
+
+    The same tables feed the HTML and the Markdown report, so both state the
+    same facts.
+    """
+    tables = []
+    for block in explanation.sets:
+        rows = []
+        if block.name == "order":
+            if property_name == "tlf":
+                F = params["F"]
+                headers = ["position", "node", "leader in-neighbours", f"count ≥ F+1 = {F + 1}?",
+                           "supporting in-neighbours (leaders and earlier nodes)", f"count ≥ 2F+1 = {2 * F + 1}?"]
+                for position, row in enumerate(block.rows, start=1):
+                    rows.append({"node": row.label, "meets": row.meets, "cells": [
+                        str(position), str(row.label), _join(row.leader_neighbours),
+                        f"{row.leader_count} ({'yes' if row.leader_count >= row.leader_threshold else 'no'})",
+                        _join(row.neighbours), f"{row.count} ({'yes' if row.count >= row.threshold else 'no'})"]})
+            else:
+                headers = ["position", "node", "supporting in-neighbours (leaders and earlier nodes)",
+                           f"count ≥ r = {params['r']}?"]
+                for position, row in enumerate(block.rows, start=1):
+                    rows.append({"node": row.label, "meets": row.meets, "cells": [
+                        str(position), str(row.label), _join(row.neighbours),
+                        f"{row.count} ({'yes' if row.meets else 'no'})"]})
+        elif property_name == "tlf":
+            F = params["F"]
+            headers = ["node", "leader in-neighbours", f"count vs F+1 = {F + 1}", f"in-neighbours outside {block.name}",
+                       f"count vs 2F+1 = {2 * F + 1}"]
+            for row in block.rows:
+                rows.append({"node": row.label, "meets": row.meets or row.leader_count >= row.leader_threshold,
+                             "cells": [str(row.label), _join(row.leader_neighbours),
+                                       _compare(row.leader_count, row.leader_threshold, "F+1"),
+                                       _join(row.neighbours), _compare(row.count, row.threshold, "2F+1")]})
+        elif property_name == "rs-robust":
+            r = params["r"]
+            headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}", f"in X_{block.name}^{r}?"]
+            for row in block.rows:
+                rows.append({"node": row.label, "meets": row.meets, "cells": [
+                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold, "r"),
+                    "yes" if row.meets else "no"]})
+        else:
+            r = params["r"]
+            headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}"]
+            for row in block.rows:
+                rows.append({"node": row.label, "meets": row.meets, "cells": [
+                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold, "r")]})
+        tables.append({"name": block.name, "members": _text(block.members), "size": len(block.members),
+                       "summary": block.summary, "headers": headers, "rows": rows})
+    return tables
+
+
+def _compare(count: int, threshold: int, name: str) -> str:
+    return f"{count} {'≥' if count >= threshold else '<'} {threshold}"
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, (list, tuple)):
+        return "{" + ", ".join(str(x) for x in value) + "}"
+    return str(value)
+
+
+def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]) -> dict[str, Any]:
+    from .figures import graph_figure
+
+    leaders = resolve_labels(D, data["leaders"], "the leader set") if data.get("leaders") is not None else None
+    rows, witnesses = [], []
+    for key, (meaning, property_name) in QUANTITIES.items():
+        bound = data.get(key)
+        if not isinstance(bound, Mapping):
+            continue
+        value = str(bound["value"]) if bound.get("exact") else f"between {bound['lower']} and {bound['upper']}"
+        witness = bound.get("witness")
+        level = bound.get("witness_params") or {}
+        level_text = ", ".join(f"{k} = {_text(v)}" for k, v in level.items() if k != "leaders")
+        sets_text = "; ".join(f"{k} = {_text(v)}" for k, v in witness.items()) if isinstance(witness, Mapping) else ""
+        rows.append({"name": key, "meaning": meaning, "value": value, "lower": bound.get("lower"),
+                     "upper": bound.get("upper"), "level": level_text, "witness": sets_text,
+                     "note": bound.get("note") or ""})
+        if isinstance(witness, Mapping) and level:
+            params = dict(level)
+            if property_name in ("strong", "tlf") and "leaders" not in params and leaders is not None:
+                params["leaders"] = leaders
+            pseudo = {"property": property_name, "params": params, "verdict": "fails", "certificate": witness,
+                      "engine": bound.get("engine", "")}
+            explained = explain(pseudo, D)
+            witnesses.append({"name": key, "level": level_text, "explanation": explained,
+                              "tables": set_tables(explained, property_name, params),
+                              "description": describe_property(property_name, params)})
+    roles: dict[str, Any] = {}
+    if witnesses:
+        roles = dict(witnesses[0]["explanation"].roles)
+    if leaders:
+        roles["leaders"] = tuple(leaders)
+    figure, caption = graph_figure(D, roles, title="the graph, with the witness that r(D) is not higher"
+                                   if witnesses and witnesses[0]["name"] == "r" else "the graph")
+    return {
+        "kind": "measure",
+        "title": "robustcheck report: how robust is the graph?",
+        "graph_facts": _graph_facts(data, leaders),
+        "command": data.get("command"),
+        "rows": rows,
+        "witnesses": witnesses,
+        "graph_figure": _figure_entry("graph", figure, caption, files, "the graph with a witness coloured"),
+        "stats": [],
+        "replay": None,
+    }
+
+
+# -- rendering -------------------------------------------------------------
+
+def _environment() -> Any:
+    import jinja2
+
+    def markdown_cell(value: Any) -> str:
+        # A table cell may not hold a pipe or a line break.
+        return str(value).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
+
+    html = jinja2.Environment(loader=jinja2.PackageLoader("robustcheck.report", "templates"),
+                              autoescape=jinja2.select_autoescape(["html.j2"]),
+                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+                              undefined=jinja2.StrictUndefined)
+    html.filters["md"] = markdown_cell
+    html.filters["settext"] = _text
+    return html
+
+
+def _json_bytes(data: Mapping[str, Any]) -> bytes:
+    return (json.dumps(data, indent=2, default=str, ensure_ascii=False) + "\n").encode("utf-8")
+
+
+def render_report(data: Mapping[str, Any] | Any, D: Digraph) -> dict[str, bytes]:
+    """Every file of the report, by name: report.html, report.md, result.json and the figures.
+
+    ``data`` is the JSON object of ``verify --json`` (optionally with a
+    ``replay`` object) or of ``measure --json``, or a Result or Measurement.
+
+    Raises
+    ------
+    InvalidParameter
+        When the certificate does not check against ``D``.
+    """
+    if hasattr(data, "to_dict"):
+        data = data.to_dict()
+    check_result(data)
+    files: dict[str, bytes] = {}
+    context = _measure_context(data, D, files) if is_measurement(data) else _result_context(data, D, files)
+    context["result_json"] = _json_bytes(data).decode("utf-8")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        context["version"] = version("robustcheck")
+    except PackageNotFoundError:
+        context["version"] = "development copy"
+    environment = _environment()
+    files["report.html"] = environment.get_template("report.html.j2").render(context).encode("utf-8")
+    files["report.md"] = environment.get_template("report.md.j2").render(context).encode("utf-8")
+    files["result.json"] = _json_bytes(data)
+    return dict(sorted(files.items()))
+
+
+# -- writing ---------------------------------------------------------------
+
+def _digest(payload: bytes) -> str:
+    return hashlib.sha256(payload).hexdigest()
+
+
+def _read_manifest(directory: Path) -> dict[str, str]:
+    try:
+        manifest = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))
+        files = manifest["files"]
+        return {str(k): str(v) for k, v in files.items()} if isinstance(files, dict) else {}
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
+
+
+def _ours(directory: Path, manifest: Mapping[str, str]) -> tuple[set[str], list[str]]:
+    """Names in ``directory`` this tool wrote and nobody changed since, and every other name."""
+    ours, foreign = set(), []
+    for entry in sorted(os.listdir(directory)):
+        if entry == MANIFEST:
+            continue
+        path = directory / entry
+        if entry in manifest and path.is_file() and not path.is_symlink() and _digest(path.read_bytes()) == manifest[entry]:
+            ours.add(entry)
+        else:
+            foreign.append(entry)
+    return ours, foreign
+
+
+def write_report(data: Mapping[str, Any] | Any, out_dir: str | os.PathLike, D: Digraph, *,
+                 force: bool = False) -> ReportFiles:
+    """Render the report of ``data`` on ``D`` into ``out_dir``.
+
+    ``out_dir`` is created when missing. When it holds files this tool did not
+    write (or report files edited since), nothing is written unless ``force``
+    is true; with ``force`` the report's own names are replaced and every other
+    file is left alone. Report files of an earlier run that this run does not
+    produce (a trajectory figure, say) are removed, but only when unchanged.
+
+    Raises
+    ------
+    InvalidParameter
+        When ``out_dir`` is a file, or holds other files and ``force`` is false.
+    """
+    directory = Path(out_dir)
+    if directory.exists() and not directory.is_dir():
+        raise InvalidParameter(f"{directory}: exists and is not a directory; choose another --report/--out directory")
+    files = render_report(data, D)
+    if directory.exists():
+        manifest = _read_manifest(directory)
+        ours, foreign = _ours(directory, manifest)
+        if foreign and not force:
+            shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+            raise InvalidParameter(f"{directory}: the directory holds files robustcheck did not write ({shown}); "
+                                   "not writing the report there. Choose an empty or new directory, or pass --force "
+                                   "to write into it (only report.html, report.md, result.json and the figures are "
+                                   "replaced; nothing else is touched)")
+    else:
+        ours = set()
+        directory.mkdir(parents=True)
+    for name, payload in files.items():
+        temporary = directory / f".{name}.partial"
+        temporary.write_bytes(payload)
+        os.replace(temporary, directory / name)
+    for stale in sorted(ours - set(files)):
+        (directory / stale).unlink()
+    manifest_text = json.dumps({"written_by": "robustcheck report", "files": {k: _digest(v) for k, v in files.items()}},
+                               indent=2, sort_keys=True) + "\n"
+    (directory / MANIFEST).write_text(manifest_text, encoding="utf-8")
+    return ReportFiles(directory, tuple(files))
