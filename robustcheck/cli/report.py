@@ -11,7 +11,7 @@ from typing import Any
 from ..errors import GraphInputError
 from ._common import warn
 
-__all__ = ["add_parser", "run", "add_report_arguments", "write_cli_report"]
+__all__ = ["add_parser", "run", "add_report_arguments", "check_report_target", "write_cli_report"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -39,11 +39,21 @@ def add_report_arguments(parser: argparse.ArgumentParser) -> None:
                         help="let --report write into a directory holding files robustcheck did not write")
 
 
-def write_cli_report(data: dict[str, Any], directory: str, digraph, force: bool) -> None:
-    """Write the report of a result just computed, and say where on stderr."""
+def check_report_target(args: argparse.Namespace) -> None:
+    """Refuse ``--report DIR`` up front when DIR may not be written (so no search is wasted)."""
+    if getattr(args, "report", None) is not None:
+        from ..report.render import check_target
+
+        check_target(args.report, args.force)
+
+
+def write_cli_report(args: argparse.Namespace, data: dict[str, Any], digraph) -> None:
+    """With ``--report DIR``, write the report of a result just computed and say where on stderr."""
+    if getattr(args, "report", None) is None:
+        return
     from ..report import write_report
 
-    files = write_report(data, directory, digraph, force=force)
+    files = write_report(data, args.report, digraph, force=args.force)
     print(f"robustcheck: report written to {files.html}", file=sys.stderr)
 
 

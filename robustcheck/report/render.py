@@ -29,7 +29,7 @@ from ..errors import GraphInputError, InvalidParameter
 from ..graph import Digraph
 from .explain import Explanation, explain, is_measurement, resolve_labels
 
-__all__ = ["MANIFEST", "ReportFiles", "render_report", "write_report", "load_result", "load_result_graph",
+__all__ = ["MANIFEST", "ReportFiles", "render_report", "write_report", "check_target", "load_result", "load_result_graph",
            "describe_property"]
 
 #: Name of the manifest that records what a report directory holds.
@@ -434,6 +434,27 @@ def _ours(directory: Path, manifest: Mapping[str, str]) -> tuple[set[str], list[
     return ours, foreign
 
 
+def check_target(out_dir: str | os.PathLike, force: bool, owned: bool = False) -> Any:
+    """Raise InvalidParameter unless a report may be written into ``out_dir``; see :func:`write_report`.
+
+    Returns the directory as a Path, or with ``owned`` the set of names in it
+    that an earlier report wrote and nobody changed since.
+    """
+    directory = Path(out_dir)
+    if directory.exists() and not directory.is_dir():
+        raise InvalidParameter(f"{directory}: exists and is not a directory; choose another report directory")
+    ours: set[str] = set()
+    if directory.is_dir():
+        ours, foreign = _ours(directory, _read_manifest(directory))
+        if foreign and not force:
+            shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+            raise InvalidParameter(f"{directory}: the directory holds files robustcheck did not write ({shown}); "
+                                   "not writing the report there. Choose an empty or new directory, or pass --force "
+                                   "to write into it (only report.html, report.md, result.json and the figures are "
+                                   "replaced; nothing else is touched)")
+    return ours if owned else directory
+
+
 def write_report(data: Mapping[str, Any] | Any, out_dir: str | os.PathLike, D: Digraph, *,
                  force: bool = False) -> ReportFiles:
     """Render the report of ``data`` on ``D`` into ``out_dir``.
@@ -449,22 +470,10 @@ def write_report(data: Mapping[str, Any] | Any, out_dir: str | os.PathLike, D: D
     InvalidParameter
         When ``out_dir`` is a file, or holds other files and ``force`` is false.
     """
-    directory = Path(out_dir)
-    if directory.exists() and not directory.is_dir():
-        raise InvalidParameter(f"{directory}: exists and is not a directory; choose another --report/--out directory")
     files = render_report(data, D)
-    if directory.exists():
-        manifest = _read_manifest(directory)
-        ours, foreign = _ours(directory, manifest)
-        if foreign and not force:
-            shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
-            raise InvalidParameter(f"{directory}: the directory holds files robustcheck did not write ({shown}); "
-                                   "not writing the report there. Choose an empty or new directory, or pass --force "
-                                   "to write into it (only report.html, report.md, result.json and the figures are "
-                                   "replaced; nothing else is touched)")
-    else:
-        ours = set()
-        directory.mkdir(parents=True)
+    ours = check_target(out_dir, force, owned=True)
+    directory = Path(out_dir)
+    directory.mkdir(parents=True, exist_ok=True)
     for name, payload in files.items():
         temporary = directory / f".{name}.partial"
         temporary.write_bytes(payload)
