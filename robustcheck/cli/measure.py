@@ -9,6 +9,7 @@ from dataclasses import replace
 from ..api import measure
 from ..engines import ENGINE_NAMES
 from ._common import add_graph_arguments, command_line, emit_json, load_from_args, time_limit
+from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
 
 
@@ -20,15 +21,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report bounds after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    add_report_arguments(p)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
+    check_report_target(args)  # refuse an occupied --report directory before the search, not after
     D = loaded.digraph
     result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders)
     graph = dict(result.graph)
     graph.update(file=loaded.path, format=loaded.format)
     result = replace(result, graph=graph, command=command_line(argv))
+    write_cli_report(args, result.to_dict(), D)
     if args.json:
         emit_json(result.to_dict())
     else:

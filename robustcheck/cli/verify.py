@@ -12,6 +12,7 @@ from ..properties import PROPERTIES
 from ..result import EXIT_CODES, Result
 from ..errors import InvalidParameter
 from ._common import add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
 
 
@@ -27,10 +28,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    add_report_arguments(p)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
+    check_report_target(args)  # refuse an occupied --report directory before the search, not after
     D = loaded.digraph
     S = parse_labels(D, args.set, "--set") if args.set is not None else None
     if args.property not in ("strong", "tlf"):
@@ -43,6 +46,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
                     engine=args.engine, time_limit=args.time_limit)
     result = with_source(result, loaded, argv)
+    write_cli_report(args, result.to_dict(), D)
     if args.json:
         emit_json(result.to_dict())
     else:
