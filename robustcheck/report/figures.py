@@ -240,6 +240,15 @@ def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversar
     sets = {key: D.indices(roles[key]) for key in (*SET_ORDER, "leaders") if key in roles}
     image = np.ones((n, n, 3))
     ordinary = to_rgb("#555555")
+    # Tint the region "row in the set, column outside it": the arcs that a set's
+    # outside in-neighbour counts are made of, so the reader sees where to look.
+    for key, members in sets.items():
+        if key == "leaders":
+            continue
+        pale = 1 - 0.18 * (1 - np.array(to_rgb(ROLE_COLOURS[key])))
+        rows = [position[i] for i in members]
+        columns = [position[j] for j in range(n) if j not in members]
+        image[np.ix_(rows, columns)] = pale
     for j, i in D.arcs():
         key = next((k for k, members in sets.items() if k != "leaders" and i in members and j not in members), None)
         image[position[i], position[j]] = to_rgb(ROLE_COLOURS[key]) if key else ordinary
@@ -248,9 +257,20 @@ def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversar
     if title:
         figure.suptitle(title, fontsize=12)
     ax.imshow(image, interpolation="nearest", aspect="equal")
+    ax.set_xlim(-0.5 - 1.05 * 0.025 * n, n - 0.5)
+    ax.set_ylim(n - 0.5, -0.5 - 1.05 * 0.025 * n)
     ticks, names, start = [], [], 0
+    from matplotlib.patches import Rectangle
+
+    strip = 0.025 * n
     for key, block in node_blocks(D, roles):
         size = len(block)
+        colour = ROLE_COLOURS.get(key, "#FFFFFF")
+        # coloured strips beside the axes mark each block, however thin it is
+        for corner, width, height in (((-0.5 - strip, start - 0.5), strip, size),
+                                      ((start - 0.5, -0.5 - strip), size, strip)):
+            ax.add_patch(Rectangle(corner, width, height, facecolor=colour, edgecolor="#222222", linewidth=0.4,
+                                   clip_on=False))
         ticks.append(start + size / 2 - 0.5)
         names.append(f"{key} ({size})")
         if start:

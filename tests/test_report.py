@@ -1,0 +1,368 @@
+"""Reports: the node-by-node explanation, the files, determinism and the directory rule.
+
+The explanation is checked for meaning: on seeded random digraphs every count
+in a table is recomputed here from the arcs (not through the report code) and
+compared with the threshold of the definition (DEFINITIONS.md: S is
+r-reachable iff some i in S has |V_i \\ S| >= r; X_S^r; the two TLF
+conditions; the order certificates of robustcheck.definitions).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, random_cases, random_digraph
+from robustcheck import definitions as defs
+from robustcheck.api import verify
+from robustcheck.errors import InvalidParameter
+from robustcheck.graph import Digraph
+from robustcheck.io import write_graph
+from robustcheck.report import MANIFEST, explain, render_report, write_report
+from robustcheck.report.explain import resolve_labels
+from robustcheck.report.figures import MATRIX_THRESHOLD, graph_figure, node_order
+from robustcheck.theorems import circulant
+
+EXAMPLE = ROOT / "instances" / "paper" / "example_n10_k7.graphml"
+
+
+def outside(D: Digraph, label, members_labels) -> set:
+    """Labels of the in-neighbours of ``label`` outside the set, straight from the arc list."""
+    members = set(members_labels)
+    return {D.labels[j] for j, i in D.arcs() if D.labels[i] == label and D.labels[j] not in members}
+
+
+def failing(D: Digraph, property_name: str, **params):
+    """The first failing level of ``property_name`` on D (r, or F), by the naive engine."""
+    key = "F" if property_name == "tlf" else "r"
+    for level in range(1, D.n + 1):
+        result = verify(D, property_name, engine="naive", **{key: level}, **params)
+        if result.verdict.value == "fails":
+            return result.to_dict()
+    return None
+
+
+def greedy_order(D: Digraph, property_name: str, parameter: int, leaders: frozenset[int]):
+    """An order certificate built here by the greedy rule, or None when the greedy rule gets stuck."""
+    placed, order, rest = set(leaders), [], set(range(D.n)) - set(leaders)
+    while rest:
+        def supported(i):
+            if property_name == "strong":
+                return len(D.in_neighbors[i] & placed) >= parameter
+            return len(D.in_neighbors[i] & leaders) >= parameter + 1 or len(D.in_neighbors[i] & placed) >= 2 * parameter + 1
+        chosen = next((i for i in sorted(rest) if supported(i)), None)
+        if chosen is None:
+            return None
+        order.append(chosen)
+        placed.add(chosen)
+        rest.remove(chosen)
+    return order
+
+
+CASES = list(random_cases(14, 8, seed=606, n_min=3))
+
+
+@pytest.mark.parametrize("n,p,seed", CASES)
+def test_robust_counterexample_rows_recount(n, p, seed):
+    """Each node row of S1 and S2 lists exactly its in-neighbours outside its set, all fewer than r."""
+    D = random_digraph(n, p, seed)
+    result = failing(D, "r-robust")
+    assert result is not None  # no digraph with n >= 2 is (ceil(n/2)+1)-robust
+    r = result["params"]["r"]
+    explanation = explain(result, D)
+    assert [block.name for block in explanation.sets] == ["S1", "S2"]
+    for block in explanation.sets:
+        assert list(block.members) == result["certificate"][block.name]
+        assert [row.label for row in block.rows] == list(block.members)
+        for row in block.rows:
+            assert set(row.neighbours) == outside(D, row.label, block.members)
+            assert row.count == len(row.neighbours) < r and row.threshold == r and not row.meets
+
+
+@pytest.mark.parametrize("n,p,seed", CASES[:8])
+def test_rs_counterexample_conditions(n, p, seed):
+    """For (r,s): X_S^r membership per node, and the conclusion states (a), (b), (c) with the right numbers."""
+    D = random_digraph(n, p, seed)
+    r = max(1, failing(D, "r-robust")["params"]["r"] - 1)
+    result = verify(D, "rs-robust", r=r, s=n, engine="naive").to_dict()
+    if result["verdict"] != "fails":
+        pytest.skip("this graph is (r, n)-robust; nothing to explain")
+    explanation = explain(result, D)
+    sizes = []
+    for block in explanation.sets:
+        members = set(block.members)
+        X = {label for label in members if len(outside(D, label, members)) >= r}
+        assert {row.label for row in block.rows if row.meets} == X
+        assert len(X) < len(members)  # (a) / (b) fail
+        sizes.append((len(X), len(members)))
+    assert sizes[0][0] + sizes[1][0] < n  # (c) fails
+    text = "\n".join(explanation.conclusion)
+    assert f"(a) fails: |X_S1^{r}| = {sizes[0][0]} ≠ |S1| = {sizes[0][1]}" in text
+    assert f"(c) fails: |X_S1^{r}| + |X_S2^{r}| = {sizes[0][0] + sizes[1][0]} < s = {n}" in text
+
+
+@pytest.mark.parametrize("n,p,seed", CASES[:10])
+@pytest.mark.parametrize("property_name", ["strong", "tlf"])
+def test_follower_set_rows(n, p, seed, property_name):
+    """strong: outside count < r per node of C; tlf: leader count < F+1 and outside count < 2F+1."""
+    D = random_digraph(n, p, seed)
+    leaders = list(D.labels[: max(1, n // 3)])
+    result = failing(D, property_name, leaders=leaders)
+    if result is None:
+        pytest.skip("holds at every level")
+    explanation = explain(result, D)
+    (block,) = explanation.sets
+    assert list(block.members) == result["certificate"]["C"] and not set(block.members) & set(leaders)
+    level = result["params"]["F" if property_name == "tlf" else "r"]
+    for row in block.rows:
+        assert set(row.neighbours) == outside(D, row.label, block.members)
+        if property_name == "strong":
+            assert row.count < level == row.threshold
+        else:
+            fed = {D.labels[j] for j, i in D.arcs() if D.labels[i] == row.label and D.labels[j] in leaders}
+            assert set(row.leader_neighbours) == fed and row.leader_count == len(fed) < level + 1
+            assert row.count < 2 * level + 1 == row.threshold
+
+
+@pytest.mark.parametrize("n,p,seed", [case for case in CASES if case[1] >= 0.55][:6])
+@pytest.mark.parametrize("property_name", ["strong", "tlf"])
+def test_order_certificate_rows(n, p, seed, property_name):
+    """An order certificate: each node's supporting in-neighbours are leaders or earlier nodes, enough of them."""
+    D = random_digraph(n, p, seed)
+    L = frozenset(range(max(1, n // 2)))
+    parameter = 1 if property_name == "strong" else 0
+    order = greedy_order(D, property_name, parameter, L)
+    if order is None:
+        pytest.skip("the greedy rule finds no order on this graph")
+    key = "r" if property_name == "strong" else "F"
+    result = {"property": property_name, "params": {key: parameter, "leaders": D.label_list(L)}, "verdict": "holds",
+              "certificate": {"order": [D.labels[i] for i in order]}, "engine": "hand", "seconds": 0.0,
+              "graph": D.summary()}
+    explanation = explain(result, D)
+    assert explanation.kind == "order"
+    (block,) = explanation.sets
+    earlier = set(D.label_list(L))
+    for row, i in zip(block.rows, order):
+        assert row.label == D.labels[i]
+        assert set(row.neighbours) == {D.labels[j] for j in D.in_neighbors[i]} & earlier
+        assert row.meets
+        earlier.add(row.label)
+
+
+def test_wrong_certificate_is_refused():
+    """A report never explains a 'counterexample' that is not one (e.g. the graph changed)."""
+    D = circulant(10, 7)
+    result = verify(D, "r-robust", r=5).to_dict()
+    assert result["verdict"] == "fails"
+    bad = dict(result, params={"r": 3})  # the same sets do not refute 3-robustness
+    assert defs.is_robust_counterexample(D, 3, D.indices(result["certificate"]["S1"]),
+                                         D.indices(result["certificate"]["S2"])) is False
+    with pytest.raises(InvalidParameter, match="does not check"):
+        explain(bad, D)
+    with pytest.raises(InvalidParameter, match="not in the graph"):
+        explain(dict(result, certificate={"S1": [99], "S2": [1]}), D)
+
+
+def test_labels_read_back_from_json_as_strings():
+    """JSON object keys turn integer labels into strings; they still resolve to the graph's labels."""
+    D = circulant(6, 2)
+    assert resolve_labels(D, ["3", 4], "x") == [3, 4]
+    named = Digraph.from_edges(["a", "1"], [("a", "1")])
+    assert resolve_labels(named, ["1", "a"], "x") == ["1", "a"]
+
+
+# -- the files -----------------------------------------------------------------
+
+def replay_dict(D: Digraph, adversaries, leaders) -> dict:
+    """A replay object in the simulator's contract, built by hand."""
+    steps = list(range(0, 21, 2))
+    values, x = [], [float(k) for k in range(D.n)]
+    for _ in steps:
+        values.append(list(x))
+        x = [10.0 if D.labels[k] in leaders else (40.0 if D.labels[k] in adversaries else 0.5 * v + 5.0)
+             for k, v in enumerate(x)]
+    roles = {str(label): "leader" if label in leaders else "adversary" if label in adversaries else "normal"
+             for label in D.labels}
+    return {"attack": "F-local constant", "F": 1, "adversaries": list(adversaries), "behavior": "constant",
+            "leaders": list(leaders), "reference": [[0, 10.0]], "steps": 20,
+            "measured": {"final_spread": 0.125, "max_error": 0.25, "converged_step": 14, "in_hull": True},
+            "failure_shown": True, "failure": "agent 3 is pulled away from the reference",
+            "trajectory": {"steps": steps, "agents": list(D.labels), "values": values, "roles": roles}}
+
+
+@pytest.fixture
+def example_result(tmp_path):
+    """A failing r-robust result on the paper's n = 10, k = 7 example, as verify --json writes it."""
+    from robustcheck.io import load_graph
+
+    D = load_graph(EXAMPLE).digraph
+    data = verify(D, "r-robust", r=5).to_dict()
+    data["graph"].update(file=str(EXAMPLE), format="graphml")
+    data["command"] = f"robustcheck verify {EXAMPLE} --property r-robust -r 5"
+    return D, data
+
+
+def test_report_files_and_facts(example_result, tmp_path):
+    """HTML is self-contained; the Markdown names the same nodes and links figures that exist beside it."""
+    D, data = example_result
+    files = write_report(data, tmp_path / "out", D)
+    names = set(os.listdir(tmp_path / "out"))
+    assert {"report.html", "report.md", "result.json", "graph.png", "graph.svg", MANIFEST} <= names
+    assert json.loads((tmp_path / "out" / "result.json").read_text()) == data
+    html = files.html.read_text(encoding="utf-8")
+    assert re.findall(r'(?:src|href)="(?!data:|#)([^"]+)"', html) == [] and "http://" not in html.replace(
+        "http://www.w3.org", "")
+    assert data["command"] in html and "FAILS" in html
+    markdown = files.markdown.read_text(encoding="utf-8")
+    for link in re.findall(r"\]\(([^)]+)\)", markdown):
+        assert (tmp_path / "out" / link).is_file(), link
+    for name in ("S1", "S2"):
+        members = data["certificate"][name]
+        assert f"### {name} = {{{', '.join(map(str, members))}}}" in markdown
+        for label in members:
+            row = next(line for line in markdown.splitlines() if line.startswith(f"| {label} | "))
+            count = len(outside(D, label, members))
+            assert f"| {count} < 5 |" in row
+
+
+def test_replay_section(example_result, tmp_path):
+    """The replay section shows the attack, the adversaries, the measured values and a trajectory figure."""
+    D, data = example_result
+    data["replay"] = replay_dict(D, adversaries=[3, 8], leaders=[1])
+    files = render_report(data, D)
+    assert "trajectory.png" in files and files["trajectory.png"].startswith(b"\x89PNG")
+    markdown = files["report.md"].decode()
+    assert "| attack | F-local constant |" in markdown and "| misbehaving agents | {3, 8} |" in markdown
+    assert "agent 3 is pulled away from the reference" in markdown and "| converged at step | 14 |" in markdown
+    assert "![trajectories of the replay](trajectory.png)" in markdown
+    assert "misbehaving in the replay" in files["report.html"].decode() or b"<svg" in files["graph.svg"]
+
+
+def test_two_renders_are_byte_identical(example_result):
+    """Determinism: the same result renders to the same bytes, figures included."""
+    D, data = example_result
+    data["replay"] = replay_dict(D, adversaries=[2], leaders=[1])
+    assert render_report(data, D) == render_report(data, D)
+
+
+def test_render_is_identical_across_processes(tmp_path):
+    """Different hash seeds (set order of string labels) and a fresh matplotlib give the same bytes."""
+    D = Digraph.from_edges(list("abcdefg"), [(u, v) for u in "abcdefg" for v in "abcdefg" if u < v or u == "g"])
+    path = tmp_path / "g.graphml"
+    write_graph(D, path)
+    data = verify(D, "r-robust", r=2, engine="naive").to_dict()
+    data["graph"].update(file=str(path), format="graphml")
+    (tmp_path / "r.json").write_text(json.dumps(data))
+    digests = []
+    for seed, out in (("1", "a"), ("2", "b")):
+        env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
+        subprocess.run([sys.executable, "-m", "robustcheck", "report", str(tmp_path / "r.json"), "--out",
+                        str(tmp_path / out)], check=True, env=env, capture_output=True, cwd=tmp_path)
+        digests.append({name: (tmp_path / out / name).read_bytes() for name in os.listdir(tmp_path / out)})
+    assert digests[0] == digests[1]
+
+
+def test_directory_rule(example_result, tmp_path):
+    """Nothing the user had is lost: foreign files stop the report unless --force, and survive it."""
+    D, data = example_result
+    out = tmp_path / "out"
+    write_report(data, out, D)
+    write_report(data, out, D)  # our own, unchanged files: rewriting is fine
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(InvalidParameter, match="notes.txt"):
+        write_report(data, out, D)
+    write_report(data, out, D, force=True)
+    assert (out / "notes.txt").read_text() == "mine"
+    (out / "notes.txt").unlink()
+    (out / "report.md").write_text("edited by hand")
+    with pytest.raises(InvalidParameter, match="report.md"):
+        write_report(data, out, D)
+    target = tmp_path / "a-file"
+    target.write_text("x")
+    with pytest.raises(InvalidParameter, match="not a directory"):
+        write_report(data, target, D)
+
+
+def test_stale_figure_of_an_earlier_report_is_removed(example_result, tmp_path):
+    """A report without a replay does not leave the old trajectory figure behind (it was ours and unchanged)."""
+    D, data = example_result
+    out = tmp_path / "out"
+    write_report(dict(data, replay=replay_dict(D, [2], [1])), out, D)
+    assert (out / "trajectory.png").exists()
+    write_report(data, out, D)
+    assert not (out / "trajectory.png").exists()
+
+
+# -- figures ---------------------------------------------------------------
+
+def test_layout_and_matrix_choice():
+    """Circulants get the circular layout; above the threshold the adjacency matrix is shown."""
+    _, caption = graph_figure(circulant(12, 3), {"S1": [1], "S2": [2]})
+    assert caption.startswith("circular layout: the circulant C_12(1..3)")
+    _, caption = graph_figure(random_digraph(12, 0.3, 5), {})
+    assert caption.startswith("spring layout")
+    big = circulant(MATRIX_THRESHOLD + 5, 2, undirected=True)
+    _, caption = graph_figure(big, {"S1": [4, 9], "S2": [1]})
+    assert caption.startswith("adjacency matrix")
+
+
+def test_matrix_order_puts_sets_in_blocks():
+    """The matrix order lists S1, then S2, then the leaders, then the rest, each contiguous."""
+    D = random_digraph(9, 0.3, 1)
+    order = node_order(D, {"S1": [7, 2], "S2": [5], "leaders": [0, 5]})
+    assert order[:3] == [7, 2, 5] and order[3] == 0 and sorted(order) == list(range(9))
+
+
+# -- command line --------------------------------------------------------------
+
+def test_cli_verify_report_and_report_command(cli, tmp_path):
+    """verify --report writes the report; report RESULT.json --out rebuilds the same files from the JSON."""
+    out = tmp_path / "via-verify"
+    res = cli("verify", EXAMPLE, "--property", "r-robust", "-r", "5", "--json", "--report", out)
+    assert res.code == 1 and json.loads(res.out)["verdict"] == "fails"  # still exactly one JSON object
+    assert "report written to" in res.err
+    saved = tmp_path / "result.json"
+    saved.write_text(res.out)
+    res2 = cli("report", saved, "--out", tmp_path / "via-report")
+    assert res2.code == 0, res2.err
+    for name in ("report.html", "report.md", "graph.png", "graph.svg"):
+        assert (out / name).read_bytes() == (tmp_path / "via-report" / name).read_bytes(), name
+
+
+def test_cli_measure_report(cli, tmp_path):
+    """measure --report: the table has each quantity and the witness for each bound."""
+    graph = tmp_path / "c10.graphml"
+    write_graph(circulant(10, 7), graph)  # the paper's example graph, without its leader marks
+    res = cli("measure", graph, "--report", tmp_path / "m")
+    assert res.code == 0, res.err
+    markdown = (tmp_path / "m" / "report.md").read_text()
+    measured = json.loads((tmp_path / "m" / "result.json").read_text())
+    for quantity in ("r", "s", "F_total", "F_local"):
+        row = next(line for line in markdown.splitlines() if line.startswith(f"| {quantity} | "))
+        assert f"| {measured[quantity]['value']} |" in row
+        if measured[quantity]["witness"]:
+            assert "S1 = {" + ", ".join(map(str, measured[quantity]["witness"]["S1"])) + "}" in row
+    assert "## Why r is not higher" in markdown
+
+
+def test_cli_report_errors(cli, tmp_path):
+    """Bad input: one line naming the file and the problem, exit 2."""
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    res = cli("report", bad, "--out", tmp_path / "o")
+    assert res.code == 2 and str(bad) in res.err and "not JSON" in res.err and len(res.err.strip().splitlines()) == 1
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"hello": 1}))
+    res = cli("report", other, "--out", tmp_path / "o")
+    assert res.code == 2 and "not a robustcheck result" in res.err
+    busy = tmp_path / "busy"
+    busy.mkdir()
+    (busy / "keep.txt").write_text("x")
+    res = cli("verify", EXAMPLE, "--property", "r-robust", "-r", "5", "--report", busy)
+    assert res.code == 2 and "--force" in res.err and res.out == ""
