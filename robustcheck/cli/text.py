@@ -36,7 +36,9 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
         threshold = result.params.get("r")
         if result.property == "tlf":
             threshold = 2 * result.params["F"] + 1
-        lines.append("counterexample:")
+        name = "r" if result.property != "tlf" else "2F+1"
+        lines.append("counterexample:" if result.property != "rs-robust" else
+                     "counterexample (neither set is fully r-reachable, and too few members reach):")
         for key in ("S1", "S2", "C"):
             if key in cert:
                 lines.append(f"  {key} = {_labels(cert[key])}")
@@ -44,10 +46,9 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
                     members = D.indices(cert[key])
                     for i in sorted(members):
                         outside = sorted(D.in_neighbors[i] - members)
-                        lines.append(f"    {D.labels[i]}: {len(outside)} in-neighbour(s) outside "
-                                     f"{_labels(D.labels[j] for j in outside)} < {threshold}"
-                                     if len(outside) < threshold else
-                                     f"    {D.labels[i]}: {len(outside)} in-neighbour(s) outside (>= {threshold})")
+                        relation = "<" if len(outside) < threshold else ">="
+                        lines.append(f"    {D.labels[i]}: in-neighbours outside {key} = "
+                                     f"{_labels(D.labels[j] for j in outside)}: {len(outside)} {relation} {name} = {threshold}")
     elif result.verdict is Verdict.FAILS and result.property == "r-reachable":
         lines.append("no node of the set has enough in-neighbours outside it")
     elif result.verdict is Verdict.HOLDS:
