@@ -163,7 +163,7 @@ def _bisect(D: Digraph, engine_name: str, quantity: str, deadline: Deadline, low
     witness = None
     while low < high and not deadline.expired():
         mid = (low + high + 1) // 2
-        prop = make_property(D, property_name, **{**params, key: mid})
+        prop = Property(property_name, **{**params, key: mid})
         search = engine.deciders[property_name](D, prop, Deadline(deadline.remaining()))
         if search.status == "none":
             low = mid
@@ -173,8 +173,7 @@ def _bisect(D: Digraph, engine_name: str, quantity: str, deadline: Deadline, low
             break
     # A witness found at a level above high + 1 is not a witness for high + 1.
     if witness is not None:
-        prop = make_property(D, property_name, **{**params, key: high + 1})
-        if not _refutes(D, prop, witness):
+        if not _refutes(D, Property(property_name, **{**params, key: high + 1}), witness):
             witness = None
     return Extremum(low, high, witness, {"method": "bisection over decisions"})
 
@@ -192,7 +191,7 @@ def optimize(D: Digraph, quantity: str, *, engine: str = "auto", deadline: Deadl
     """Proved bounds on one quantity, with the re-checked witness one level up.
 
     Quantities: ``r`` (r(D)), ``s`` (s*(r), give ``r``), ``strong_r`` and
-    ``tlf_F`` (give ``leaders`` as indices).
+    ``tlf_F`` (give ``leaders`` as a frozenset of indices).
     """
     deadline = deadline or Deadline(None)
     property_name, key = QUANTITIES[quantity]
@@ -212,10 +211,9 @@ def optimize(D: Digraph, quantity: str, *, engine: str = "auto", deadline: Deadl
         raise InternalError(f"engine {chosen.name} returned impossible bounds {ext.lower}..{ext.upper} for {quantity}")
     witness = witness_params = None
     if ext.witness is not None:
-        label_params = dict(params)
-        if "leaders" in label_params:
-            label_params["leaders"] = [D.labels[i] for i in label_params["leaders"]]
-        prop = make_property(D, property_name, **{**label_params, key: ext.upper + 1})
+        # Built directly (params are indices): the level above may exceed the
+        # range make_property allows, and the definitions do not need it to.
+        prop = Property(property_name, **{**params, key: ext.upper + 1})
         check_witness(D, prop, Search("violation", ext.witness))
         witness, witness_params = witness_to_labels(D, property_name, ext.witness), prop.params(D)
     elif ext.lower == ext.upper and ext.upper < maximum:
