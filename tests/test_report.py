@@ -366,3 +366,33 @@ def test_cli_report_errors(cli, tmp_path):
     (busy / "keep.txt").write_text("x")
     res = cli("verify", EXAMPLE, "--property", "r-robust", "-r", "5", "--report", busy)
     assert res.code == 2 and "--force" in res.err and res.out == ""
+
+
+@pytest.mark.parametrize("kwargs,verdict,phrase", [
+    (dict(property="r-robust", r=3), "holds", "The graph is 3-robust: an exhaustive search"),
+    (dict(property="r-reachable", r=3, S=[1, 2]), "holds", "node 1 has at least 3 in-neighbours outside S"),
+    (dict(property="r-reachable", r=6, S=[1, 2, 3, 4, 5, 6]), "fails", "The set S is not 6-reachable"),
+])
+def test_other_verdicts_render(kwargs, verdict, phrase):
+    """holds without a certificate, and r-reachable both ways: the verdict and its reason are stated."""
+    from robustcheck.io import load_graph
+
+    D = load_graph(EXAMPLE).digraph
+    data = verify(D, **kwargs).to_dict()
+    assert data["verdict"] == verdict
+    files = render_report(data, D)
+    markdown = files["report.md"].decode()
+    assert f"**Verdict: {verdict.upper()}.**" in markdown and phrase in markdown
+    if kwargs["property"] == "r-reachable":
+        for label in kwargs["S"]:
+            count = len(outside(D, label, kwargs["S"]))
+            assert f"| {label} | " in markdown and f" {count} {'≥' if count >= kwargs['r'] else '<'} {kwargs['r']} |" in markdown
+
+
+def test_unknown_claims_nothing():
+    """An unknown verdict (a limit hit) is reported as such, with no certificate section."""
+    D = circulant(10, 7)
+    data = verify(D, "r-robust", r=3).to_dict()
+    data.update(verdict="unknown", certificate=None)
+    markdown = render_report(data, D)["report.md"].decode()
+    assert "**Verdict: UNKNOWN.**" in markdown and "nothing is claimed" in markdown and "### S1" not in markdown

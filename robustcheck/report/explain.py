@@ -23,7 +23,8 @@ from .. import definitions as defs
 from ..errors import InvalidParameter
 from ..graph import Digraph
 
-__all__ = ["NodeRow", "SetExplanation", "Explanation", "explain", "resolve_labels", "is_measurement"]
+__all__ = ["NodeRow", "SetExplanation", "Explanation", "explain", "resolve_labels", "is_measurement",
+           "describe_property"]
 
 
 @dataclass(frozen=True)
@@ -67,6 +68,17 @@ class Explanation:
     sets: tuple[SetExplanation, ...] = ()
     conclusion: tuple[str, ...] = ()
     roles: Mapping[str, tuple[Hashable, ...]] = field(default_factory=dict)
+
+
+def describe_property(name: str, params: Mapping[str, Any]) -> str:
+    """The property in words, e.g. ``(2,3)-robust`` or ``TLF robust with F = 2``."""
+    return {
+        "r-reachable": lambda: f"the set S is {params.get('r')}-reachable",
+        "r-robust": lambda: f"{params.get('r')}-robust",
+        "rs-robust": lambda: f"({params.get('r')},{params.get('s')})-robust",
+        "strong": lambda: f"strongly {params.get('r')}-robust with respect to the leaders",
+        "tlf": lambda: f"TLF robust with F = {params.get('F')} with respect to the leaders",
+    }[name]()
 
 
 def is_measurement(data: Mapping[str, Any]) -> bool:
@@ -126,7 +138,8 @@ def explain(result: Mapping[str, Any], D: Digraph) -> Explanation:
     if leaders:
         roles["leaders"] = tuple(D.label_list(leaders))
     if verdict == "unknown":
-        return Explanation("unknown", "A limit stopped the engine before it decided; nothing is claimed.",
+        return Explanation("unknown", f"A limit stopped the engine before it decided whether the graph is "
+                                      f"{describe_property(name, params)}; nothing is claimed either way.",
                            roles=roles)
     if name == "r-reachable":
         return _explain_reachable(D, params, verdict, certificate, roles)
@@ -141,7 +154,7 @@ def explain(result: Mapping[str, Any], D: Digraph) -> Explanation:
     engine = result.get("engine", "")
     how = ("an exhaustive search of every candidate found no counterexample" if engine in ("exhaustive", "naive")
            else f"the {engine} engine proved that no counterexample exists")
-    return Explanation("proof", f"The property holds: {how}.", roles=roles)
+    return Explanation("proof", f"The graph is {describe_property(name, params)}: {how}.", roles=roles)
 
 
 def _explain_pair(D: Digraph, name: str, params: Mapping[str, Any], certificate: Mapping[str, Any],
@@ -157,8 +170,8 @@ def _explain_pair(D: Digraph, name: str, params: Mapping[str, Any], certificate:
             summary = (f"No node of {set_name} has r = {r} or more in-neighbours outside {set_name}, "
                        f"so {set_name} is not {r}-reachable.")
         else:
-            summary = (f"|X_{set_name}^{r}| = {reaching} of |{set_name}| = {len(S)} nodes have at least "
-                       f"r = {r} in-neighbours outside {set_name}.")
+            summary = (f"{reaching} of the {len(S)} nodes of {set_name} have at least r = {r} in-neighbours outside "
+                       f"{set_name}: they form X_{set_name}^{r}.")
         sets.append(SetExplanation(set_name, tuple(D.label_list(S)), rows, f"in-neighbours outside {set_name}",
                                    summary))
         roles[set_name] = tuple(D.label_list(S))

@@ -220,8 +220,9 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
         handles.append(Line2D([], [], marker="o", linestyle="", markersize=10, markerfacecolor="white",
                               markeredgecolor=ROLE_COLOURS["adversaries"], markeredgewidth=3,
                               label="misbehaving in the replay (red ring)"))
-    if counted:
-        handles.append(Line2D([], [], color="#444444", linewidth=1.6, label="arc into a set from outside it"))
+    for key in SET_ORDER:
+        if any(arc_key == key for *_, arc_key in counted):
+            handles.append(Line2D([], [], color=ROLE_COLOURS[key], linewidth=1.6, label=f"arc into {key} from outside"))
     if handles:
         figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 3), frameon=False, fontsize=9)
     caption = (f"{layout_name}; " + ("arrows point from sender to receiver; " if arrows else "")

@@ -27,7 +27,7 @@ from typing import Any
 
 from ..errors import GraphInputError, InvalidParameter
 from ..graph import Digraph
-from .explain import Explanation, explain, is_measurement, resolve_labels
+from .explain import Explanation, describe_property, explain, is_measurement, resolve_labels
 
 __all__ = ["MANIFEST", "ReportFiles", "render_report", "write_report", "check_target", "load_result", "load_result_graph",
            "describe_property"]
@@ -60,17 +60,6 @@ class ReportFiles:
     @property
     def markdown(self) -> Path:
         return self.directory / "report.md"
-
-
-def describe_property(name: str, params: Mapping[str, Any]) -> str:
-    """The property in words, e.g. ``(2,3)-robust`` or ``TLF robust with F = 2``."""
-    return {
-        "r-reachable": lambda: f"the set S is {params.get('r')}-reachable",
-        "r-robust": lambda: f"{params.get('r')}-robust",
-        "rs-robust": lambda: f"({params.get('r')},{params.get('s')})-robust",
-        "strong": lambda: f"strongly {params.get('r')}-robust with respect to the leaders",
-        "tlf": lambda: f"TLF robust with F = {params.get('F')} with respect to the leaders",
-    }[name]()
 
 
 # -- loading ----------------------------------------------------------------
@@ -221,7 +210,8 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
     figure, caption = graph_figure(D, explanation.roles, adversaries=adversaries, title=title)
     context = {
         "kind": "result",
-        "title": f"robustcheck report: is the graph {description}?",
+        "title": (f"robustcheck report: is the set S = {_text(params.get('set', []))} {params.get('r')}-reachable?"
+                  if data["property"] == "r-reachable" else f"robustcheck report: is the graph {description}?"),
         "verdict": verdict,
         "headline": explanation.headline,
         "graph_facts": _graph_facts(data, leaders),
