@@ -396,3 +396,32 @@ def test_unknown_claims_nothing():
     data.update(verdict="unknown", certificate=None)
     markdown = render_report(data, D)["report.md"].decode()
     assert "**Verdict: UNKNOWN.**" in markdown and "nothing is claimed" in markdown and "### S1" not in markdown
+
+
+def test_cli_report_from_stdin_and_with_graph(cli, tmp_path, monkeypatch):
+    """'report -' reads the JSON from stdin; --graph gives the graph of a result computed in memory."""
+    import io
+
+    D = circulant(8, 3)
+    data = verify(D, "r-robust", r=3).to_dict()  # in memory: the result names no file
+    monkeypatch.setattr(sys, "stdin", io.StringIO(json.dumps(data)))
+    res = cli("report", "-", "--out", tmp_path / "o")
+    assert res.code == 2 and "--graph" in res.err
+    graph = tmp_path / "c8.graphml"
+    write_graph(D, graph)
+    monkeypatch.setattr(sys, "stdin", io.StringIO(json.dumps(data)))
+    res = cli("report", "-", "--out", tmp_path / "o", "--graph", graph)
+    assert res.code == 0, res.err
+    assert "S1 = {" + ", ".join(map(str, data["certificate"]["S1"])) + "}" in (tmp_path / "o" / "report.md").read_text()
+
+
+def test_changed_graph_file_is_detected(cli, tmp_path):
+    """A result whose graph file changed since (another size) is refused, naming the file."""
+    graph = tmp_path / "g.graphml"
+    write_graph(circulant(8, 3), graph)
+    res = cli("verify", graph, "--property", "r-robust", "-r", "3", "--json")
+    saved = tmp_path / "r.json"
+    saved.write_text(res.out)
+    write_graph(circulant(9, 3), graph, overwrite=True)
+    res = cli("report", saved, "--out", tmp_path / "o")
+    assert res.code == 2 and str(graph) in res.err and "changed" in res.err

@@ -320,8 +320,12 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
             pseudo = {"property": property_name, "params": params, "verdict": "fails", "certificate": witness,
                       "engine": bound.get("engine", "")}
             explained = explain(pseudo, D)
-            witnesses.append({"name": key, "level": level_text, "explanation": explained,
-                              "tables": set_tables(explained, property_name, params),
+            # F_local and F_total often reuse r's witness at the same level: explain it once.
+            identity = json.dumps([property_name, params, witness], sort_keys=True, default=str)
+            same_as = next((w["name"] for w in witnesses if w["identity"] == identity), None)
+            witnesses.append({"name": key, "level": level_text, "explanation": explained, "identity": identity,
+                              "same_as": same_as,
+                              "tables": [] if same_as else set_tables(explained, property_name, params),
                               "description": describe_property(property_name, params)})
     roles: dict[str, Any] = {}
     if witnesses:
