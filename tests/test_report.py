@@ -308,8 +308,10 @@ def test_layout_and_matrix_choice():
     _, caption = graph_figure(random_digraph(12, 0.3, 5), {})
     assert caption.startswith("spring layout")
     big = circulant(MATRIX_THRESHOLD + 5, 2, undirected=True)
-    _, caption = graph_figure(big, {"S1": [4, 9], "S2": [1]})
-    assert caption.startswith("adjacency matrix")
+    _, caption = graph_figure(big, {"S1": [4, 9], "S2": [1]}, adversaries=[7])
+    assert caption.startswith("adjacency matrix") and "misbehaving" in caption
+    _, caption = graph_figure(circulant(12, 3), {"C": [2, 3], "leaders": [1]}, adversaries=[5])
+    assert "leaders are squares" in caption and "misbehaved in the replay" in caption
 
 
 def test_matrix_order_puts_sets_in_blocks():

@@ -39,7 +39,7 @@ ROLE_COLOURS = {
 MATRIX_THRESHOLD = 200
 
 #: Above this many arcs arrowheads are dropped: thousands of patches are slow and illegible.
-ARROW_LIMIT = 2500
+ARROW_LIMIT = 6000
 
 _RC = {
     "svg.hashsalt": "robustcheck-report",  # fixed ids, so two SVG renders are identical
@@ -140,9 +140,8 @@ def graph_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], *, adversa
 
 def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: Sequence[Hashable],
              title: str) -> tuple[Any, str]:
-    from matplotlib.collections import LineCollection
+    from matplotlib.collections import LineCollection, PolyCollection
     from matplotlib.lines import Line2D
-    from matplotlib.patches import FancyArrowPatch
 
     n = D.n
     positions, layout_name = _layout(D)
@@ -173,18 +172,37 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
     thin = 0.4 if D.arc_count > 800 else 0.8
     arrows = D.directed and D.arc_count <= ARROW_LIMIT
     size = 260 if n <= 40 else (120 if n <= 100 else 50)
-    shrink = math.sqrt(size) / 2 + 1
+    xs, ys = [p[0] for p in positions], [p[1] for p in positions]
+    pad = 0.12 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
+    xlim, ylim = (min(xs) - pad, max(xs) + pad), (min(ys) - pad, max(ys) + pad)
+    # With an equal aspect the tighter of the two axes sets the scale; the axes are
+    # 0.96 x 0.86 of a 7.5 x 7.0 inch figure, and a point is 1/72 inch.
+    per_point = max((xlim[1] - xlim[0]) / (0.96 * 7.5), (ylim[1] - ylim[0]) / (0.86 * 7.0)) / 72
+    radius = (math.sqrt(size) / 2 + 1.5) * per_point
+    head_length, head_width = 7 * per_point, 2.6 * per_point
     for arcs, colour_of, width, alpha, z in ((ordinary, lambda k: "#9A9A9A", thin, 0.45, 1),
                                             (counted, lambda k: ROLE_COLOURS[k], 1.6, 0.95, 2)):
-        if arrows:
-            for j, i, key in arcs:
-                ax.add_patch(FancyArrowPatch(positions[j], positions[i], arrowstyle="-|>", mutation_scale=9,
-                                             shrinkA=shrink, shrinkB=shrink, linewidth=width,
-                                             color=colour_of(key), alpha=alpha, zorder=z))
-        elif arcs:
-            ax.add_collection(LineCollection([(positions[j], positions[i]) for j, i, _ in arcs],
-                                             colors=[colour_of(key) for *_, key in arcs], linewidths=width,
-                                             alpha=alpha, zorder=z))
+        if not arcs:
+            continue
+        colours = [colour_of(key) for *_, key in arcs]
+        if not arrows:
+            ax.add_collection(LineCollection([(positions[j], positions[i]) for j, i, _ in arcs], colors=colours,
+                                             linewidths=width, alpha=alpha, zorder=z))
+            continue
+        # Arrows as one line collection and one polygon collection: thousands of
+        # separate arrow patches would take seconds to render.
+        segments, heads = [], []
+        for j, i, _ in arcs:
+            (x0, y0), (x1, y1) = positions[j], positions[i]
+            length = math.hypot(x1 - x0, y1 - y0) or 1.0
+            ux, uy = (x1 - x0) / length, (y1 - y0) / length
+            tip = (x1 - ux * radius, y1 - uy * radius)
+            base = (tip[0] - ux * head_length, tip[1] - uy * head_length)
+            segments.append(((x0 + ux * radius, y0 + uy * radius), base))
+            heads.append((tip, (base[0] - uy * head_width, base[1] + ux * head_width),
+                          (base[0] + uy * head_width, base[1] - ux * head_width)))
+        ax.add_collection(LineCollection(segments, colors=colours, linewidths=width, alpha=alpha, zorder=z))
+        ax.add_collection(PolyCollection(heads, facecolors=colours, edgecolors="none", alpha=alpha, zorder=z))
     leaders = set(roles.get("leaders", ()))
     bad = set(adversaries)
     for marker, chosen in (("o", [i for i in range(n) if D.labels[i] not in leaders]),
@@ -202,10 +220,8 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
         for i in range(n):
             ax.text(positions[i][0], positions[i][1], str(D.labels[i]), ha="center", va="center",
                     fontsize=font, zorder=4)
-    xs, ys = [p[0] for p in positions], [p[1] for p in positions]
-    pad = 0.12 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
-    ax.set_xlim(min(xs) - pad, max(xs) + pad)
-    ax.set_ylim(min(ys) - pad, max(ys) + pad)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
 
     handles = []
     for key in (*SET_ORDER, "order"):
@@ -226,7 +242,9 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
     if handles:
         figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 3), frameon=False, fontsize=9)
     caption = (f"{layout_name}; " + ("arrows point from sender to receiver; " if arrows else "")
-               + "coloured arcs enter a certificate set from outside it (the in-neighbours counted in the tables).")
+               + "coloured arcs enter a certificate set from outside it (the in-neighbours counted in the tables)"
+               + ("; leaders are squares" if leaders else "")
+               + ("; red rings mark the agents that misbehaved in the replay" if bad else "") + ".")
     return figure, caption
 
 
@@ -284,7 +302,9 @@ def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversar
     ax.set_ylabel("receiver i (row)")
     bad = [position[D.index[a]] for a in adversaries if a in D.index]
     if bad:
-        ax.scatter(bad, [-0.02 * n] * len(bad), marker="v", color=ROLE_COLOURS["adversaries"], s=18, clip_on=False)
+        # above the top strip, outside the axes, pointing down at the agent's column
+        ax.scatter(bad, [-0.5 - 1.9 * strip] * len(bad), marker="v", color=ROLE_COLOURS["adversaries"], s=22,
+                   clip_on=False)
     caption = (f"adjacency matrix ({n} nodes is too many to draw): a mark at row i, column j is the arc j -> i; "
                "nodes are reordered so that each set is a contiguous block, and coloured marks are in-neighbours "
                "outside the row's set" + ("; red triangles mark misbehaving agents of the replay" if bad else "") + ".")
