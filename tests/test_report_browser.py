@@ -9,6 +9,7 @@ instead, so CI cannot pass without having run it.
 
 from __future__ import annotations
 
+import importlib.util
 import io
 import os
 import shutil
@@ -19,7 +20,7 @@ from conftest import ROOT
 from robustcheck.api import verify
 from robustcheck.io import load_graph
 from robustcheck.report import write_report
-from test_report import replay_dict
+from test_report import outside, replay_dict
 
 EXAMPLE = ROOT / "instances" / "paper" / "example_n10_k7.graphml"
 
@@ -40,9 +41,7 @@ def _find(*names: str) -> str | None:
 def browser():
     """One headless Chromium for the module, driven through the system chromedriver (never downloaded)."""
     missing = []
-    try:
-        import selenium  # noqa: F401
-    except ImportError:
+    if importlib.util.find_spec("selenium") is None:
         missing.append("the selenium package (pip install -e '.[test]')")
     chromium = _find("chromium", "chromium-browser", "google-chrome")
     driver_path = _find("chromedriver")
@@ -102,6 +101,7 @@ def test_report_in_chromium(browser, pages, case, tmp_path):
     from PIL import Image
 
     data, image_count, html = pages[case]
+    graph = load_graph(EXAMPLE).digraph
     browser.get(html.resolve().as_uri())
     severe = [entry for entry in browser.get_log("browser") if entry.get("level") == "SEVERE"]
     assert severe == []
@@ -110,6 +110,12 @@ def test_report_in_chromium(browser, pages, case, tmp_path):
         rows = browser.find_elements(By.CSS_SELECTOR, f'table.certificate[data-set="{set_name}"] tbody tr')
         shown = [row.find_elements(By.TAG_NAME, "td")[0].text for row in rows]
         assert shown == [str(label) for label in members]
+        # each row states its outside in-neighbour count against the threshold (r, or 2F+1 for tlf)
+        params = data["params"]
+        threshold = 2 * params["F"] + 1 if data["property"] == "tlf" else params["r"]
+        for row, label in zip(rows, members):
+            count = len(outside(graph, label, members))
+            assert f"{count} < {threshold}" in row.text
     sizes = browser.execute_script(
         "return Array.from(document.images).map(i => [i.complete, i.naturalWidth, i.naturalHeight]);")
     assert len(sizes) == image_count
