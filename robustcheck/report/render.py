@@ -220,8 +220,6 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
         "command": data.get("command"),
         "explanation": explanation,
         "tables": set_tables(explanation, data["property"], params),
-        "roles": {k: list(v) for k, v in explanation.roles.items()},
-        "property": data["property"],
         "graph_figure": _figure_entry("graph", figure, caption, files, "the graph with the certificate sets coloured"),
         "stats": [(str(k), _text(v)) for k, v in (data.get("stats") or {}).items()],
         "replay": _replay_context(replay, D, files) if replay else None,
@@ -266,27 +264,27 @@ def set_tables(explanation: Explanation, property_name: str, params: Mapping[str
             for row in block.rows:
                 rows.append({"node": row.label, "meets": row.meets or row.leader_count >= row.leader_threshold,
                              "cells": [str(row.label), _join(row.leader_neighbours),
-                                       _compare(row.leader_count, row.leader_threshold, "F+1"),
-                                       _join(row.neighbours), _compare(row.count, row.threshold, "2F+1")]})
+                                       _compare(row.leader_count, row.leader_threshold),
+                                       _join(row.neighbours), _compare(row.count, row.threshold)]})
         elif property_name == "rs-robust":
             r = params["r"]
             headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}", f"in X_{block.name}^{r}?"]
             for row in block.rows:
                 rows.append({"node": row.label, "meets": row.meets, "cells": [
-                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold, "r"),
+                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold),
                     "yes" if row.meets else "no"]})
         else:
             r = params["r"]
             headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}"]
             for row in block.rows:
                 rows.append({"node": row.label, "meets": row.meets, "cells": [
-                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold, "r")]})
+                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold)]})
         tables.append({"name": block.name, "members": _text(block.members), "size": len(block.members),
                        "summary": block.summary, "headers": headers, "rows": rows})
     return tables
 
 
-def _compare(count: int, threshold: int, name: str) -> str:
+def _compare(count: int, threshold: int) -> str:
     return f"{count} {'≥' if count >= threshold else '<'} {threshold}"
 
 
