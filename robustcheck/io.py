@@ -478,6 +478,11 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
     ((1, 2, 3, 4), 3)
     """
     path = os.fspath(path)
+    # A missing file or a directory says more than "unknown extension" would.
+    if os.path.isdir(path):
+        raise GraphInputError(path, "is a directory, not a graph file")
+    if not os.path.exists(path):
+        raise GraphInputError(path, "no such file")
     fmt = detect_format(path, format)
     text = _read_text(path)
     parsed = _READERS[fmt](path, text, undirected)
