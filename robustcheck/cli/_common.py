@@ -11,12 +11,14 @@ import argparse
 import json
 import shlex
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
-from ..errors import InvalidParameter
+from ..errors import EngineUnavailable, InvalidParameter
 
 __all__ = ["ArgumentParser", "add_graph_arguments", "load_from_args", "emit_json", "warn",
-           "command_line", "parse_labels", "time_limit"]
+           "command_line", "parse_labels", "time_limit", "about_file"]
 
 
 class ArgumentParser(argparse.ArgumentParser):
@@ -82,13 +84,26 @@ def load_from_args(args: argparse.Namespace):
         warn(message)
     leaders = None
     if getattr(args, "leaders", None) is not None:
-        try:
+        with about_file(loaded.path):
             leaders = parse_labels(loaded.digraph, args.leaders, "--leaders")
-        except InvalidParameter as error:
-            raise InvalidParameter(f"{loaded.path}: {error}") from None
     elif loaded.leaders is not None:
         leaders = list(loaded.leaders)
     return loaded, leaders
+
+
+@contextmanager
+def about_file(path: str) -> Iterator[None]:
+    """Prefix the graph file's name to parameter and engine errors raised inside.
+
+    Whether r, s, F, a label or an engine is acceptable depends on the file
+    (its n, its labels), so the one-line error names the file.
+    """
+    try:
+        yield
+    except (InvalidParameter, EngineUnavailable) as error:
+        if str(error).startswith(f"{path}: "):
+            raise
+        raise type(error)(f"{path}: {error}") from None
 
 
 def require_int(value: Any, name: str) -> int:

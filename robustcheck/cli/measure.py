@@ -8,7 +8,7 @@ from dataclasses import replace
 
 from ..api import measure
 from ..engines import ENGINE_NAMES
-from ._common import add_graph_arguments, command_line, emit_json, load_from_args, time_limit
+from ._common import about_file, add_graph_arguments, command_line, emit_json, load_from_args, time_limit
 from .text import format_measurement
 
 
@@ -25,7 +25,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     D = loaded.digraph
-    result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders)
+    with about_file(loaded.path):
+        result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders)
     graph = dict(result.graph)
     graph.update(file=loaded.path, format=loaded.format)
     result = replace(result, graph=graph, command=command_line(argv))

@@ -11,7 +11,7 @@ from ..engines import ENGINE_NAMES
 from ..properties import PROPERTIES
 from ..result import EXIT_CODES, Result
 from ..errors import InvalidParameter
-from ._common import add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from ._common import about_file, add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
 from .text import format_result
 
 
@@ -32,16 +32,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     D = loaded.digraph
-    S = parse_labels(D, args.set, "--set") if args.set is not None else None
-    if args.property not in ("strong", "tlf"):
-        if args.leaders is not None:
-            warn(f"--leaders is ignored for property {args.property}")
-        leaders = None
-    elif leaders is None:
-        raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
-                               "or mark nodes with the boolean attribute 'leader' in the file")
-    result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
-                    engine=args.engine, time_limit=args.time_limit)
+    with about_file(loaded.path):
+        S = parse_labels(D, args.set, "--set") if args.set is not None else None
+        if args.property not in ("strong", "tlf"):
+            if args.leaders is not None:
+                warn(f"--leaders is ignored for property {args.property}")
+            leaders = None
+        elif leaders is None:
+            raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
+                                   "or mark nodes with the boolean attribute 'leader' in the file")
+        result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
+                        engine=args.engine, time_limit=args.time_limit)
     result = with_source(result, loaded, argv)
     if args.json:
         emit_json(result.to_dict())
