@@ -22,10 +22,25 @@ __all__ = ["ArgumentParser", "add_graph_arguments", "load_from_args", "emit_json
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse with a one-line error and exit status 2."""
+    """argparse with a one-line error and exit status 2.
+
+    With ``--json`` among the arguments a usage error also prints the
+    ``{"error": ..., "exit": 2}`` object, so a caller that asked for JSON
+    always gets exactly one JSON object on stdout.
+    """
+
+    _arguments: list[str] = []
+
+    def parse_known_args(self, args=None, namespace=None):  # type: ignore[override]
+        # Remember what this parser (or subparser) was given, for error().
+        self._arguments = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(args, namespace)
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        line = f"{self.prog}: error: {message} (see {self.prog} --help)"
+        if "--json" in self._arguments:
+            emit_json({"error": line, "exit": 2})
+        self.exit(2, line + "\n")
 
 
 def warn(message: str) -> None:
