@@ -79,7 +79,7 @@ _INTEGER = re.compile(r"(0|-?[1-9][0-9]*)\Z")
 
 #: Characters that never belong in a label of a text format: they signal a
 #: CSV file, a networkx data column ({'weight': 1}) or quoting we do not parse.
-_BAD_TOKEN = re.compile(r"[,{}\[\]\"']")
+_BAD_TOKEN = re.compile(r'[,{}\[\]"]')
 
 _DIRECTED_ONLY = ("the file declares a directed graph; --undirected applies only to edge lists "
                   "and adjacency lists (and to files that do not state their direction)")
@@ -195,7 +195,7 @@ def _read_edgelist(path: str, text: str, undirected: bool) -> _Parsed:
         if len(tokens) > 2:
             raise GraphInputError(
                 path, f"line {number}: expected 'u v' (an edge) or a single node, got {len(tokens)} tokens: "
-                      f"{' '.join(tokens)!r}")
+                      f"{' '.join(tokens)!r} (edge weights and data columns are not supported)")
         for token in tokens:
             labels.setdefault(token)
         if len(tokens) == 2:
@@ -374,7 +374,7 @@ def _read_graphml(path: str, text: str, undirected: bool) -> _Parsed:
         edges.append((ends[0], ends[1], edge_directed))
     # The graph is a digraph if its default or any edge says so.
     directed = default_directed or any_directed
-    if undirected and directed and edgedefault is not None:
+    if undirected and directed:
         raise GraphInputError(path, _DIRECTED_ONLY)
     arcs = []
     for u, v, edge_directed in edges:
