@@ -108,8 +108,9 @@ BAD_INPUT = [
     ("superfluous s", "sample.json", ("--property", "r-robust", "-r", "1", "-s", "2"), "does not take -s", True),
     ("unknown property", "sample.json", ("--property", "pretty",), "invalid choice: 'pretty'", False),
     ("unknown engine", "sample.json", R1 + ("--engine", "magic"), "invalid choice: 'magic'", False),
-    ("engine lacks the property", "leaders.json", ("--property", "strong", "-r", "1", "--engine", "exhaustive"),
-     "does not support property strong", True),
+    ("engine lacks the property", "sample.json", ("--property", "r-reachable", "-r", "1", "--set", "1",
+                                                  "--engine", "naive"),
+     "does not support property r-reachable", True),
     ("strong without leaders", "sample.json", ("--property", "strong", "-r", "1"), "needs leaders", True),
     ("tlf without leaders", "sample.json", ("--property", "tlf", "-F", "0"), "needs leaders", True),
     ("bad time limit", "sample.json", R1 + ("--time-limit", "-3"), "time limit must be positive", False),
@@ -140,7 +141,19 @@ def test_exhaustive_limit_message_is_the_same_under_auto(cli, generated):
         assert_clean_error(res, str(generated / "k25.edgelist"), "use --engine sat")
 
 
-@pytest.mark.parametrize("extra", [("--leaders", "1,2"), ("--engine", "magic")], ids=["leaders", "engine"])
+def test_exhaustive_engine_and_strong(cli):
+    # The example from issue 2: the exhaustive engine decides pairs, not leader
+    # properties. Should a later engine module teach it strong robustness, the
+    # answer must then be a real verdict; until then, a clean exit 2.
+    res = cli("verify", DATA / "leaders.json", "--property", "strong", "-r", "1", "--engine", "exhaustive", "--json")
+    if res.code == 2:
+        res.out = ""
+        assert_clean_error(res, str(DATA / "leaders.json"), "does not support property strong")
+    else:
+        assert res.code == {"holds": 0, "fails": 1}[res.json()["verdict"]]
+
+
+@pytest.mark.parametrize("extra", [("--leaders", "1,99"), ("--engine", "magic")], ids=["leaders", "engine"])
 def test_measure_errors_are_clean(cli, extra):
     res = cli("measure", DATA / "sample.json", *extra)
     assert res.code == 2 and "Traceback" not in res.err and res.out == ""

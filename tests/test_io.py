@@ -117,6 +117,28 @@ def test_graphml_without_edgedefault_reads_like_an_edge_list(tmp_path):
     assert not load_graph(path, undirected=True).digraph.directed
 
 
+def test_graphml_explicitly_directed_edge_refuses_undirected(tmp_path):
+    path = tmp_path / "g.graphml"
+    path.write_text('<graphml xmlns="http://graphml.graphdrawing.org/xmlns"><graph>'
+                    '<node id="p"/><node id="q"/><edge source="p" target="q" directed="true"/></graph></graphml>')
+    with pytest.raises(GraphInputError, match="declares a directed graph"):
+        load_graph(path, undirected=True)
+
+
+@pytest.mark.parametrize("line", ["1 2 {'weight': 3}", "1 [2]", '"1" 2'])
+def test_data_columns_and_quoting_are_bad_tokens(tmp_path, line):
+    path = tmp_path / "g.edgelist"
+    path.write_text(f"0 1\n{line}\n")
+    with pytest.raises(GraphInputError, match="line 2: bad token"):
+        load_graph(path)
+
+
+def test_apostrophe_is_part_of_a_label(tmp_path):
+    path = tmp_path / "g.edgelist"
+    path.write_text("o'hara smith\n")
+    assert load_graph(path).digraph.labels == ("o'hara", "smith")
+
+
 def test_json_without_directed_reads_like_an_edge_list():
     loaded = load_graph(DATA / "no_direction.json")
     assert label_arcs(loaded.digraph) == {("a", "b")} and loaded.digraph.directed
