@@ -7,7 +7,7 @@ format     extensions             notes
 ========== ====================== =====================================================
 json       .json                  networkx node-link; edges under ``edges`` or ``links``
 graphml    .graphml, .xml         direction from ``edgedefault`` and per-edge ``directed``
-gml        .gml                   direction from ``directed 1``
+gml        .gml                   ``directed 1``; absent or 0 is undirected (GML's default)
 edgelist   .edgelist .edges .txt  ``u v`` is the edge u -> v; one token declares a node
 adjlist    .adjlist .adj          ``u v1 v2 ...`` gives the edges u -> v1, u -> v2, ...
 ========== ====================== =====================================================

@@ -37,10 +37,11 @@ class ArgumentParser(argparse.ArgumentParser):
         return super().parse_known_args(args, namespace)
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        line = f"{self.prog}: error: {message} (see {self.prog} --help)"
+        problem = f"{message} (see {self.prog} --help)"
         if "--json" in self._arguments:
-            emit_json({"error": line, "exit": 2})
-        self.exit(2, line + "\n")
+            # Same shape as the error object of robustcheck.cli.main.
+            emit_json({"error": problem, "exit": 2})
+        self.exit(2, f"{self.prog}: error: {problem}\n")
 
 
 def warn(message: str) -> None:
