@@ -147,6 +147,14 @@ def test_json_without_directed_reads_like_an_edge_list():
     assert label_arcs(undirected) == {("a", "b"), ("b", "a")} and not undirected.directed
 
 
+def test_gml_without_directed_is_undirected(tmp_path):
+    # The GML specification's default is "directed 0".
+    path = tmp_path / "g.gml"
+    path.write_text('graph [ node [ id 0 label "a" ] node [ id 1 label "b" ] edge [ source 0 target 1 ] ]')
+    D = load_graph(path).digraph
+    assert not D.directed and label_arcs(D) == {("a", "b"), ("b", "a")}
+
+
 def test_gml_uses_labels_when_every_node_has_a_distinct_one():
     assert load_graph(DATA / "leaders.gml").digraph.labels == ("x", "y", "z")
     # GML labels are text; "1".."6" are all integers, so they become ints.
