@@ -152,3 +152,18 @@ def test_pairs_enumerates_every_disjoint_pair():
         listed = list(pairs(n))
         assert len(listed) == len(set(listed)) == 3**n - 2 ** (n + 1) + 1
         assert all(S1 and S2 and not S1 & S2 for S1, S2 in listed)
+
+
+def test_measure_exit_status_reports_bounds_only(cli, monkeypatch):
+    """measure exits 3 (like verify's unknown) when a limit leaves bounds only."""
+    from robustcheck import api
+
+    class Expired(Deadline):
+        def expired(self) -> bool:
+            return True
+
+    monkeypatch.setattr(api, "Deadline", Expired)
+    res = cli("measure", "instances/paper/fig1_n20_k15.graphml", "--time-limit", "5", "--json")
+    assert res.code == 3
+    data = res.json()
+    assert data["r"]["exact"] is False and data["r"]["lower"] <= 8 <= data["r"]["upper"]

@@ -9,6 +9,7 @@ exit status 2; with ``--json`` an ``{"error": ...}`` object is also printed.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 
 from ..errors import InternalError, RobustcheckError
@@ -54,3 +55,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("robustcheck: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader (e.g. `| head`) went away: stop quietly, as Unix tools do.
+        # Point stdout at /dev/null so the interpreter's final flush cannot fail.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141

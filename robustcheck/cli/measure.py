@@ -15,7 +15,8 @@ from .text import format_measurement
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("measure", help="compute r(D), s*(r(D)), F_total and F_local with witnesses",
                        description="Measure the robustness of a graph. Each value comes with the counterexample "
-                                   "one level up; with a time limit, proved bounds are reported instead.")
+                                   "one level up; with a time limit, proved bounds are reported instead. "
+                                   "Exit status: 0 all values exact, 3 some value only bounded (limit), 2 error.")
     add_graph_arguments(p)
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report bounds after this long")
@@ -34,4 +35,5 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         emit_json(result.to_dict())
     else:
         sys.stdout.write(format_measurement(result))
-    return 0
+    # 3, as for verify, when a limit left any value as bounds only.
+    return 0 if all(b.exact for b in result.values.values()) else 3
