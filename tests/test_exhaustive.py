@@ -12,7 +12,7 @@ import itertools
 
 import pytest
 
-from conftest import random_cases, random_digraph
+from conftest import INSTANCES, random_cases, random_digraph
 from robustcheck import definitions as defs
 from robustcheck.api import optimize, verify
 from robustcheck.engines.base import Deadline
@@ -163,7 +163,7 @@ def test_measure_exit_status_reports_bounds_only(cli, monkeypatch):
             return True
 
     monkeypatch.setattr(api, "Deadline", Expired)
-    res = cli("measure", "instances/paper/fig1_n20_k15.graphml", "--time-limit", "5", "--json")
+    res = cli("measure", INSTANCES / "paper" / "fig1_n20_k15.graphml", "--time-limit", "5", "--json")
     assert res.code == 3
     data = res.json()
     assert data["r"]["exact"] is False and data["r"]["lower"] <= 8 <= data["r"]["upper"]
