@@ -1,0 +1,121 @@
+"""``robustcheck replay RESULT.json``: replay the counterexample of a ``verify --json`` result as an attack.
+
+The JSON object printed with ``--json`` is ``{"replay": {...}}``, the same
+object that ``verify --replay --json`` adds under the key ``replay``:
+``attack``, ``F``, ``adversaries``, ``behavior``, ``leaders``, ``reference``,
+``steps``, ``measured`` (``final_spread``, ``max_error``, ``converged_step``,
+``in_hull``), ``failure_shown``, ``failure``, ``trajectory`` (``steps``,
+``agents``, ``values``, ``roles``), plus ``kind``, ``attack_exists``,
+``adversary_model``, ``certificate``, ``pinned`` and ``note``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from typing import Any
+
+from ..errors import InvalidParameter
+from ._common import emit_json, warn
+
+__all__ = ["add_parser", "run", "add_replay_arguments", "run_replay", "format_replay"]
+
+
+def add_replay_arguments(p: argparse.ArgumentParser, plot: bool = True) -> None:
+    """--steps, --seed (and --plot) shared with ``verify --replay``."""
+    p.add_argument("--steps", type=int, default=300, help="replay steps (default 300)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the replay's free initial values (default 0)")
+    if plot:
+        p.add_argument("--plot", metavar="PNG", help="write the replay's trajectory figure here")
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("replay", help="replay a 'fails' certificate of verify --json as a W-MSR attack",
+                       description="Turn the counterexample of RESULT.json (the output of verify --json) into an "
+                                   "attack, run W-MSR, and report the measured failure. Exit status 0 when the "
+                                   "failure is shown, 1 when it is not, 2 on error.")
+    p.add_argument("result", metavar="RESULT.json", help="output of robustcheck verify --json")
+    p.add_argument("-F", type=int, help="the W-MSR parameter to attack (default: from the property, see docs)")
+    add_replay_arguments(p)
+    p.add_argument("--force", action="store_true", help="overwrite an existing --plot file")
+    p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+
+
+def run_replay(D, result, *, F: int | None, steps: int, seed: int, plot: str | None):
+    """Replay, plot if asked, and return the Replay."""
+    from ..simulate.replay import replay
+
+    if steps < 1:
+        raise InvalidParameter(f"--steps must be >= 1, got {steps}")
+    outcome = replay(D, result, F=F, steps=steps, seed=seed)
+    if plot:
+        from ..simulate.plot import plot_simulation
+
+        highlight = {}
+        colours = {"S1": "tab:blue", "S2": "tab:orange", "C": "tab:green"}
+        for name, (nodes, _) in outcome.attack.pinned.items():
+            highlight[name] = (sorted(nodes), colours.get(name, "tab:purple"))
+        plot_simulation(outcome.simulation, plot, title=f"replay: {result.property} counterexample, F = "
+                                                        f"{outcome.attack.F}", highlight=highlight)
+    return outcome
+
+
+def format_replay(outcome) -> str:
+    data = outcome.to_dict()
+    m = data["measured"]
+    lines = [
+        f"replay: {data['attack']}",
+        f"  adversaries: {', '.join(map(str, data['adversaries'])) or 'none'}"
+        f" (F-total {'yes' if data['adversary_model']['f_total'] else 'no'}, "
+        f"F-local {'yes' if data['adversary_model']['f_local'] else 'no'})",
+        f"  {data['steps']} steps: final spread {m['final_spread']:.6g}, max error to x_r "
+        f"{'none' if m['max_error'] is None else format(m['max_error'], '.6g')}, converged from "
+        f"{'never' if m['converged_step'] is None else m['converged_step']}",
+        f"  {'FAILURE SHOWN' if data['failure_shown'] else 'failure not shown'}: {data['failure']}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _load_result(path: str):
+    from ..result import Result
+
+    try:
+        with open(path, encoding="utf-8") as handle:
+            data: Any = json.load(handle)
+    except FileNotFoundError:
+        raise InvalidParameter(f"{path}: no such file") from None
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise InvalidParameter(f"{path}: not a JSON result of verify --json ({error})") from None
+    try:
+        return Result.from_dict(data)
+    except (KeyError, TypeError, ValueError) as error:
+        raise InvalidParameter(f"{path}: not a result of verify --json (missing or bad {error})") from None
+
+
+def run(args: argparse.Namespace, argv: list[str]) -> int:
+    from ..io import load_graph
+
+    result = _load_result(args.result)
+    graph = dict(result.graph)
+    if "file" not in graph:
+        raise InvalidParameter(f"{args.result}: the result does not name its graph file (graph.file)")
+    path = graph["file"]
+    if not os.path.isabs(path) and not os.path.exists(path):
+        # A relative path is tried from the result file's folder too.
+        alternative = os.path.join(os.path.dirname(os.path.abspath(args.result)), path)
+        path = alternative if os.path.exists(alternative) else path
+    loaded = load_graph(path, graph.get("format"), undirected=bool(graph.get("undirected", False)))
+    for message in loaded.warnings:
+        warn(message)
+    if args.plot and os.path.exists(args.plot) and not args.force:
+        raise InvalidParameter(f"{args.plot}: already exists; not overwriting it (pass --force to replace it)")
+    outcome = run_replay(loaded.digraph, result, F=args.F, steps=args.steps, seed=args.seed, plot=args.plot)
+    if args.json:
+        emit_json({"replay": outcome.to_dict()})
+    else:
+        sys.stdout.write(format_replay(outcome))
+        if args.plot:
+            sys.stdout.write(f"  plot: {args.plot}\n")
+    return 0 if outcome.failure_shown else 1

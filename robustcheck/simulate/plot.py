@@ -1,0 +1,71 @@
+"""Figures of simulation runs, in the style the paper's Section 6 describes.
+
+Misbehaving agents are dotted red lines, x_r is a solid black line, and the
+normal agents are solid coloured lines (leaders that follow x_r lie under the
+black line). matplotlib is imported lazily, with the Agg backend, so the
+simulator never needs a display or matplotlib itself.
+"""
+
+from __future__ import annotations
+
+import os
+
+from .wmsr import Simulation
+
+__all__ = ["plot_simulation"]
+
+
+def plot_simulation(sim: Simulation, path: str | os.PathLike, title: str | None = None,
+                    highlight: dict[str, object] | None = None) -> str:
+    """Write a PNG of the trajectory of every agent of ``sim`` to ``path``.
+
+    ``highlight`` maps a legend name to (node indices, colour) drawn thicker
+    (the replay uses it to show the pinned sets). Returns the path.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    steps = range(sim.steps + 1)
+    figure, axes = plt.subplots(figsize=(7.0, 4.2), dpi=110)
+    highlighted = {}
+    for name, (nodes, colour) in (highlight or {}).items():
+        for i in nodes:
+            highlighted[i] = (name, colour)
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    shown = set()
+    for i in range(sim.D.n):
+        role = sim.role(i)
+        if role == "adversary":
+            label = "misbehaving" if "misbehaving" not in shown else None
+            axes.plot(steps, sim.values[:, i], linestyle=":", color="red", linewidth=1.6, label=label)
+            shown.add("misbehaving")
+        elif role == "leader":
+            continue  # a following leader equals x_r, drawn below
+        elif i in highlighted:
+            name, colour = highlighted[i]
+            axes.plot(steps, sim.values[:, i], color=colour, linewidth=2.0, label=None if name in shown else name)
+            shown.add(name)
+        else:
+            axes.plot(steps, sim.values[:, i], color=cycle[i % len(cycle)], linewidth=0.9)
+    if sim.reference is not None:
+        axes.plot(steps, sim.reference, color="black", linewidth=2.0, label="x_r")
+    axes.set_xlabel("step t")
+    axes.set_ylabel("state x_i[t]")
+    if title:
+        axes.set_title(title, fontsize=10)
+    normal = sim.values[:, sim.normal]
+    low, high = normal.min(), normal.max()
+    if sim.reference is not None:
+        low, high = min(low, sim.reference.min()), max(high, sim.reference.max())
+    margin = 0.15 * max(high - low, 1.0)
+    axes.set_ylim(low - margin, high + margin)  # unbounded adversaries (ramps) would flatten everything else
+    axes.set_xlim(0, max(sim.steps, 1))
+    axes.grid(alpha=0.3)
+    if shown or sim.reference is not None:
+        axes.legend(loc="upper right", fontsize=8)
+    figure.tight_layout()
+    figure.savefig(os.fspath(path), format="png", metadata={"Software": None})
+    plt.close(figure)
+    return os.fspath(path)

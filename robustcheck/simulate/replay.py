@@ -1,0 +1,306 @@
+"""Counterexample replay: turn a ``fails`` certificate into a W-MSR attack and run it.
+
+Values used: a = -10, b = 10, x_r = 20 (:data:`LOW`, :data:`HIGH`,
+:data:`REFERENCE`). Agents that the construction does not pin start strictly
+between the pinned values (seeded).
+
+``r-robust`` with (S1, S2), replayed with F = r - 1
+    S1 starts at a, S2 at b, everyone else strictly between; no adversaries.
+    Each node of S1 has at most r - 1 = F in-neighbours outside S1, all with
+    values >= a, so W-MSR removes every one that differs from a: S1 stays at
+    a, and symmetrically S2 at b, forever. The normal spread stays b - a.
+``rs-robust`` with (S1, S2) at (r, s), replayed with F = max(r, s) - 1
+    The adversaries are X_S1 ∪ X_S2 (at most s - 1 <= F of them: F-total);
+    those in S1 hold a, those in S2 hold b. The other nodes of S1 and S2 have
+    at most r - 1 <= F in-neighbours outside their set, so they never move
+    (LeBlanc et al. 2013, the necessity half of Theorem 1 there). For r = s =
+    F + 1 this is exactly "not (F+1, F+1)-robust, so F-total W-MSR fails".
+``strong`` (r, leaders, C) and ``tlf`` (F, leaders, C)
+    C stays at a while the leaders hold x_r = 20 != a. An adversary set A
+    outside C (for TLF also outside the leaders, which are trusted) holding a
+    makes every node of C filter all its other outside in-neighbours if each
+    has at most F non-adversarial in-neighbours outside C; A must be F-local
+    (|V_i ∩ A| <= F for every normal i). When every node of C already has at
+    most F outside in-neighbours (the case r <= F + 1), A is empty. Otherwise
+    (the case r = 2F + 1 of Theorem 1) A is synthesised by an integer program
+    (PuLP) that minimises |A|; when the program is infeasible, the report
+    says plainly: "the sufficient condition fails, but no constant F-local
+    attack exists" and runs C at a without adversaries to show what happens.
+    Default F: tlf uses its F; strong uses F = (r-1)/2 for odd r (the
+    Theorem 1 reading r = 2F+1) and F = r - 1 for even r.
+``r-reachable``
+    Not replayable: one set that is not r-reachable does not by itself stop
+    consensus (the other agents may agree with it).
+
+The replay asserts its failure at the final step: a normal spread of at least
+b - a (robust, rs-robust), or a maximum error to x_r of at least |x_r - a|
+with C still at a (strong, tlf).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InternalError, InvalidParameter
+from ..graph import Digraph
+from ..result import Result, Verdict
+from .adversaries import Behavior, adversary_model
+from .wmsr import Reference, Simulation, simulate, trajectory_dict
+
+__all__ = ["Attack", "Replay", "plan_attack", "replay", "synthesise_adversaries", "LOW", "HIGH", "REFERENCE",
+           "NO_ATTACK"]
+
+LOW, HIGH, REFERENCE = -10.0, 10.0, 20.0
+#: The sentence the report uses when no constant F-local attack exists.
+NO_ATTACK = "the sufficient condition fails, but no constant F-local attack exists"
+_RELATIVE = 1e-9
+
+
+@dataclass(frozen=True)
+class Attack:
+    """A planned attack: who misbehaves, what everyone starts at, what failure to expect."""
+
+    kind: str
+    description: str
+    F: int
+    adversaries: frozenset[int]
+    behavior: Behavior
+    leaders: frozenset[int]
+    reference: Reference | None
+    initial: np.ndarray
+    pinned: Mapping[str, tuple[frozenset[int], float]]  # name -> (nodes, value they must keep)
+    exists: bool = True
+    note: str = ""
+
+
+@dataclass(frozen=True, eq=False)
+class Replay:
+    """An attack and what running it measured."""
+
+    attack: Attack
+    simulation: Simulation
+    failure_shown: bool
+    failure: str
+    certificate: Any = None
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    def to_dict(self, limit: int = 200) -> dict[str, Any]:
+        """The replay JSON contract (see the module docstring of ``robustcheck.cli.replay``)."""
+        sim, attack, D = self.simulation, self.attack, self.simulation.D
+        m = sim.measurements
+        return {
+            "attack": attack.description,
+            "F": attack.F,
+            "adversaries": D.label_list(attack.adversaries),
+            "behavior": attack.behavior.describe() if attack.adversaries else "none",
+            "leaders": D.label_list(attack.leaders),
+            "reference": attack.reference.to_list() if attack.reference is not None and attack.leaders else [],
+            "steps": sim.steps,
+            "measured": {"final_spread": m.final_spread, "max_error": m.max_error,
+                         "converged_step": m.converged_step, "in_hull": m.in_hull},
+            "failure_shown": self.failure_shown,
+            "failure": self.failure,
+            "trajectory": trajectory_dict(sim, limit),
+            "kind": attack.kind,
+            "attack_exists": attack.exists,
+            "adversary_model": dict(sim.model),
+            "certificate": self.certificate,
+            "pinned": {name: {"nodes": D.label_list(nodes), "value": value}
+                       for name, (nodes, value) in attack.pinned.items()},
+            "note": attack.note,
+        }
+
+
+def _between(n: int, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
+    """Values strictly inside (low, high)."""
+    return low + (high - low) * rng.uniform(0.05, 0.95, size=n)
+
+
+def _indices(D: Digraph, labels: Any, what: str) -> frozenset[int]:
+    out = []
+    by_text = {str(label): i for i, label in enumerate(D.labels)}
+    for label in labels or ():
+        if label in D.index:
+            out.append(D.index[label])
+        elif str(label) in by_text:
+            out.append(by_text[str(label)])
+        else:
+            raise InvalidParameter(f"the certificate's {what} names {label!r}, which is not a node of the graph")
+    return frozenset(out)
+
+
+def synthesise_adversaries(D: Digraph, F: int, C: frozenset[int], leaders: frozenset[int],
+                           trusted: bool) -> tuple[str, frozenset[int] | None]:
+    """Find a smallest F-local A outside C leaving each i in C at most F non-adversarial outside in-neighbours.
+
+    Candidates are V \\ C, minus the leaders when they are ``trusted`` (TLF).
+    Normal agents (neither leader nor adversary) must see at most F
+    adversaries. Returns ``("found", A)``, ``("none", None)`` when the integer
+    program is infeasible (a proof that no such set exists), or
+    ``("unknown", None)`` when the solver gives no answer.
+    """
+    import pulp  # lazy: the solver is only needed here
+
+    candidates = [j for j in range(D.n) if j not in C and not (trusted and j in leaders)]
+    problem = pulp.LpProblem("replay_adversaries", pulp.LpMinimize)
+    chosen = {j: pulp.LpVariable(f"a_{j}", cat="Binary") for j in candidates}
+    problem += pulp.lpSum(chosen.values())
+    for i in C:
+        outside = D.in_neighbors[i] - C
+        # Each node of C must filter every non-adversarial outside value: at most F of them.
+        problem += (len(outside - set(chosen)) + pulp.lpSum(1 - chosen[j] for j in outside if j in chosen) <= F)
+    for i in range(D.n):
+        if i in leaders:
+            continue  # a leader is never a normal agent, adversary or not
+        seen = pulp.lpSum(chosen[j] for j in D.in_neighbors[i] if j in chosen)
+        # F-local: a normal agent has at most F adversarial in-neighbours; an adversary is exempt.
+        slack = len(D.in_neighbors[i]) * chosen[i] if i in chosen else 0
+        problem += (seen <= F + slack)
+    status = problem.solve(pulp.PULP_CBC_CMD(msg=False))
+    name = pulp.LpStatus[status]
+    if name == "Optimal":
+        return "found", frozenset(j for j, var in chosen.items() if var.value() is not None and var.value() > 0.5)
+    if name == "Infeasible":
+        return "none", None
+    return "unknown", None
+
+
+def _check_blocking(D: Digraph, F: int, C: frozenset[int], A: frozenset[int], leaders: frozenset[int]) -> bool:
+    """The attack condition, checked directly (independently of the integer program)."""
+    blocked = all(len(D.in_neighbors[i] - C - A) <= F for i in C)
+    normal = [i for i in range(D.n) if i not in A and i not in leaders]
+    local = all(len(D.in_neighbors[i] & A) <= F for i in normal)
+    return blocked and local and not (A & C)
+
+
+def plan_attack(D: Digraph, result: Result, F: int | None = None, seed: int = 0) -> Attack:
+    """The attack a ``fails`` result's certificate predicts (module docstring gives the constructions).
+
+    Raises
+    ------
+    InvalidParameter
+        When the result is not ``fails``, the property is not replayable,
+        the certificate does not match the graph, or the given F is too small
+        for the construction.
+    """
+    if result.verdict is not Verdict.FAILS:
+        raise InvalidParameter(f"replay needs a 'fails' verdict with a counterexample; this result {result.verdict}")
+    prop, params, cert = result.property, dict(result.params), result.certificate or {}
+    rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(2)[1])
+    n = D.n
+    if prop == "r-reachable":
+        raise InvalidParameter(
+            "an r-reachable counterexample is not replayable: one set that is not r-reachable does not by itself "
+            "stop consensus (the agents outside it may simply agree with it); verify r-robust instead")
+    if prop in ("r-robust", "rs-robust"):
+        S1, S2 = _indices(D, cert.get("S1"), "S1"), _indices(D, cert.get("S2"), "S2")
+        r = int(params["r"])
+        if prop == "r-robust":
+            A1 = A2 = frozenset()
+            needed = r - 1
+        else:
+            s = int(params["s"])
+            A1 = frozenset(i for i in S1 if len(D.in_neighbors[i] - S1) >= r)
+            A2 = frozenset(i for i in S2 if len(D.in_neighbors[i] - S2) >= r)
+            needed = max(r, s) - 1
+        A = A1 | A2
+        F = needed if F is None else F
+        if F < max(r - 1, len(A)):
+            raise InvalidParameter(
+                f"F = {F} is too small to replay this certificate: the nodes of S1 and S2 that must stay have up to "
+                f"{r - 1} in-neighbours outside their set and there are {len(A)} adversaries; use F >= {max(r - 1, len(A))}")
+        initial = _between(n, LOW, HIGH, rng)
+        initial[list(S1)] = LOW
+        initial[list(S2)] = HIGH
+        adversary_list = sorted(A)
+        behavior = Behavior.hold([LOW if a in S1 else HIGH for a in adversary_list])
+        if prop == "r-robust":
+            description = (f"not {r}-robust: S1 starts at {LOW:g}, S2 at {HIGH:g}, every other agent strictly between; "
+                           f"no adversaries; W-MSR with F = {F}")
+        else:
+            description = (f"not ({r},{s})-robust: adversaries X_S1 ∪ X_S2 ({len(A)} <= F = {F}, F-total) hold "
+                           f"{LOW:g} (in S1) and {HIGH:g} (in S2); the other nodes of S1 start at {LOW:g}, of S2 at "
+                           f"{HIGH:g}, the rest strictly between (LeBlanc et al. 2013)")
+        return Attack(kind=prop, description=description, F=F, adversaries=A, behavior=behavior,
+                      leaders=frozenset(), reference=None, initial=initial,
+                      pinned={"S1": (S1 - A, LOW), "S2": (S2 - A, HIGH)})
+    if prop in ("strong", "tlf"):
+        C = _indices(D, cert.get("C"), "C")
+        leaders = _indices(D, params.get("leaders"), "leaders")
+        if not C:
+            raise InvalidParameter("the certificate has an empty C")
+        if F is None:
+            if prop == "tlf":
+                F = int(params["F"])
+            else:
+                r = int(params["r"])
+                F = (r - 1) // 2 if r % 2 == 1 else r - 1
+        if F < 0:
+            raise InvalidParameter(f"F must be >= 0, got {F}")
+        trusted = prop == "tlf"
+        if all(len(D.in_neighbors[i] - C) <= F for i in C):
+            status, A = "found", frozenset()
+        else:
+            status, A = synthesise_adversaries(D, F, C, leaders, trusted)
+        exists = status == "found"
+        note = ""
+        if exists and not _check_blocking(D, F, C, A, leaders):
+            raise InternalError("the synthesised adversary set does not block C; this is a bug")
+        if not exists:
+            note = NO_ATTACK if status == "none" else "the solver gave no answer; no attack could be synthesised"
+            A = frozenset()
+        initial = _between(n, LOW, REFERENCE, rng)
+        initial[list(C)] = LOW
+        adversary_list = sorted(A)
+        what = "trusted leaders" if trusted else "leaders"
+        if A:
+            blocking = (f"an F-local adversary set of {len(A)} outside C{' and the leaders' if trusted else ''} "
+                        f"holds {LOW:g}")
+        elif exists:
+            blocking = "no adversary is needed (each node of C has at most F in-neighbours outside C)"
+        else:
+            blocking = f"no adversaries ({note})"
+        description = (f"{'strongly ' + str(params.get('r')) + '-robust' if prop == 'strong' else 'TLF robust'} fails: "
+                       f"C ({len(C)} agents) starts at {LOW:g} while the {what} hold x_r = {REFERENCE:g}; "
+                       f"{blocking}; W-MSR with F = {F}")
+        return Attack(kind=prop, description=description, F=F, adversaries=A,
+                      behavior=Behavior.hold([LOW] * len(adversary_list)), leaders=leaders,
+                      reference=Reference.constant(REFERENCE), initial=initial,
+                      pinned={"C": (C, LOW)}, exists=exists, note=note)
+    raise InvalidParameter(f"property {prop!r} is not replayable")
+
+
+def replay(D: Digraph, result: Result, *, F: int | None = None, steps: int = 300, seed: int = 0,
+           tol: float = 1e-3) -> Replay:
+    """Plan the attack of a ``fails`` result, run it, and say whether the predicted failure is measured."""
+    attack = plan_attack(D, result, F=F, seed=seed)
+    sim = simulate(D, attack.F, leaders=sorted(attack.leaders), adversaries=sorted(attack.adversaries),
+                   behavior=attack.behavior, reference=attack.reference, initial=attack.initial,
+                   steps=steps, seed=seed, tol=tol)
+    final = sim.values[-1]
+    held = all(np.allclose(final[sorted(nodes)], value, rtol=0, atol=_RELATIVE * max(1.0, abs(value)))
+               for nodes, value in attack.pinned.values() if nodes)
+    m = sim.measurements
+    if attack.kind in ("r-robust", "rs-robust"):
+        gap = HIGH - LOW
+        shown = held and m.final_spread >= gap * (1 - _RELATIVE)
+        failure = (f"no consensus: S1 stays at {LOW:g} and S2 at {HIGH:g}; the normal agents' spread at step "
+                   f"{steps} is {m.final_spread:g} (>= {gap:g})" if shown else
+                   f"the predicted failure was not measured: final spread {m.final_spread:g}")
+    else:
+        gap = abs(REFERENCE - LOW)
+        error = m.max_error if m.max_error is not None else 0.0
+        shown = attack.exists and held and error >= gap * (1 - _RELATIVE)
+        if shown:
+            failure = (f"no tracking: C stays at {LOW:g} while x_r = {REFERENCE:g}; the maximum error to x_r at "
+                       f"step {steps} is {error:g} (>= {gap:g})")
+        elif not attack.exists:
+            failure = f"{attack.note}; without adversaries the maximum error at step {steps} is {error:g}"
+        else:
+            failure = f"the predicted failure was not measured: maximum error {error:g}"
+    return Replay(attack=attack, simulation=sim, failure_shown=bool(shown), failure=failure,
+                  certificate=result.certificate)
