@@ -20,7 +20,8 @@ from typing import Any
 from ..errors import InvalidParameter
 from ._common import emit_json, warn
 
-__all__ = ["add_parser", "run", "add_replay_arguments", "run_replay", "format_replay"]
+__all__ = ["add_parser", "run", "add_replay_arguments", "run_replay", "format_replay", "check_replay_arguments",
+           "replay_if_asked"]
 
 
 def add_replay_arguments(p: argparse.ArgumentParser, plot: bool = True) -> None:
@@ -119,3 +120,29 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         if args.plot:
             sys.stdout.write(f"  plot: {args.plot}\n")
     return 0 if outcome.failure_shown else 1
+
+
+def check_replay_arguments(args: argparse.Namespace) -> None:
+    """For ``verify``: reject bad --replay options before the (possibly long) verification."""
+    if getattr(args, "plot", None) and not args.replay:
+        raise InvalidParameter("--plot needs --replay")
+    if args.replay and args.plot and os.path.exists(args.plot):
+        raise InvalidParameter(f"{args.plot}: already exists; not overwriting it (remove it or choose another --plot)")
+    if args.replay and args.steps < 1:
+        raise InvalidParameter(f"--steps must be >= 1, got {args.steps}")
+
+
+def replay_if_asked(args: argparse.Namespace, D, result):
+    """For ``verify --replay``: the Replay of a fails result, or None (with a warning when nothing to replay)."""
+    from ..result import Verdict
+
+    if not args.replay:
+        return None
+    if result.verdict is not Verdict.FAILS:
+        warn(f"--replay: nothing to replay, the verdict is {result.verdict} (only a 'fails' certificate is an attack)")
+        return None
+    if result.property == "r-reachable":
+        warn("--replay: an r-reachable counterexample is not replayable (a single set that is not r-reachable does "
+             "not by itself stop consensus); verify r-robust instead")
+        return None
+    return run_replay(D, result, F=None, steps=args.steps, seed=args.seed, plot=args.plot)
