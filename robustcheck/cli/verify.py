@@ -12,6 +12,7 @@ from ..properties import PROPERTIES
 from ..result import EXIT_CODES, Result
 from ..errors import InvalidParameter
 from ._common import add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .text import format_result
 
 
@@ -27,6 +28,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
+                   "(see robustcheck replay); JSON gets the key 'replay'")
+    add_replay_arguments(p)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -40,13 +44,17 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     elif leaders is None:
         raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
                                "or mark nodes with the boolean attribute 'leader' in the file")
+    check_replay_arguments(args)
     result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
                     engine=args.engine, time_limit=args.time_limit)
     result = with_source(result, loaded, argv)
+    replayed = replay_if_asked(args, D, result)
     if args.json:
-        emit_json(result.to_dict())
+        emit_json(result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {}))
     else:
         sys.stdout.write(format_result(result, D))
+        if replayed is not None:
+            sys.stdout.write(format_replay(replayed))
     return EXIT_CODES[result.verdict]
 
 
