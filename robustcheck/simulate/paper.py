@@ -7,9 +7,9 @@ leaves open:
 ======  ===========================  =========================================  ===========================
 figure  graph (instances/paper/)     paper                                      our choices
 ======  ===========================  =========================================  ===========================
-Fig. 1  fig1_n20_k15 (C_20(1..15))   F = 3, malicious {1, 6, 15}, no leaders    sinusoid A=50, P=50; 150 steps
+Fig. 1  fig1_n20_k15 (C_20(1..15))   F = 3, malicious {1, 6, 15}, no leaders    sinusoid A=50, P=50; 60 steps
 Fig. 2  fig2_n30_k15 (C_30(1..15))   F = 3, leaders 22..28, {22, 26, 28}        x_r = 40 (outside [-25, 25]);
-                                     misbehave (sinusoid)                       sinusoid A=50, P=50; 150 steps
+                                     misbehave (sinusoid)                       sinusoid A=50, P=50; 250 steps
 Fig. 3  fig3_n30_k12 (C_30(1..12))   as Fig. 2; x_r switches 30 -> -20 -> 0     switches at steps 100 and 200;
                                                                                 350 steps
 Fig. 4  fig3_n30_k12                 as Fig. 3 with ramp adversaries            ramp slope 1 (alternately up
@@ -74,10 +74,10 @@ class PaperFigure:
 _LEADERS = tuple(range(22, 29))
 FIGURES: tuple[PaperFigure, ...] = (
     PaperFigure("fig1", "Fig. 1: n = 20, k = 15, F = 3, malicious {1, 6, 15}, no leaders",
-                "fig1_n20_k15.graphml", 20, 15, 3, (), (1, 6, 15), "sinusoid:50,50", None, 150, 1,
+                "fig1_n20_k15.graphml", 20, 15, 3, (), (1, 6, 15), "sinusoid:50,50", None, 60, 1,
                 "consensus inside the hull of the normal agents' initial values"),
     PaperFigure("fig2", "Fig. 2: n = 30, k = 15, F = 3, leaders 22..28 with {22, 26, 28} misbehaving, x_r = 40",
-                "fig2_n30_k15.graphml", 30, 15, 3, _LEADERS, (22, 26, 28), "sinusoid:50,50", "0:40", 150, 2,
+                "fig2_n30_k15.graphml", 30, 15, 3, _LEADERS, (22, 26, 28), "sinusoid:50,50", "0:40", 250, 2,
                 "tracking of x_r = 40, outside [-25, 25] (Theorem 1)"),
     PaperFigure("fig3", "Fig. 3: n = 30, k = 12, F = 3, x_r = 30 -> -20 -> 0, sinusoid adversaries",
                 "fig3_n30_k12.graphml", 30, 12, 3, _LEADERS, (22, 26, 28), "sinusoid:50,50", "0:30,100:-20,200:0",

@@ -59,8 +59,12 @@ def plot_simulation(sim: Simulation, path: str | os.PathLike, title: str | None 
     low, high = normal.min(), normal.max()
     if sim.reference is not None:
         low, high = min(low, sim.reference.min()), max(high, sim.reference.max())
-    margin = 0.15 * max(high - low, 1.0)
-    axes.set_ylim(low - margin, high + margin)  # unbounded adversaries (ramps) would flatten everything else
+    adversarial = sim.values[:, sorted(sim.adversaries)]
+    if adversarial.size and adversarial.max() - adversarial.min() <= 4 * max(high - low, 1.0):
+        low, high = min(low, adversarial.min()), max(high, adversarial.max())
+    margin = 0.08 * max(high - low, 1.0)
+    # Unbounded adversaries (ramps) are clipped: they would flatten everything else.
+    axes.set_ylim(low - margin, high + margin)
     axes.set_xlim(0, max(sim.steps, 1))
     axes.grid(alpha=0.3)
     if shown or sim.reference is not None:
