@@ -43,7 +43,7 @@ Measurements (:class:`Measurements`), with ``tol``:
 from __future__ import annotations
 
 from collections.abc import Hashable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -153,7 +153,10 @@ class Simulation:
     model: dict[str, Any]
     seed: int
     weights: str = "uniform"
-    notes: tuple[str, ...] = field(default_factory=tuple)
+    sent: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    # ``sent`` (Byzantine runs only): (sources, receivers, values) with
+    # values[t, e] the value that sources[e] sent to receivers[e] at step t.
 
     @property
     def normal(self) -> list[int]:
@@ -355,10 +358,12 @@ def simulate(
         size[k] = len(sources) + 1
     arc_rows = arc_cols = None
     arc_values = None
+    sent = None
     if behavior.byzantine and A:
         arc_rows, arc_cols = np.nonzero(np.isin(table[:, 1:], adversary_list))
         arc_cols = arc_cols + 1
         arc_values = behavior.arc_values(steps, arc_rows.size, behavior_rng)
+        sent = (table[arc_rows, arc_cols], np.asarray(normal)[arc_rows], arc_values)
 
     values = np.empty((steps + 1, n))
     current = np.append(x0, np.inf)
@@ -388,7 +393,7 @@ def simulate(
     return Simulation(D=D, F=F, leaders=L, adversaries=A, behavior=behavior, steps=steps, values=values,
                       reference=xr, reference_pieces=reference if xr is not None else None,
                       measurements=measurements, model=model, seed=seed,
-                      weights="uniform" if alpha is None else f"random, alpha = {alpha:g}")
+                      weights="uniform" if alpha is None else f"random, alpha = {alpha:g}", sent=sent)
 
 
 def downsample(steps: int, limit: int = 200) -> np.ndarray:
