@@ -22,8 +22,9 @@ between the pinned values (seeded).
     has at most F non-adversarial in-neighbours outside C; A must be F-local
     (|V_i ∩ A| <= F for every normal i). When every node of C already has at
     most F outside in-neighbours (the case r <= F + 1), A is empty. Otherwise
-    (the case r = 2F + 1 of Theorem 1) A is synthesised by an integer program
-    (PuLP) that minimises |A|; when the program is infeasible, the report
+    (the case r = 2F + 1 of Theorem 1) A is synthesised with SAT (PySAT
+    cardinality constraints), minimising |A|; when the formula is
+    unsatisfiable, the report
     says plainly: "the sufficient condition fails, but no constant F-local
     attack exists" and runs C at a without adversaries to show what happens.
     Default F: tlf uses its F; strong uses F = (r-1)/2 for odd r (the
@@ -139,38 +140,58 @@ def synthesise_adversaries(D: Digraph, F: int, C: frozenset[int], leaders: froze
 
     Candidates are V \\ C, minus the leaders when they are ``trusted`` (TLF).
     Normal agents (neither leader nor adversary) must see at most F
-    adversaries. Returns ``("found", A)``, ``("none", None)`` when the integer
-    program is infeasible (a proof that no such set exists), or
-    ``("unknown", None)`` when the solver gives no answer.
+    adversaries. The constraints are cardinality constraints over one SAT
+    variable ("a", j) per candidate j (PySAT); |A| is minimised by trying
+    bounds 0, 1, 2, ... Returns ``("found", A)`` or ``("none", None)`` when
+    even A = all candidates is unsatisfiable (a proof that no such set
+    exists).
     """
-    import pulp  # lazy: the solver is only needed here
+    from pysat.card import CardEnc, EncType  # lazy: the solver is only needed here
+    from pysat.formula import CNF, IDPool
+    from pysat.solvers import Solver
 
     candidates = [j for j in range(D.n) if j not in C and not (trusted and j in leaders)]
-    problem = pulp.LpProblem("replay_adversaries", pulp.LpMinimize)
-    chosen = {j: pulp.LpVariable(f"a_{j}", cat="Binary") for j in candidates}
-    problem += pulp.lpSum(chosen.values())
-    for i in C:
+    pool = IDPool()
+    chosen = {j: pool.id(("a", j)) for j in candidates}
+    formula = CNF()
+    for i in sorted(C):
         outside = D.in_neighbors[i] - C
-        # Each node of C must filter every non-adversarial outside value: at most F of them.
-        problem += (len(outside - set(chosen)) + pulp.lpSum(1 - chosen[j] for j in outside if j in chosen) <= F)
+        fixed = len(outside - set(chosen))  # non-adversarial whatever we choose
+        if fixed > F:
+            return "none", None
+        attackable = [chosen[j] for j in sorted(outside) if j in chosen]
+        # At most F non-adversarial outside in-neighbours: at least |outside| - F of them adversarial.
+        need = len(outside) - F
+        if need > 0:
+            formula.extend(CardEnc.atleast(attackable, bound=need, vpool=pool, encoding=EncType.seqcounter).clauses)
     for i in range(D.n):
         if i in leaders:
             continue  # a leader is never a normal agent, adversary or not
-        seen = pulp.lpSum(chosen[j] for j in D.in_neighbors[i] if j in chosen)
-        # F-local: a normal agent has at most F adversarial in-neighbours; an adversary is exempt.
-        slack = len(D.in_neighbors[i]) * chosen[i] if i in chosen else 0
-        problem += (seen <= F + slack)
-    status = problem.solve(pulp.PULP_CBC_CMD(msg=False))
-    name = pulp.LpStatus[status]
-    if name == "Optimal":
-        return "found", frozenset(j for j, var in chosen.items() if var.value() is not None and var.value() > 0.5)
-    if name == "Infeasible":
-        return "none", None
-    return "unknown", None
+        seen = [chosen[j] for j in sorted(D.in_neighbors[i]) if j in chosen]
+        if len(seen) <= F:
+            continue
+        # F-local: a normal agent has at most F adversarial in-neighbours; an adversary (a_i true) is exempt,
+        # so every clause of the encoding is relaxed by the literal a_i.
+        relax = [chosen[i]] if i in chosen else []
+        for clause in CardEnc.atmost(seen, bound=F, vpool=pool, encoding=EncType.seqcounter).clauses:
+            formula.append(clause + relax)
+    with Solver(name="minisat22", bootstrap_with=formula.clauses) as solver:
+        if not solver.solve():
+            return "none", None
+        for bound in range(len(candidates) + 1):
+            limit = CardEnc.atmost(list(chosen.values()), bound=bound, vpool=pool, encoding=EncType.seqcounter)
+            # A fresh selector literal switches each bound's constraint on for this call only.
+            selector = pool.id(("bound", bound))
+            for clause in limit.clauses:
+                solver.add_clause(clause + [-selector])
+            if solver.solve(assumptions=[selector]):
+                model = set(lit for lit in solver.get_model() if lit > 0)
+                return "found", frozenset(j for j, var in chosen.items() if var in model)
+    return "none", None  # unreachable: the unbounded formula was satisfiable
 
 
 def _check_blocking(D: Digraph, F: int, C: frozenset[int], A: frozenset[int], leaders: frozenset[int]) -> bool:
-    """The attack condition, checked directly (independently of the integer program)."""
+    """The attack condition, checked directly (independently of the SAT encoding)."""
     blocked = all(len(D.in_neighbors[i] - C - A) <= F for i in C)
     normal = [i for i in range(D.n) if i not in A and i not in leaders]
     local = all(len(D.in_neighbors[i] & A) <= F for i in normal)
@@ -251,7 +272,7 @@ def plan_attack(D: Digraph, result: Result, F: int | None = None, seed: int = 0)
         if exists and not _check_blocking(D, F, C, A, leaders):
             raise InternalError("the synthesised adversary set does not block C; this is a bug")
         if not exists:
-            note = NO_ATTACK if status == "none" else "the solver gave no answer; no attack could be synthesised"
+            note = NO_ATTACK
             A = frozenset()
         initial = _between(n, LOW, REFERENCE, rng)
         initial[list(C)] = LOW
