@@ -120,10 +120,9 @@ def test_strong_counterexample_replay(n, p, seed):
         assert not out.failure_shown and NO_ATTACK in out.failure
 
 
-def test_tlf_replay_without_adversaries_when_r_is_f_plus_1():
-    """C_10(1..4) with leaders {1, 2}: each of the other agents has at most... the certificate's C has
-    at most F outside in-neighbours per node only for small F; with F = 2 and leaders {1, 2}, TLF fails
-    and the replay pins C at a with trusted leaders at x_r."""
+def test_tlf_replay_keeps_the_leaders_trusted():
+    """TLF (Theorem 2's condition) fails on C_10(1..4) with leaders {1, 5} and F = 2: the replay's adversaries
+    avoid the leaders (they are trusted) and C stays at a while the leaders hold x_r."""
     D = circulant(10, 4)
     result = _fails(D, "tlf", "naive", F=2, leaders=[1, 5])
     assert result is not None
