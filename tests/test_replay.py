@@ -195,3 +195,11 @@ def test_cli_replay_bad_file(cli, tmp_path):
     bad.write_text("{}")
     res = cli("replay", bad)
     assert res.code == 2 and "not a result" in res.err and "Traceback" not in res.err
+
+
+def test_strong_without_leaders_says_there_is_nothing_to_track():
+    """DEFINITIONS.md: with L = ∅ strong robustness fails with C = V; the replay explains instead of claiming."""
+    D = circulant(6, 2)
+    result = _fails(D, "strong", "naive", r=1, leaders=[])
+    out = replay(D, result, steps=10)
+    assert not out.failure_shown and "no leaders" in out.failure

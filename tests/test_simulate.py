@@ -263,3 +263,18 @@ def test_cli_warns_when_neither_f_total_nor_f_local(cli):
 def test_cli_bad_behaviour_is_one_line(cli):
     res = cli("simulate", FIG3, "-F", "3", "--behavior", "sinusoid:1,-2")
     assert res.code == 2 and len(res.err.strip().splitlines()) == 1 and "Traceback" not in res.err
+
+
+def test_cli_scripted_behaviour_and_initial_file(cli, tmp_path):
+    """--behavior FILE and --init FILE: a scripted adversary and given initial values are used as written."""
+    script = tmp_path / "attack.csv"
+    script.write_text("step,1\n0,100\n3,-100\n")
+    init = tmp_path / "init.json"
+    init.write_text(json.dumps({str(v): float(v) for v in range(1, 21)}))
+    res = cli("simulate", "instances/paper/fig1_n20_k15.graphml", "-F", "3", "--adversaries", "1",
+              "--behavior", script, "--init", init, "--steps", "6", "--json")
+    assert res.code == 0, res.err
+    data = res.json()["trajectory"]
+    column = data["agents"].index(1)
+    assert [row[column] for row in data["values"]] == [100, 100, 100, -100, -100, -100, -100]
+    assert data["values"][0][data["agents"].index(7)] == 7.0

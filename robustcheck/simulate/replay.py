@@ -316,7 +316,10 @@ def replay(D: Digraph, result: Result, *, F: int | None = None, steps: int = 300
         gap = abs(REFERENCE - LOW)
         error = m.max_error if m.max_error is not None else 0.0
         shown = attack.exists and held and error >= gap * (1 - _RELATIVE)
-        if shown:
+        if not attack.leaders:
+            failure = ("there are no leaders, so no agent holds x_r and there is no tracking to break (the paper's "
+                       "Lemma 1: tracking an arbitrary x_r needs at least F+1 leaders)")
+        elif shown:
             failure = (f"no tracking: C stays at {LOW:g} while x_r = {REFERENCE:g}; the maximum error to x_r at "
                        f"step {steps} is {error:g} (>= {gap:g})")
         elif not attack.exists:
