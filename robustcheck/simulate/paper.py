@@ -93,13 +93,16 @@ OUTPUT_FILES = tuple(f"{fig.name}.png" for fig in FIGURES) + ("measurements.md",
 def load_instance(fig: PaperFigure, directory: str | os.PathLike | None = None) -> Digraph:
     """The figure's graph from ``instances/paper/``; it must be the k-circulant C_n(1..k) the paper names.
 
-    Falls back to building C_n(1..k) when the instance directory is absent
-    (an installed package without the source tree).
+    Falls back to building C_n(1..k) when the default instance directory is
+    absent (an installed package without the source tree); a ``directory``
+    given explicitly must hold the file.
     """
     expected = circulant(fig.n, fig.k)
     folder = Path(directory) if directory is not None else INSTANCE_DIR
     path = folder / fig.instance
     if not path.exists():
+        if directory is not None:
+            raise InvalidParameter(f"{path}: no such instance file (the paper's {fig.name} needs it)")
         return expected
     D = load_graph(path).digraph
     if D.labels != expected.labels or D.in_neighbors != expected.in_neighbors:
