@@ -203,3 +203,17 @@ def test_strong_without_leaders_says_there_is_nothing_to_track():
     result = _fails(D, "strong", "naive", r=1, leaders=[])
     out = replay(D, result, steps=10)
     assert not out.failure_shown and "no leaders" in out.failure
+
+
+def test_strong_without_f_local_attack_replays_with_f_r_minus_1():
+    """When no F-local attack exists for F = (r-1)/2, the same C is still not r-reachable, so W-MSR with
+    F = r - 1 is blocked without adversaries (the r = F+1 case); the note says so and -F shows it."""
+    D = random_digraph(8, 0.5, 7)
+    leaders = random.Random(7).sample(list(D.labels), 2)
+    result = _fails(D, "strong", "naive", r=3, leaders=leaders)
+    first = replay(D, result, steps=30)
+    C = frozenset(D.index[v] for v in result.certificate["C"])
+    assert _brute_force_attack(D, 1, C, frozenset(D.index[v] for v in leaders), trusted=False) is None
+    assert not first.failure_shown and NO_ATTACK in first.failure and "-F 2" in first.failure
+    second = replay(D, result, F=2, steps=30)
+    assert second.failure_shown and not second.attack.adversaries

@@ -273,6 +273,10 @@ def plan_attack(D: Digraph, result: Result, F: int | None = None, seed: int = 0)
             raise InternalError("the synthesised adversary set does not block C; this is a bug")
         if not exists:
             note = NO_ATTACK
+            if prop == "strong" and int(params["r"]) - 1 > F:
+                # Every node of C has at most r-1 outside in-neighbours, so W-MSR(r-1) is blocked with no adversary.
+                note += (f" for F = {F} (with F = r - 1 = {int(params['r']) - 1} the certificate replays without "
+                         f"adversaries: robustcheck replay RESULT.json -F {int(params['r']) - 1})")
             A = frozenset()
         initial = _between(n, LOW, REFERENCE, rng)
         initial[list(C)] = LOW
