@@ -49,7 +49,7 @@ import numpy as np
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph
 from ..result import Result, Verdict
-from .adversaries import Behavior, adversary_model
+from .adversaries import Behavior
 from .wmsr import Reference, Simulation, simulate, trajectory_dict
 
 __all__ = ["Attack", "Replay", "plan_attack", "replay", "synthesise_adversaries", "LOW", "HIGH", "REFERENCE",
