@@ -154,6 +154,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     adversaries = parse_labels(D, args.adversaries, "--adversaries") if args.adversaries else []
     if args.plot:
         check_output(args.plot, args.force)
+    if args.F < 0:
+        raise InvalidParameter(f"-F must be >= 0, got {args.F}")
     if args.steps < 0:
         raise InvalidParameter(f"--steps must be >= 0, got {args.steps}")
     if args.tol <= 0:
