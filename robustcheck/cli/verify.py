@@ -12,6 +12,7 @@ from ..properties import PROPERTIES
 from ..result import EXIT_CODES, Result
 from ..errors import InvalidParameter
 from ._common import about_file, add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .text import format_result
 
 
@@ -27,11 +28,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
+                   "(see robustcheck replay); JSON gets the key 'replay'")
+    add_replay_arguments(p)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     D = loaded.digraph
+    check_replay_arguments(args)
     with about_file(loaded.path):
         S = parse_labels(D, args.set, "--set") if args.set is not None else None
         if args.property not in ("strong", "tlf"):
@@ -44,10 +49,13 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
                         engine=args.engine, time_limit=args.time_limit)
     result = with_source(result, loaded, argv)
+    replayed = replay_if_asked(args, D, result)
     if args.json:
-        emit_json(result.to_dict())
+        emit_json(result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {}))
     else:
         sys.stdout.write(format_result(result, D))
+        if replayed is not None:
+            sys.stdout.write(format_replay(replayed))
     return EXIT_CODES[result.verdict]
 
 
