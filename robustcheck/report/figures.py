@@ -311,10 +311,12 @@ def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversar
     return figure, caption
 
 
-def trajectory_figure(replay: Mapping[str, Any]) -> tuple[Any, str]:
+def trajectory_figure(replay: Mapping[str, Any], sets: Mapping[str, Sequence[Hashable]] | None = None
+                      ) -> tuple[Any, str]:
     """Each agent's value over time from a replay's trajectory, with the reference x_r.
 
-    Normal agents are thin solid lines, leaders dashed green, misbehaving
+    Normal agents are thin solid lines (in their certificate set's colour
+    when ``sets`` names one: S1, S2 or C), leaders dashed green, misbehaving
     agents dotted red, and x_r solid black (a step function).
     """
     from matplotlib.lines import Line2D
@@ -324,14 +326,22 @@ def trajectory_figure(replay: Mapping[str, Any]) -> tuple[Any, str]:
     agents = list(trajectory["agents"])
     values = trajectory["values"]
     roles = {str(k): v for k, v in (trajectory.get("roles") or {}).items()}
+    in_set = {str(label): key for key in SET_ORDER for label in (sets or {}).get(key, ())}
     figure = _new_figure(8.0, 4.5)
     ax = figure.add_axes((0.09, 0.12, 0.88, 0.78))
-    styles = {"normal": dict(color="#0072B2", linestyle="-", linewidth=0.9, alpha=0.7, zorder=2),
+    normal = dict(color="#5A7FA8", linestyle="-", linewidth=0.9, alpha=0.7, zorder=2)
+    styles = {"normal": normal,
               "leader": dict(color="#009E73", linestyle="--", linewidth=1.2, alpha=0.9, zorder=3),
               "adversary": dict(color="#D62728", linestyle=":", linewidth=1.6, alpha=0.95, zorder=4)}
+    used_sets = []
     for column, agent in enumerate(agents):
         role = roles.get(str(agent), "normal")
-        ax.plot(steps, [row[column] for row in values], **styles.get(role, styles["normal"]))
+        style = dict(styles.get(role, normal))
+        if role == "normal" and str(agent) in in_set:
+            style["color"] = ROLE_COLOURS[in_set[str(agent)]]
+            if in_set[str(agent)] not in used_sets:
+                used_sets.append(in_set[str(agent)])
+        ax.plot(steps, [row[column] for row in values], **style)
     reference = sorted((int(step), float(value)) for step, value in replay.get("reference") or [])
     if reference:
         last = max(steps[-1] if steps else 0, int(replay.get("steps") or 0))
@@ -344,7 +354,11 @@ def trajectory_figure(replay: Mapping[str, Any]) -> tuple[Any, str]:
     ax.set_xlabel("step t")
     ax.set_ylabel("value x_i[t]")
     ax.grid(True, color="#E5E5E5", linewidth=0.6)
-    handles = [Line2D([], [], **styles["normal"], label="normal agent")]
+    handles = [Line2D([], [], **dict(normal, color=ROLE_COLOURS[key]), label=f"normal agent in {key}")
+               for key in sorted(used_sets, key=SET_ORDER.index)]
+    if any(role == "normal" and str(agent) not in in_set for agent, role in
+           ((agent, roles.get(str(agent), "normal")) for agent in agents)):
+        handles.append(Line2D([], [], **normal, label="normal agent"))
     if "leader" in roles.values():
         handles.append(Line2D([], [], **styles["leader"], label="leader"))
     if "adversary" in roles.values():
@@ -352,7 +366,8 @@ def trajectory_figure(replay: Mapping[str, Any]) -> tuple[Any, str]:
     if reference:
         handles.append(Line2D([], [], color="#000000", linewidth=2.0, label="reference x_r"))
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
-    figure.suptitle(f"replay: {replay.get('attack', '')} ({replay.get('behavior', '')} behaviour)", fontsize=11)
-    caption = ("values of every agent at each recorded step: normal agents solid blue, leaders dashed green, "
-               "misbehaving agents dotted red, the reference x_r solid black.")
+    # The attack's description can be long; the report's table holds it in full.
+    figure.suptitle(f"W-MSR replay with F = {replay.get('F', '?')}: every agent's value over time", fontsize=11)
+    caption = ("values of every agent at each recorded step: normal agents solid (coloured by their certificate "
+               "set), leaders dashed green, misbehaving agents dotted red, the reference x_r solid black.")
     return figure, caption

@@ -165,14 +165,15 @@ def _figure_entry(name: str, figure: Any, caption: str, files: dict[str, bytes],
             "uri": _data_uri(rendered["png"], "image/png")}
 
 
-def _replay_context(replay: Mapping[str, Any], D: Digraph, files: dict[str, bytes]) -> dict[str, Any]:
+def _replay_context(replay: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
+                    sets: Mapping[str, Any]) -> dict[str, Any]:
     from .figures import trajectory_figure
 
     measured = replay.get("measured") or {}
     facts = [("attack", str(replay.get("attack", ""))), ("F", str(replay.get("F", ""))),
-             ("misbehaving agents", "{" + ", ".join(str(x) for x in replay.get("adversaries") or []) + "}"),
+             ("misbehaving agents", _text(replay.get("adversaries") or []) if replay.get("adversaries") else "none"),
              ("their behaviour", str(replay.get("behavior", ""))),
-             ("leaders", "{" + ", ".join(str(x) for x in replay.get("leaders") or []) + "}"),
+             ("leaders", _text(replay.get("leaders")) if replay.get("leaders") else "none"),
              ("reference x_r", ", ".join(f"{v} from step {s}" for s, v in replay.get("reference") or []) or "none"),
              ("steps", str(replay.get("steps", "")))]
     def number(value: Any, digits: int = 6) -> str:
@@ -182,10 +183,22 @@ def _replay_context(replay: Mapping[str, Any], D: Digraph, files: dict[str, byte
               ("converged at step", number(measured.get("converged_step")) if measured.get("converged_step") is not None
                else "did not converge"),
               ("normal agents stayed in the hull of the initial values", "yes" if measured.get("in_hull") else "no")]
+    # Optional keys of the simulator's replay object, shown when present.
+    pinned = replay.get("pinned")
+    if isinstance(pinned, Mapping) and pinned:
+        facts.append(("agents held at fixed values", "; ".join(
+            f"{name} = {_text(entry.get('nodes', []))} at {entry.get('value')}" for name, entry in pinned.items()
+            if isinstance(entry, Mapping))))
+    model = replay.get("adversary_model")
+    if isinstance(model, Mapping) and model:
+        facts.append(("adversaries fit the models", f"F-total: {'yes' if model.get('f_total') else 'no'}, "
+                                                    f"F-local: {'yes' if model.get('f_local') else 'no'}"))
+    if replay.get("note"):
+        facts.append(("note", str(replay["note"])))
     context: dict[str, Any] = {"facts": facts, "failure_shown": bool(replay.get("failure_shown")),
                                "failure": replay.get("failure") or ""}
     if replay.get("trajectory") and replay["trajectory"].get("steps"):
-        figure, caption = trajectory_figure(replay)
+        figure, caption = trajectory_figure(replay, sets)
         context["figure"] = _figure_entry("trajectory", figure, caption, files, "trajectories of the replay")
     return context
 
@@ -222,7 +235,7 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
         "tables": set_tables(explanation, data["property"], params),
         "graph_figure": _figure_entry("graph", figure, caption, files, "the graph with the certificate sets coloured"),
         "stats": [(str(k), _text(v)) for k, v in (data.get("stats") or {}).items()],
-        "replay": _replay_context(replay, D, files) if replay else None,
+        "replay": _replay_context(replay, D, files, explanation.roles) if replay else None,
     }
     return context
 
