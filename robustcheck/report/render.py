@@ -129,6 +129,9 @@ def load_result_graph(data: Mapping[str, Any], base_dir: str | os.PathLike | Non
     path = Path(name)
     if not path.is_absolute() and not path.exists() and base_dir is not None and (Path(base_dir) / path).exists():
         path = Path(base_dir) / path
+    if not path.exists():
+        raise GraphInputError(name, "no such file: the result names this graph file, relative to the directory it "
+                                    "was computed in; run from there, or give the graph with --graph FILE")
     loaded = load_graph(path, graph.get("format"), undirected=bool(graph.get("undirected", False)))
     D = loaded.digraph
     if D.n != graph["nodes"] or ("edges" in graph and D.edge_count != graph["edges"]):
