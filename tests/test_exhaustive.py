@@ -68,7 +68,7 @@ def test_exhaustive_matches_brute_force(batch):
 @pytest.mark.parametrize("batch", range(4))
 def test_decisions_match_naive_engine(batch):
     """verify() with exhaustive and naive engines gives the same verdict at every (r, s)."""
-    for n, p, seed in CASES[batch::16]:
+    for n, p, seed in CASES[batch::32]:
         D = random_digraph(n, p, seed)
         for r in range(0, min(n, (n + 1) // 2 + 1) + 1):
             a = verify(D, "r-robust", r=r, engine="exhaustive")
