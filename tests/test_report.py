@@ -426,3 +426,13 @@ def test_changed_graph_file_is_detected(cli, tmp_path):
     write_graph(circulant(9, 3), graph, overwrite=True)
     res = cli("report", saved, "--out", tmp_path / "o")
     assert res.code == 2 and str(graph) in res.err and "changed" in res.err
+
+
+def test_command_line_without_report_does_not_load_matplotlib_or_jinja():
+    """matplotlib and Jinja2 are imported lazily: a plain verify never pays for them."""
+    code = ("import sys\nfrom robustcheck.cli import main\n"
+            f"main(['verify', {str(EXAMPLE)!r}, '--property', 'r-robust', '-r', '5'])\n"
+            "print('matplotlib' in sys.modules, 'jinja2' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                         env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout
+    assert out.strip().splitlines()[-1] == "False False"
