@@ -11,7 +11,9 @@ from ..engines import ENGINE_NAMES
 from ..properties import PROPERTIES
 from ..result import EXIT_CODES, Result
 from ..errors import InvalidParameter
-from ._common import add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from ._common import about_file, add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
+from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
+from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
 
 
@@ -27,26 +29,38 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
+                   "(see robustcheck replay); JSON gets the key 'replay'")
+    add_replay_arguments(p)
+    add_report_arguments(p)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
+    check_report_target(args)  # refuse an occupied --report directory before the search, not after
     D = loaded.digraph
-    S = parse_labels(D, args.set, "--set") if args.set is not None else None
-    if args.property not in ("strong", "tlf"):
-        if args.leaders is not None:
-            warn(f"--leaders is ignored for property {args.property}")
-        leaders = None
-    elif leaders is None:
-        raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
-                               "or mark nodes with the boolean attribute 'leader' in the file")
-    result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
-                    engine=args.engine, time_limit=args.time_limit)
+    check_replay_arguments(args)
+    with about_file(loaded.path):
+        S = parse_labels(D, args.set, "--set") if args.set is not None else None
+        if args.property not in ("strong", "tlf"):
+            if args.leaders is not None:
+                warn(f"--leaders is ignored for property {args.property}")
+            leaders = None
+        elif leaders is None:
+            raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
+                                   "or mark nodes with the boolean attribute 'leader' in the file")
+        result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
+                        engine=args.engine, time_limit=args.time_limit)
     result = with_source(result, loaded, argv)
+    replayed = replay_if_asked(args, D, result)
+    data = result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {})
+    write_cli_report(args, data, D)
     if args.json:
-        emit_json(result.to_dict())
+        emit_json(data)
     else:
         sys.stdout.write(format_result(result, D))
+        if replayed is not None:
+            sys.stdout.write(format_replay(replayed))
     return EXIT_CODES[result.verdict]
 
 
