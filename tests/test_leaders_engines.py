@@ -99,3 +99,31 @@ def test_union_closure_on_enumerated_counterexamples():
         for A in found:
             for B in found:
                 assert is_cx(A | B)
+
+
+@pytest.mark.parametrize("engine", ["ilp:highs", "ilp:cbc", "sat"])
+def test_solver_engines_print_nothing_on_stdout(engine, tmp_path):
+    """Library code never prints: in a fresh process (HiGHS prints its banner once per
+    process, from C), --json output is exactly one JSON object."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+    from robustcheck.io import write_graph
+
+    path = tmp_path / "g.json"
+    write_graph(random_digraph(7, 0.6, 9), path)
+    out = subprocess.run(
+        [sys.executable, "-m", "robustcheck", "verify", str(path), "--property", "tlf", "-F", "1",
+         "--leaders", "0,1,2", "--engine", engine, "--json"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )
+    assert out.returncode in (0, 1), out.stderr
+    assert json.loads(out.stdout)["engine"] == engine
+    design = subprocess.run(
+        [sys.executable, "-m", "robustcheck", "leaders", str(path), "--property", "strong", "-r", "2", "--json"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )
+    assert design.returncode in (0, 1), design.stderr
+    assert json.loads(design.stdout)["property"] == "strong"
