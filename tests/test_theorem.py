@@ -60,7 +60,7 @@ def test_paper_example_is_tlf_robust(engine):
     assert result.verdict is Verdict.HOLDS
 
 
-@pytest.mark.parametrize("engine", ["peel", "sat", "ilp:highs", "ilp:cbc"])
+@pytest.mark.parametrize("engine", ["peel", "exhaustive", "sat", "ilp:highs", "ilp:cbc"])
 @pytest.mark.parametrize("name", ["fig2_n30_k15", "fig3_n30_k12"])
 def test_paper_simulation_networks_are_strongly_7_robust(name, engine):
     """Paper simulations (Figs. 2-3, F = 3): C_30(1..15) and C_30(1..12) with leaders {22..28}

@@ -8,7 +8,7 @@ from dataclasses import replace
 
 from ..design import LeaderDesign, minimum_leaders
 from ..errors import InvalidParameter
-from ._common import add_graph_arguments, command_line, emit_json, load_from_args, parse_labels, time_limit
+from ._common import add_graph_arguments, command_line, emit_json, load_from_args, parse_labels, time_limit, warn
 
 __all__ = ["add_parser", "run", "format_design", "EXIT_STATUS"]
 
@@ -77,6 +77,10 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         raise InvalidParameter("--property strong needs -r")
     if args.property == "tlf" and args.F is None:
         raise InvalidParameter("--property tlf needs -F")
+    if args.property == "strong" and args.F is not None:
+        warn("-F is ignored for --property strong")
+    if args.property == "tlf" and args.r is not None:
+        warn("-r is ignored for --property tlf")
     fixed = parse_labels(D, args.fixed, "--fixed") if args.fixed is not None else []
     candidates = parse_labels(D, args.candidates, "--candidates") if args.candidates is not None else None
     design = minimum_leaders(D, args.property, r=args.r if args.property == "strong" else None,

@@ -22,8 +22,8 @@ from .base import Deadline, Search
 
 __all__ = ["MAX_FOLLOWERS", "counterexamples"]
 
-#: Largest number of non-leaders the engine enumerates (2^22 subsets, ~100 MB).
-MAX_FOLLOWERS = 22
+#: Largest number of non-leaders the engine enumerates (2^24 subsets: about 0.3 GiB peak, seconds).
+MAX_FOLLOWERS = 24
 
 ENGINE = define_engine("exhaustive", "exact search over all subsets (bitmask DP, n·2^n), n <= 24")
 
@@ -61,7 +61,7 @@ def counterexamples(D: Digraph, leaders: frozenset[int], threshold: int, barred:
             continue
         inside_mask = np.uint32(sum(1 << bit[j] for j in D.in_neighbors[i] if j in bit))
         # |V_i \ C| = |V_i| - |V_i ∩ C|, since C never holds leaders
-        outside = len(D.in_neighbors[i]) - np.bitwise_count(subsets & inside_mask).astype(np.int64)
+        outside = np.int16(len(D.in_neighbors[i])) - np.bitwise_count(subsets & inside_mask).astype(np.int16)
         reachable |= member & (outside >= threshold)
     flags = ~reachable
     flags[0] = False  # C must be nonempty
