@@ -198,18 +198,22 @@ def minimal_counterexample(problem: _Problem, leaders: frozenset[int], C: list[i
             current = smaller
 
 
-def greedy_leaders(problem: _Problem, fixed: frozenset[int], allowed: frozenset[int]) -> frozenset[int] | None:
+def greedy_leaders(problem: _Problem, fixed: frozenset[int], allowed: frozenset[int],
+                   deadline: Deadline | None = None) -> frozenset[int] | None:
     """A valid leader set by greedy addition then pruning (an upper bound, not a minimum).
 
     While the largest counterexample C remains, add the allowed node of C
     (or, for TLF, of C's in-neighbours) with the most out-neighbours in C.
     Then drop added leaders, last first, whenever the rest stays valid.
-    Returns None when even ``fixed ∪ allowed`` fails.
+    Returns None when even ``fixed ∪ allowed`` fails, or when the deadline
+    expires first.
     """
     D = problem.D
     leaders = set(fixed)
     added: list[int] = []
     while True:
+        if deadline is not None and deadline.expired():
+            return None
         _, C = problem.holds(frozenset(leaders))
         if not C:
             break
@@ -223,6 +227,8 @@ def greedy_leaders(problem: _Problem, fixed: frozenset[int], allowed: frozenset[
         leaders.add(best)
         added.append(best)
     for j in reversed(added):
+        if deadline is not None and deadline.expired():
+            break  # what is left is valid, just not pruned
         trial = frozenset(leaders - {j})
         if problem.holds(trial)[1] == []:
             leaders.discard(j)
@@ -368,10 +374,14 @@ def minimum_leaders(
         return finish("infeasible", None, 0, None, None, None, [],
                       _labels(D, C_all), {"note": "even the fixed leaders plus every candidate fail"})
 
-    greedy = greedy_leaders(problem, fixed_set, allowed)
-    assert greedy is not None  # everyone works, so the greedy terminates with a valid set
-    greedy_info = {"leaders": _labels(D, greedy), "size": len(greedy), "note": "greedy: an upper bound only"}
-    best = greedy
+    greedy = greedy_leaders(problem, fixed_set, allowed, deadline)
+    if greedy is None:
+        # Everyone works, so only the deadline stops the greedy; the full set is a valid upper bound.
+        greedy_info = None
+        best = everyone
+    else:
+        greedy_info = {"leaders": _labels(D, greedy), "size": len(greedy), "note": "greedy: an upper bound only"}
+        best = greedy
 
     model = pulp.LpProblem("minimum_leaders", pulp.LpMinimize)
     y = {i: new_variable(model, f"y_{i}", cat="Binary") for i in range(D.n)}

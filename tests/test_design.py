@@ -145,3 +145,19 @@ def test_leaders_command_validates_input(cli, tmp_path):
     assert bad.code == 2 and "9" in bad.err and bad.out == ""
     with pytest.raises(InvalidParameter):
         minimum_leaders(random_digraph(4, 0.5, 2), "r-robust", r=1)
+
+
+def test_time_limit_reports_proved_bounds(cli, tmp_path):
+    """With a short limit the answer is 'unknown' with lower <= upper (exit 3), or 'optimal'
+    (exit 0) on a fast machine; either way the set returned is valid."""
+    D = random_digraph(40, 0.3, 40)
+    path = tmp_path / "g.json"
+    write_graph(D, path)
+    res = cli("leaders", path, "--property", "strong", "-r", "8", "--time-limit", "0.5", "--json")
+    data = res.json()
+    assert res.code == {"optimal": 0, "unknown": 3}[data["status"]]
+    assert data["lower"] <= data["upper"] == data["size"]
+    if data["status"] == "unknown":
+        assert data["lower"] < data["upper"]
+    L = D.indices(data["leaders"])
+    assert defs.is_strong_order(D, 8, L, [D.index[v] for v in data["certificate"]["order"]])
