@@ -7,8 +7,8 @@ A direct transcription of the definitions (DEFINITIONS.md, section
 * C is not r-reachable: for each follower i,
   ``|V_i ∩ L| + sum_{j in V_i \\ L} (1 - x_j) <= r - 1 + M_i (1 - x_i)``:
   when i is in C its in-neighbours outside C (the leaders and the followers
-  not in C) number at most r-1. ``M_i = |V_i|`` makes the row void when i is
-  out;
+  not in C) number at most r-1. ``M_i = |V_i| + 1`` makes the row void when
+  i is out (the left side is at most |V_i|, the right side at least |V_i|);
 * TLF with parameter F: the same with r = 2F+1, and ``x_i = 0`` for a
   follower with |V_i ∩ L| >= F+1.
 
@@ -123,7 +123,8 @@ def counterexample_model(D: Digraph, leaders: frozenset[int], threshold: int, ba
         if i in barred:
             problem += x[i] == 0, f"leader_fed_{i}"
             continue
-        big_m = len(D.in_neighbors[i])
+        # |V_i| + 1 voids the row when i is out of C even for r = 0 (right side -1 + M)
+        big_m = len(D.in_neighbors[i]) + 1
         leader_sources = len(D.in_neighbors[i] & leaders)
         outside = pulp.lpSum(1 - x[j] for j in D.in_neighbors[i] if j in x)
         problem += leader_sources + outside <= threshold - 1 + big_m * (1 - x[i]), f"not_reaching_{i}"
