@@ -50,6 +50,7 @@ pass. See :func:`largest_strong_r`.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -90,14 +91,18 @@ class Arrays:
         return np.bincount(self.targets[members[sources]], minlength=self.n)
 
 
+#: Digraph -> its Arrays; weak, so a cached graph is freed with its digraph.
+_ARRAYS: "weakref.WeakKeyDictionary[Digraph, Arrays]" = weakref.WeakKeyDictionary()
+
+
 def arrays(D: Digraph) -> Arrays:
-    """The out-arc arrays of ``D`` (cached on the digraph object)."""
-    cached = D.__dict__.get("_peel_arrays")
+    """The out-arc arrays of ``D``, built once per digraph (linear time)."""
+    cached = _ARRAYS.get(D)
     if cached is None:
         receivers = np.repeat(np.arange(D.n, dtype=np.int64), np.array(D.in_degrees, dtype=np.int64))
         sources = np.fromiter((j for s in D.in_neighbors for j in s), dtype=np.int64, count=len(receivers))
         cached = Arrays.from_arcs(D.n, sources, receivers)
-        object.__setattr__(D, "_peel_arrays", cached)  # a derived cache; D stays immutable in meaning
+        _ARRAYS[D] = cached
     return cached
 
 
