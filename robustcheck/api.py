@@ -160,6 +160,8 @@ def _bisect(D: Digraph, engine_name: str, quantity: str, deadline: Deadline, low
     """
     property_name, key = QUANTITIES[quantity]
     engine = resolve_engine(engine_name, D, property_name)
+    if "leaders" in params:  # optimize takes leader indices; make_property takes labels
+        params = {**params, "leaders": [D.labels[i] for i in params["leaders"]]}
     witness = None
     while low < high and not deadline.expired():
         mid = (low + high + 1) // 2
