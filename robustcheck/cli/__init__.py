@@ -20,6 +20,9 @@ __all__ = ["main", "COMMANDS"]
 COMMANDS = {
     "verify": "verify",
     "measure": "measure",
+    "generate": "generate",
+    "regress": "regress",
+    "sweep": "sweep",
 }
 
 

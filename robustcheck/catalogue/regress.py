@@ -1,0 +1,98 @@
+"""Re-verify every expectation of an instance catalogue.
+
+:func:`discover` finds the instance files under a directory and reads their
+expectations; :func:`run_regression` checks each expectation as one task on a
+``concurrent.futures`` executor (local processes or Dask, see
+:mod:`robustcheck.catalogue.executor`) and returns one
+:class:`~robustcheck.catalogue.expectations.Outcome` per check. Nothing is
+skipped silently: a file that cannot be read or whose expectations are
+malformed, and a check that no engine can decide, are ``error`` outcomes.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import GraphInputError, RobustcheckError
+from ..io import load_graph
+from .executor import run_tasks
+from .expectations import Outcome, check_expectation, parse_expectations
+
+__all__ = ["INSTANCE_SUFFIXES", "Discovered", "discover", "run_check", "run_regression", "summarise", "exit_status"]
+
+#: File types that can carry expectations (graph attributes survive only in these).
+INSTANCE_SUFFIXES = (".graphml", ".json")
+
+
+@dataclass(frozen=True)
+class Discovered:
+    """What :func:`discover` found: the checks to run, files that failed to load, files with no expectations."""
+
+    tasks: list[tuple[str, int, str]]  # (path, position, check description)
+    errors: list[Outcome]
+    plain_graphs: list[str]
+
+
+def _instance_files(root: Path) -> list[Path]:
+    if root.is_file():
+        return [root]
+    if not root.is_dir():
+        raise GraphInputError(str(root), "no such file or directory")
+    return sorted(p for p in root.rglob("*") if p.is_file() and p.suffix.lower() in INSTANCE_SUFFIXES)
+
+
+def discover(*roots: str | os.PathLike) -> Discovered:
+    """Every expectation in the graph files under ``roots`` (files or directories, searched recursively)."""
+    tasks, errors, plain = [], [], []
+    for root in roots:
+        for path in _instance_files(Path(root)):
+            name = str(path)
+            try:
+                loaded = load_graph(name)
+                checks = parse_expectations(name, loaded.attributes)
+            except RobustcheckError as error:
+                errors.append(Outcome(instance=name, id="-", check="load", expected=None, found=None,
+                                      status="error", message=str(error)))
+                continue
+            if checks is None:
+                plain.append(name)
+                continue
+            tasks.extend((name, position, check.describe()) for position, check in enumerate(checks))
+    return Discovered(tasks, errors, plain)
+
+
+def run_check(path: str, position: int, engine: str, time_limit: float | None) -> dict:
+    """One task: re-check expectation number ``position`` of ``path`` (runs on a worker)."""
+    loaded = load_graph(path)
+    check = parse_expectations(path, loaded.attributes)[position]
+    outcome = check_expectation(path, loaded.digraph, loaded.leaders, check, engine=engine, time_limit=time_limit)
+    return outcome.to_dict()
+
+
+def run_regression(discovered: Discovered, executor, *, engine: str = "auto", time_limit: float | None = None,
+                   progress: Callable[[int, int], None] | None = None) -> list[Outcome]:
+    """Run every discovered check on ``executor``; load errors come first, then checks in file order."""
+    tasks = [(path, position, engine, time_limit) for path, position, _ in discovered.tasks]
+    results = run_tasks(executor, run_check, tasks, progress=progress)
+    return list(discovered.errors) + [Outcome(**result) for result in results]
+
+
+def summarise(outcomes: list[Outcome]) -> dict[str, int]:
+    """Counts per status (every status present, zero or not)."""
+    counts = {"pass": 0, "mismatch": 0, "unknown": 0, "error": 0}
+    for outcome in outcomes:
+        counts[outcome.status] += 1
+    return counts
+
+
+def exit_status(outcomes: list[Outcome]) -> int:
+    """1 on any mismatch; else 3 when a check stayed unknown or could not run; else 0."""
+    counts = summarise(outcomes)
+    if counts["mismatch"]:
+        return 1
+    if counts["unknown"] or counts["error"]:
+        return 3
+    return 0

@@ -1,0 +1,112 @@
+"""``robustcheck sweep theorem3|theorem4``: check the paper's circulant theorems against an exact engine.
+
+Exit status: 0 when no configuration contradicts the theorem and every one
+was decided; 1 when one contradicts it (printed with its counterexample);
+3 when none contradicts it but some stayed undecided; 2 on a usage error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+from ..errors import InvalidParameter
+from ._common import command_line, emit_json, warn
+from ._progress import ProgressBar
+from .regress import add_executor_arguments
+
+__all__ = ["add_parser", "run", "parse_range"]
+
+
+def parse_range(text: str) -> list[int]:
+    """``3..40`` or ``0,1,3`` or ``5`` -> a sorted list of integers."""
+    values: set[int] = set()
+    try:
+        for token in text.split(","):
+            low, sep, high = token.strip().partition("..")
+            values.update(range(int(low), int(high) + 1) if sep else [int(low)])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a range such as 3..40 or a list such as 0,1,3, got {text!r}")
+    if not values:
+        raise argparse.ArgumentTypeError(f"the range {text!r} is empty")
+    return sorted(values)
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("sweep", help="check Theorem 3 / Theorem 4 of the paper on many circulant configurations",
+                       description="Enumerate (small n) or sample (n, k, F, leader set) configurations of k-circulant "
+                                   "digraphs (theorem3) or undirected circulants (theorem4), decide strong "
+                                   "(2F+1)-robustness and TLF robustness exactly, and count where the window "
+                                   "condition is not necessary. Writes a markdown report.")
+    p.add_argument("theorem", choices=["theorem3", "theorem4"])
+    p.add_argument("--n", type=parse_range, required=True, metavar="RANGE", help="numbers of agents, e.g. 3..40")
+    p.add_argument("--F", type=parse_range, default=[0, 1, 2], metavar="RANGE",
+                   help="values of F (default 0..2); only F with 2F+1 <= n are swept")
+    p.add_argument("--samples", type=int, metavar="K",
+                   help="for n above --enumerate-max, sample K leader sets per (n, k) (default: enumerate every n)")
+    p.add_argument("--enumerate-max", type=int, default=10, metavar="N",
+                   help="with --samples, still enumerate every leader set for n <= N (default 10)")
+    p.add_argument("--seed", type=int, default=0, help="seed for the sampled leader sets (default 0)")
+    p.add_argument("--report", metavar="FILE", help="markdown report (default reports/THEOREM.md; '-' for none)")
+    p.add_argument("--force", action="store_true", help="replace an existing report")
+    add_executor_arguments(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+
+
+def run(args: argparse.Namespace, argv: list[str]) -> int:
+    from ..catalogue.executor import open_executor
+    from ..catalogue.sweep import format_report, plan_tasks, run_sweep
+
+    if args.samples is not None and args.samples < 1:
+        raise InvalidParameter(f"--samples must be at least 1 (got {args.samples})")
+    if args.samples is None and max(args.n) > 20:
+        raise InvalidParameter(f"enumerating every leader set for n = {max(args.n)} is 2^n work per (n, k); "
+                               "pass --samples K")
+    report = args.report if args.report is not None else os.path.join("reports", f"{args.theorem}.md")
+    if report != "-" and os.path.exists(report) and not args.force:
+        raise InvalidParameter(f"{report} already exists; not overwriting it (pass --force, or --report FILE)")
+    tasks = plan_tasks(args.theorem, args.n, args.F, samples=args.samples, enumerate_max=args.enumerate_max,
+                       seed=args.seed, engine=args.engine, time_limit=args.time_limit)
+    enumerated = {}
+    for n in sorted({task[1] for task in tasks}):
+        sampled = args.samples is not None and n > args.enumerate_max
+        enumerated[n] = f"{args.samples} sampled per k" if sampled else "all"
+    bar = ProgressBar(f"sweep {args.theorem}", force=args.progress)
+    try:
+        with open_executor(args.workers, args.dask) as executor:
+            result = run_sweep(args.theorem, tasks, executor, progress=bar)
+    finally:
+        bar.close()
+    contradictions = result.problems("contradiction")
+    unchecked = result.problems("unchecked")
+    gaps = result.problems("gap")
+    status = 1 if contradictions else 3 if unchecked else 0
+    if report != "-":
+        os.makedirs(os.path.dirname(report) or ".", exist_ok=True)
+        with open(report, "w", encoding="utf-8") as handle:
+            handle.write(format_report(result, command=command_line(argv), enumerated=enumerated))
+    if args.json:
+        emit_json({"command": command_line(argv), "exit": status, "configurations": len(result.rows),
+                   "report": None if report == "-" else report,
+                   "contradictions": [dict(row, property=name) for name, row in contradictions],
+                   "gaps": {name: sum(1 for prop, _ in gaps if prop == name) for name in ("strong", "tlf")},
+                   "unchecked": [dict(row, property=name) for name, row in unchecked[:20]],
+                   "unchecked_count": len(unchecked)})
+        return status
+    for name, row in contradictions:
+        print(f"CONTRADICTION {args.theorem} {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']} "
+              f"window {row[name].get('P_L')} but the property fails; certificate {json.dumps(row[name]['certificate'])}")
+    for name, row in unchecked[:10]:
+        print(f"UNCHECKED {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']}: "
+              f"{row[name].get('message', row[name]['verdict'])}")
+    if len(unchecked) > 10:
+        print(f"... and {len(unchecked) - 10} more unchecked")
+    gap_counts = {name: sum(1 for prop, _ in gaps if prop == name) for name in ("strong", "tlf")}
+    print(f"{args.theorem}: {len(result.rows)} configurations (n, k, F, L); {len(contradictions)} contradictions, "
+          f"{len(unchecked)} unchecked; robust without the window condition: strong {gap_counts['strong']}, "
+          f"tlf {gap_counts['tlf']}" + (f"; report {report}" if report != "-" else ""))
+    if unchecked and not contradictions:
+        warn("some configurations were not decided; raise --time-limit or use an engine that handles this size")
+    return status
