@@ -230,6 +230,16 @@ def format_report(result: SweepResult, *, command: str, enumerated: dict[int, st
         lines.append(f"| {title} | {t['configs']} | {t['window']} | {t['holds']} | {t['gap']} | "
                      f"{t['contradiction']} | {t['unchecked']} |")
     lines.append("")
+    if not undirected:
+        lines += [
+            "For k-circulant digraphs the strong window condition is also necessary when L is a proper subset, "
+            "which is why the strong gap count above is zero: the in-neighbours of agent i are exactly the run "
+            "i-k, ..., i-1 of k consecutive agents, so if no run of at most k agents holds 2F+1 leaders, no "
+            "follower has 2F+1 in-neighbours outside C = V \\ L, and C is a counterexample. Undirected "
+            "circulants have no such argument (the neighbourhood i-k..i+k is not a run of k agents), and "
+            "neither has TLF robustness.",
+            "",
+        ]
     for kind, heading in (("contradiction", "Contradictions (with counterexamples)"),
                           ("gap", "Smallest gap examples (robust although the window condition fails)")):
         problems = result.problems(kind)
