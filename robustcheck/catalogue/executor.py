@@ -30,7 +30,8 @@ def default_workers() -> int:
 
 
 @contextmanager
-def open_executor(workers: int | None = None, dask: str | None = None) -> Iterator[Executor]:
+def open_executor(workers: int | None = None, dask: str | None = None,
+                  connect_timeout: float = 10.0) -> Iterator[Executor]:
     """An executor for the tasks: local processes, or a Dask cluster at ``dask``.
 
     Parameters
@@ -41,6 +42,8 @@ def open_executor(workers: int | None = None, dask: str | None = None) -> Iterat
         Ignored with ``dask``.
     dask
         A scheduler address such as ``tcp://10.0.0.5:8786``.
+    connect_timeout
+        Seconds to wait for the scheduler.
 
     Raises
     ------
@@ -53,7 +56,7 @@ def open_executor(workers: int | None = None, dask: str | None = None) -> Iterat
         except ImportError:
             raise InvalidParameter("--dask needs dask.distributed: pip install 'robustcheck[dask]'") from None
         try:
-            client = Client(dask, timeout="10s")
+            client = Client(dask, timeout=f"{connect_timeout}s")
         except (OSError, TimeoutError) as error:
             raise InvalidParameter(f"cannot reach the Dask scheduler at {dask}: {error}") from None
         try:

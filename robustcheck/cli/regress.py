@@ -51,7 +51,7 @@ def format_table(outcomes) -> str:
     rows = [("status", "instance", "check", "expected", "found", "engine", "seconds")]
     for o in outcomes:
         found = "-" if o.found is None else _short(o.found, 12)
-        rows.append((o.status.upper() if o.status != "pass" else "pass", o.instance, o.check, _short(o.expected, 12),
+        rows.append((o.status, o.instance, o.check, _short(o.expected, 12),
                      found, o.engine or "-", f"{o.seconds:.2f}"))
     widths = [max(len(str(row[c])) for row in rows) for c in range(len(rows[0]))]
     lines = ["  ".join(str(cell).ljust(width) for cell, width in zip(row, widths)).rstrip() for row in rows]
