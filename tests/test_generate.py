@@ -112,3 +112,12 @@ def test_cli_expectation_round_trips(cli, tmp_path):
     assert cli("generate", "complete", "-n", "5", "--expect", check, "-o", out).code == 0
     res = cli("regress", out, "--workers", "1", "--json")
     assert res.code == 0 and res.json()["counts"]["pass"] == 1
+
+
+def test_cli_catalogue_writes_every_entry_and_then_refuses(cli, tmp_path):
+    from robustcheck.catalogue.manifest import CATALOGUE
+
+    assert cli("generate", "catalogue", "-o", tmp_path).code == 0
+    assert len(list(tmp_path.rglob("*.graphml"))) == len(CATALOGUE)
+    res = cli("generate", "catalogue", "-o", tmp_path)
+    assert res.code == 2 and "--force" in res.err

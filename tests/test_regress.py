@@ -146,3 +146,12 @@ def test_an_unreachable_dask_scheduler_is_an_invalid_parameter():
     with pytest.raises(InvalidParameter, match="cannot reach the Dask scheduler"):
         with open_executor(dask="tcp://127.0.0.1:9", connect_timeout=1):
             pass
+
+
+def test_a_time_limit_gives_unknown_never_a_verdict(cli):
+    """r(D) of the 20-node paper graph cannot be settled in a microsecond: bounds only, exit 3."""
+    res = cli("regress", INSTANCES / "paper/fig1_n20_k15.graphml", "--time-limit", "0.000001", "--workers", "1",
+              "--json")
+    data = res.json()
+    assert res.code == 3 and data["counts"]["unknown"] == len(data["checks"])
+    assert all(check["certificate"] is None for check in data["checks"] if check["found"] == "unknown")
