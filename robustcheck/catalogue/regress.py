@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import GraphInputError, RobustcheckError
+from ..graph import Digraph
 from ..io import load_graph
 from .executor import run_tasks
-from .expectations import Outcome, check_expectation, parse_expectations
+from .expectations import Expectation, Outcome, check_expectation, parse_expectations
 
 __all__ = ["INSTANCE_SUFFIXES", "Discovered", "discover", "run_check", "run_regression", "summarise", "exit_status"]
 
@@ -31,7 +32,7 @@ INSTANCE_SUFFIXES = (".graphml", ".json")
 class Discovered:
     """What :func:`discover` found: the checks to run, files that failed to load, files with no expectations."""
 
-    tasks: list[tuple[str, int, str]]  # (path, position, check description)
+    tasks: list[tuple[str, Digraph, tuple | None, Expectation]]  # (path, graph, file leaders, check)
     errors: list[Outcome]
     plain_graphs: list[str]
 
@@ -60,22 +61,25 @@ def discover(*roots: str | os.PathLike) -> Discovered:
             if checks is None:
                 plain.append(name)
                 continue
-            tasks.extend((name, position, check.describe()) for position, check in enumerate(checks))
+            leaders = tuple(loaded.leaders) if loaded.leaders is not None else None
+            tasks.extend((name, loaded.digraph, leaders, check) for check in checks)
     return Discovered(tasks, errors, plain)
 
 
-def run_check(path: str, position: int, engine: str, time_limit: float | None) -> dict:
-    """One task: re-check expectation number ``position`` of ``path`` (runs on a worker)."""
-    loaded = load_graph(path)
-    check = parse_expectations(path, loaded.attributes)[position]
-    outcome = check_expectation(path, loaded.digraph, loaded.leaders, check, engine=engine, time_limit=time_limit)
-    return outcome.to_dict()
+def run_check(path: str, D: Digraph, leaders: tuple | None, check: Expectation, engine: str,
+              time_limit: float | None) -> dict:
+    """One task: re-check one expectation (runs on a worker).
+
+    The task carries the graph itself, not the file name, so workers of a
+    Dask cluster need no access to the catalogue's file system.
+    """
+    return check_expectation(path, D, leaders, check, engine=engine, time_limit=time_limit).to_dict()
 
 
 def run_regression(discovered: Discovered, executor, *, engine: str = "auto", time_limit: float | None = None,
                    progress: Callable[[int, int], None] | None = None) -> list[Outcome]:
     """Run every discovered check on ``executor``; load errors come first, then checks in file order."""
-    tasks = [(path, position, engine, time_limit) for path, position, _ in discovered.tasks]
+    tasks = [(path, D, leaders, check, engine, time_limit) for path, D, leaders, check in discovered.tasks]
     results = run_tasks(executor, run_check, tasks, progress=progress)
     return list(discovered.errors) + [Outcome(**result) for result in results]
 
