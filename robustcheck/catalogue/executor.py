@@ -11,7 +11,7 @@ import them), and their arguments and results plain picklable data.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from contextlib import contextmanager
 from typing import Any
@@ -92,8 +92,3 @@ def run_tasks(executor: Executor, function: Callable[..., Any], tasks: Sequence[
             progress(done, len(tasks))
     return results
 
-
-def chunks(items: Iterable[Any], size: int) -> list[list[Any]]:
-    """``items`` in consecutive lists of at most ``size`` (the last may be shorter)."""
-    items = list(items)
-    return [items[i:i + size] for i in range(0, len(items), size)]
