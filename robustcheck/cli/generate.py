@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
 from ..errors import InvalidParameter
 from ._common import command_line, emit_json, parse_labels

@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 
 from ..errors import InvalidParameter
 from ._common import command_line, emit_json, warn
