@@ -133,3 +133,50 @@ def test_readme_documents_every_key_of_the_schema():
                 "strong_r", "tlf_F"):
         assert f"`{key}`" in readme
     assert Path(INSTANCES / "generate.sh").exists()
+
+
+def _greedy_order(D, name, param, L):
+    """Place followers one at a time while one meets the order condition; None when stuck.
+
+    If it gets stuck, the remaining followers C are a counterexample (no node
+    of C meets the condition), so for these properties the greedy order
+    exists exactly when the property holds.
+    """
+    placed, order = set(L), []
+    remaining = [i for i in range(D.n) if i not in placed]
+    while remaining:
+        for i in remaining:
+            if name == "strong":
+                ok = len(D.in_neighbors[i] & placed) >= param
+            else:
+                ok = len(D.in_neighbors[i] & L) >= param + 1 or len(D.in_neighbors[i] & placed) >= 2 * param + 1
+            if ok:
+                order.append(i)
+                placed.add(i)
+                remaining.remove(i)
+                break
+        else:
+            return None
+    return order
+
+
+def _holds_checks():
+    for entry in CATALOGUE:
+        for check in entry.checks:
+            if check.get("property") in ("strong", "tlf") and check["expect"] == "holds":
+                yield pytest.param(entry, check, id=f"{entry.name}:{check['id']}")
+
+
+@pytest.mark.parametrize("entry,check", list(_holds_checks()))
+def test_every_holds_expectation_has_an_order_certificate(entry, check):
+    """Independent of every engine, so it covers the n = 30..60 instances too (paper Sec. 6 and Theorems 3, 4):
+    an order of the followers accepted by the trusted order checkers proves the property."""
+    from robustcheck import definitions as defs
+
+    D = entry_graph(entry)
+    L = frozenset(D.indices(entry.leaders))
+    param = check["r"] if check["property"] == "strong" else check["F"]
+    order = _greedy_order(D, check["property"], param, L)
+    assert order is not None
+    checker = defs.is_strong_order if check["property"] == "strong" else defs.is_tlf_order
+    assert checker(D, param, L, order)
