@@ -155,3 +155,19 @@ def test_a_time_limit_gives_unknown_never_a_verdict(cli):
     data = res.json()
     assert res.code == 3 and data["counts"]["unknown"] == len(data["checks"])
     assert all(check["certificate"] is None for check in data["checks"] if check["found"] == "unknown")
+
+
+def test_an_engine_with_a_bad_certificate_fails_the_run(monkeypatch, tmp_path):
+    """A certificate the definitions reject is a regression of the tool: status mismatch, exit 1."""
+    from robustcheck.catalogue import expectations
+    from robustcheck.errors import InternalError
+
+    def broken(*args, **kwargs):
+        raise InternalError("engine returned a counterexample that is not one")
+
+    monkeypatch.setattr(expectations.api, "verify", broken)
+    path = _instance(tmp_path / "k4.graphml", complete(4), [
+        {"id": "r2", "property": "r-robust", "r": 2, "expect": "holds", "source": SOURCE}])
+    with open_executor(workers=1) as executor:
+        [outcome] = run_regression(discover(path), executor)
+    assert outcome.status == "mismatch" and "not one" in outcome.message and exit_status([outcome]) == 1

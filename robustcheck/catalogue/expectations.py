@@ -32,7 +32,7 @@ from typing import Any
 from .. import api
 from .. import definitions as defs
 from ..engines import Deadline
-from ..errors import EngineUnavailable, GraphInputError, RobustcheckError
+from ..errors import EngineUnavailable, GraphInputError, InternalError, RobustcheckError
 from ..graph import Digraph
 from ..properties import make_property
 from ..result import Verdict
@@ -181,7 +181,8 @@ class Outcome:
     """What re-checking one expectation found (JSON-ready through :meth:`to_dict`).
 
     ``status`` is ``pass`` (proved equal to the expectation), ``mismatch``
-    (proved different, with ``certificate``), ``unknown`` (a time limit left
+    (proved different, with ``certificate``; also an engine whose certificate
+    the definitions reject), ``unknown`` (a time limit left
     it open) or ``error`` (it could not be checked: no engine, bad parameters,
     a stored certificate that does not check).
     """
@@ -263,6 +264,10 @@ def check_expectation(instance: str, D: Digraph, file_leaders: Sequence[Hashable
         if check.kind == "verdict":
             return _check_verdict(base, D, check, leaders if needs_leaders else None, engine, time_limit)
         return _check_value(base, D, check, leaders if needs_leaders else None, engine, time_limit)
+    except InternalError as error:
+        # an engine answered with a certificate the definitions reject: that is a
+        # regression of the tool itself, so it fails the run like a mismatch
+        return Outcome(**base, found="internal error", status="mismatch", message=str(error))
     except RobustcheckError as error:
         return Outcome(**base, found=None, status="error", message=str(error))
 

@@ -61,7 +61,9 @@ def format_table(outcomes) -> str:
 def format_problems(outcomes) -> str:
     lines = []
     for o in outcomes:
-        if o.status == "mismatch":
+        if o.status == "mismatch" and o.message:
+            lines.append(f"MISMATCH {o.instance} [{o.id}] {o.check}: {o.message}")
+        elif o.status == "mismatch":
             lines.append(f"MISMATCH {o.instance} [{o.id}] {o.check}: expected {o.expected}, found {o.found} "
                          f"(engine {o.engine}); certificate: {json.dumps(o.certificate, default=str)}")
         elif o.status in ("error", "unknown"):
