@@ -61,7 +61,7 @@ def format_table(outcomes) -> str:
 def format_problems(outcomes) -> str:
     lines = []
     for o in outcomes:
-        if o.status == "mismatch" and o.message:
+        if o.status == "mismatch" and o.found == "internal error":
             lines.append(f"MISMATCH {o.instance} [{o.id}] {o.check}: {o.message}")
         elif o.status == "mismatch":
             lines.append(f"MISMATCH {o.instance} [{o.id}] {o.check}: expected {o.expected}, found {o.found} "
