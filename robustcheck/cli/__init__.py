@@ -24,6 +24,7 @@ COMMANDS = {
     "simulate": "simulate",
     "replay": "replay",
     "paper": "paper",
+    "report": "report",
     "generate": "generate",
     "regress": "regress",
     "sweep": "sweep",

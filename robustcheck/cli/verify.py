@@ -13,6 +13,7 @@ from ..result import EXIT_CODES, Result
 from ..errors import InvalidParameter
 from ._common import about_file, add_graph_arguments, warn, command_line, emit_json, load_from_args, parse_labels, time_limit
 from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
+from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
 
 
@@ -31,10 +32,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
                    "(see robustcheck replay); JSON gets the key 'replay'")
     add_replay_arguments(p)
+    add_report_arguments(p)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
+    check_report_target(args)  # refuse an occupied --report directory before the search, not after
     D = loaded.digraph
     check_replay_arguments(args)
     with about_file(loaded.path):
@@ -50,8 +53,10 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
                         engine=args.engine, time_limit=args.time_limit)
     result = with_source(result, loaded, argv)
     replayed = replay_if_asked(args, D, result)
+    data = result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {})
+    write_cli_report(args, data, D)
     if args.json:
-        emit_json(result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {}))
+        emit_json(data)
     else:
         sys.stdout.write(format_result(result, D))
         if replayed is not None:
