@@ -13,8 +13,7 @@ import os
 
 from ..errors import InvalidParameter
 from ._common import command_line, emit_json, warn
-from ._progress import ProgressBar
-from .regress import add_executor_arguments
+from .regress import ProgressBar, add_executor_arguments
 
 __all__ = ["add_parser", "run", "parse_range"]
 
