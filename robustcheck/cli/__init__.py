@@ -25,6 +25,9 @@ COMMANDS = {
     "replay": "replay",
     "paper": "paper",
     "report": "report",
+    "generate": "generate",
+    "regress": "regress",
+    "sweep": "sweep",
     "leaders": "leaders",
     "theorem": "theorem",
 }
