@@ -74,6 +74,20 @@ def run_row(n: int, in_degree: int, seed: int) -> list[str]:
     return rows
 
 
+def circulant_row(n: int, k: int) -> list[str]:
+    """C_n(1..k) with the k leaders 0..k-1 and r = k: the peel frees one node at a time,
+    a cascade n - k deep (the worst case for round-based peeling, linear here)."""
+    in_neighbors = tuple(frozenset((i - a) % n for a in range(1, k + 1)) for i in range(n))
+    D = Digraph(labels=tuple(range(n)), in_neighbors=in_neighbors)
+    leaders = list(range(k))
+    arrays(D)
+    rows = []
+    for prop, params in (("strong", {"r": k}), ("tlf", {"F": (k - 1) // 2})):
+        result, seconds = timed(lambda: verify(D, prop, leaders=leaders, engine="peel", **params))
+        rows.append(f"| {n:,} (C_n(1..{k})) | {D.arc_count:,} | {prop} {params} | {result.verdict.value} | {seconds:.2f} |")
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="skip the 200,000-node row")
@@ -85,7 +99,8 @@ def main() -> None:
         "",
         f"Machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}. "
         "Command: `python benchmarks/bench_peel.py`.",
-        "Random digraphs, every node with 10 random in-neighbours; leaders a random 5 %.",
+        "Random digraphs, every node with 10 random in-neighbours; leaders a random 5 %. "
+        "Last rows: a circulant whose peel is one long cascade.",
         "Seconds are wall-clock for one `verify`/`optimize` call (engine + certificate re-check).",
         "",
         "| n | arcs | question | answer | seconds |",
@@ -94,6 +109,8 @@ def main() -> None:
     for n, degree in sizes:
         lines += run_row(n, degree, seed=n)
         print("\n".join(lines[-7:]), file=sys.stderr)
+    lines += circulant_row(20_000 if args.quick else 200_000, 10)
+    print("\n".join(lines[-2:]), file=sys.stderr)
     Path(args.output).write_text("\n".join(lines) + "\n")
     print(f"wrote {args.output}", file=sys.stderr)
 
