@@ -37,8 +37,10 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
         if result.property == "tlf":
             threshold = 2 * result.params["F"] + 1
         name = "r" if result.property != "tlf" else "2F+1"
-        lines.append("counterexample:" if result.property != "rs-robust" else
-                     "counterexample (neither set is fully r-reachable, and too few members reach):")
+        lines.append({
+            "rs-robust": "counterexample (neither set is fully r-reachable, and too few members reach):",
+            "tlf": "counterexample (no node of C has F+1 leader in-neighbours, and C is not (2F+1)-reachable):",
+        }.get(result.property, "counterexample:"))
         for key in ("S1", "S2", "C"):
             if key in cert:
                 lines.append(f"  {key} = {_labels(cert[key])}")
@@ -47,13 +49,21 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
                     for i in sorted(members):
                         outside = sorted(D.in_neighbors[i] - members)
                         relation = "<" if len(outside) < threshold else ">="
-                        lines.append(f"    {D.labels[i]}: in-neighbours outside {key} = "
-                                     f"{_labels(D.labels[j] for j in outside)}: {len(outside)} {relation} {name} = {threshold}")
+                        line = (f"    {D.labels[i]}: in-neighbours outside {key} = "
+                                f"{_labels(D.labels[j] for j in outside)}: {len(outside)} {relation} {name} = {threshold}")
+                        if result.property == "tlf":
+                            fed = len(D.in_neighbors[i] & D.indices(result.params["leaders"]))
+                            line += f"; leader in-neighbours: {fed} {'<' if fed <= result.params['F'] else '>='} F+1 = {result.params['F'] + 1}"
+                        lines.append(line)
     elif result.verdict is Verdict.FAILS and result.property == "r-reachable":
         lines.append("no node of the set has enough in-neighbours outside it")
     elif result.verdict is Verdict.HOLDS:
         if isinstance(cert, dict) and "order" in cert:
-            lines.append(f"certificate: order {_labels(cert['order'])}")
+            lines.append("certificate: in the order [" + ", ".join(str(x) for x in cert["order"]) + "], each node has "
+                         + ("at least r in-neighbours among the leaders and the nodes before it"
+                            if result.property == "strong" else
+                            "at least F+1 leader in-neighbours, or at least 2F+1 in-neighbours among the leaders "
+                            "and the nodes before it"))
         elif result.property == "r-reachable":
             lines.append(f"witness: node {cert}")
         else:
