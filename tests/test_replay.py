@@ -194,7 +194,7 @@ def test_cli_replay_bad_file(cli, tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{}")
     res = cli("replay", bad)
-    assert res.code == 2 and "not a result" in res.err and "Traceback" not in res.err
+    assert res.code == 2 and "not a robustcheck result" in res.err and "Traceback" not in res.err
 
 
 def test_strong_without_leaders_says_there_is_nothing_to_track():

@@ -12,10 +12,8 @@ object that ``verify --replay --json`` adds under the key ``replay``:
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
-from typing import Any
 
 from ..errors import InvalidParameter
 from ._common import emit_json, warn
@@ -81,38 +79,25 @@ def format_replay(outcome) -> str:
 
 def _load_result(path: str):
     from ..result import Result
+    from ..resultfile import is_measurement, load_result
 
+    data = load_result(path)
+    if is_measurement(data):
+        raise InvalidParameter(f"{path}: is a measure result; replay takes the output of verify --json")
     try:
-        with open(path, encoding="utf-8") as handle:
-            data: Any = json.load(handle)
-    except FileNotFoundError:
-        raise InvalidParameter(f"{path}: no such file") from None
-    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise InvalidParameter(f"{path}: not a JSON result of verify --json ({error})") from None
-    try:
-        return Result.from_dict(data)
+        return data, Result.from_dict(data)
     except (KeyError, TypeError, ValueError) as error:
         raise InvalidParameter(f"{path}: not a result of verify --json (missing or bad {error})") from None
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
-    from ..io import load_graph
+    from ..resultfile import load_result_graph
 
-    result = _load_result(args.result)
-    graph = dict(result.graph)
-    if "file" not in graph:
-        raise InvalidParameter(f"{args.result}: the result does not name its graph file (graph.file)")
-    path = graph["file"]
-    if not os.path.isabs(path) and not os.path.exists(path):
-        # A relative path is tried from the result file's folder too.
-        alternative = os.path.join(os.path.dirname(os.path.abspath(args.result)), path)
-        path = alternative if os.path.exists(alternative) else path
-    loaded = load_graph(path, graph.get("format"), undirected=bool(graph.get("undirected", False)))
-    for message in loaded.warnings:
-        warn(message)
+    data, result = _load_result(args.result)
+    D = load_result_graph(data, os.path.dirname(os.path.abspath(args.result)))
     if args.plot and os.path.exists(args.plot) and not args.force:
         raise InvalidParameter(f"{args.plot}: already exists; not overwriting it (pass --force to replace it)")
-    outcome = run_replay(loaded.digraph, result, F=args.F, steps=args.steps, seed=args.seed, plot=args.plot)
+    outcome = run_replay(D, result, F=args.F, steps=args.steps, seed=args.seed, plot=args.plot)
     if args.json:
         emit_json({"replay": outcome.to_dict()})
     else:

@@ -23,7 +23,7 @@ from .. import definitions as defs
 from ..errors import InvalidParameter
 from ..graph import Digraph
 
-__all__ = ["NodeRow", "SetExplanation", "Explanation", "explain", "resolve_labels", "is_measurement",
+__all__ = ["NodeRow", "SetExplanation", "Explanation", "explain", "resolve_labels",
            "describe_property"]
 
 
@@ -79,11 +79,6 @@ def describe_property(name: str, params: Mapping[str, Any]) -> str:
         "strong": lambda: f"strongly {params.get('r')}-robust with respect to the leaders",
         "tlf": lambda: f"TLF robust with F = {params.get('F')} with respect to the leaders",
     }[name]()
-
-
-def is_measurement(data: Mapping[str, Any]) -> bool:
-    """True for the JSON object of ``measure --json`` (no ``property`` key, bounds as objects)."""
-    return "property" not in data and isinstance(data.get("r"), Mapping) and "lower" in data["r"]
 
 
 def resolve_labels(D: Digraph, labels: Iterable[Any], what: str) -> list[Hashable]:
