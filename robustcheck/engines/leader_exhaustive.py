@@ -18,6 +18,7 @@ from ..errors import EngineUnavailable
 from ..graph import Digraph
 from ..properties import Property
 from . import define_engine
+from ._leaders import tlf_as_reachability
 from .base import Deadline, Search
 
 __all__ = ["MAX_FOLLOWERS", "counterexamples"]
@@ -88,5 +89,5 @@ def decide_strong(D: Digraph, prop: Property, deadline: Deadline) -> Search:
 
 @ENGINE.decider("tlf")
 def decide_tlf(D: Digraph, prop: Property, deadline: Deadline) -> Search:
-    barred = frozenset(i for i in range(D.n) if len(D.in_neighbors[i] & prop.leaders) >= prop.F + 1)
-    return _decide(D, prop.leaders, 2 * prop.F + 1, barred, deadline)
+    threshold, barred = tlf_as_reachability(D, prop)
+    return _decide(D, prop.leaders, threshold, barred, deadline)

@@ -34,6 +34,7 @@ from .. import definitions as defs
 from ..graph import Digraph
 from ..properties import Property
 from . import define_engine
+from ._leaders import tlf_as_reachability
 from .base import Deadline, Search
 
 __all__ = ["BACKENDS", "new_variable", "counterexample_model", "solve", "silence_highs_banner", "default_backend"]
@@ -160,8 +161,8 @@ def _register(engine_name: str) -> None:
 
     @engine.decider("tlf")
     def decide_tlf(D: Digraph, prop: Property, deadline: Deadline) -> Search:
-        barred = frozenset(i for i in range(D.n) if len(D.in_neighbors[i] & prop.leaders) >= prop.F + 1)
-        return _decide(D, prop.leaders, 2 * prop.F + 1, barred, backend, deadline,
+        threshold, barred = tlf_as_reachability(D, prop)
+        return _decide(D, prop.leaders, threshold, barred, backend, deadline,
                        lambda C: defs.is_tlf_counterexample(D, prop.F, prop.leaders, C))
 
 
