@@ -11,19 +11,37 @@ import argparse
 import json
 import shlex
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
-from ..errors import InvalidParameter
+from ..errors import EngineUnavailable, InvalidParameter
 
 __all__ = ["ArgumentParser", "add_graph_arguments", "load_from_args", "emit_json", "warn",
-           "command_line", "parse_labels", "time_limit"]
+           "command_line", "parse_labels", "time_limit", "about_file"]
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse with a one-line error and exit status 2."""
+    """argparse with a one-line error and exit status 2.
+
+    With ``--json`` among the arguments a usage error also prints the
+    ``{"error": ..., "exit": 2}`` object, so a caller that asked for JSON
+    always gets exactly one JSON object on stdout.
+    """
+
+    _arguments: list[str] = []
+
+    def parse_known_args(self, args=None, namespace=None):  # type: ignore[override]
+        # Remember what this parser (or subparser) was given, for error().
+        self._arguments = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(args, namespace)
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        problem = f"{message} (see {self.prog} --help)"
+        if "--json" in self._arguments:
+            # Same shape as the error object of robustcheck.cli.main.
+            emit_json({"error": problem, "exit": 2})
+        self.exit(2, f"{self.prog}: error: {problem}\n")
 
 
 def warn(message: str) -> None:
@@ -82,13 +100,26 @@ def load_from_args(args: argparse.Namespace):
         warn(message)
     leaders = None
     if getattr(args, "leaders", None) is not None:
-        try:
+        with about_file(loaded.path):
             leaders = parse_labels(loaded.digraph, args.leaders, "--leaders")
-        except InvalidParameter as error:
-            raise InvalidParameter(f"{loaded.path}: {error}") from None
     elif loaded.leaders is not None:
         leaders = list(loaded.leaders)
     return loaded, leaders
+
+
+@contextmanager
+def about_file(path: str) -> Iterator[None]:
+    """Prefix the graph file's name to parameter and engine errors raised inside.
+
+    Whether r, s, F, a label or an engine is acceptable depends on the file
+    (its n, its labels), so the one-line error names the file.
+    """
+    try:
+        yield
+    except (InvalidParameter, EngineUnavailable) as error:
+        if str(error).startswith(f"{path}: "):
+            raise
+        raise type(error)(f"{path}: {error}") from None
 
 
 def require_int(value: Any, name: str) -> int:

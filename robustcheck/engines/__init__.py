@@ -31,6 +31,10 @@ ENGINE_MODULES = (
     "robustcheck.engines.naive",
     "robustcheck.engines.sat",
     "robustcheck.engines.ilp",
+    "robustcheck.engines.peel",
+    "robustcheck.engines.leader_exhaustive",
+    "robustcheck.engines.leader_sat",
+    "robustcheck.engines.leader_ilp",
 )
 
 _REGISTRY: dict[str, Engine] = {}
@@ -91,7 +95,8 @@ def choose_engine(D: Digraph, property_name: str) -> str:
         for name in ("peel", "exhaustive"):
             if name in _REGISTRY and property_name in _REGISTRY[name].deciders:
                 return name
-    if D.n > AUTO_EXHAUSTIVE_MAX_NODES and "sat" in _REGISTRY and _REGISTRY["sat"].unavailable_reason() is None:
+    if (D.n > AUTO_EXHAUSTIVE_MAX_NODES and "sat" in _REGISTRY and property_name in _REGISTRY["sat"].deciders
+            and _REGISTRY["sat"].unavailable_reason() is None):
         return "sat"
     return "exhaustive"
 
