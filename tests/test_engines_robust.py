@@ -252,3 +252,28 @@ def test_highs_json_output_is_one_object(tmp_path, command):
                           timeout=120)
     assert done.returncode == 0, done.stderr
     json.loads(done.stdout)  # exactly one JSON object, nothing else on stdout
+
+
+@pytest.mark.parametrize("solver_name", ("cadical195", "glucose4"))
+def test_solver_limits_interrupt_or_budget_never_guess(solver_name):
+    """CaDiCaL runs in conflict budgets, Glucose is interrupted by a timer; under a
+    tiny limit either gives up (None) or returns the true answer."""
+    from robustcheck.engines.sat import PairFormula
+    from robustcheck.theorems import circulant
+
+    D = circulant(24, 12)
+    r_true = optimize(D, "r", engine="exhaustive").lower
+    for t in (r_true - 1, r_true):
+        for limit in (0.0, 0.005, None):
+            formula = PairFormula(D, top(D), solver_name=solver_name)
+            try:
+                status, pair = formula.solve([formula.level(t)], Deadline(limit))
+            finally:
+                formula.close()
+            truth = "violation" if t + 1 > r_true else "none"
+            allowed = {truth} if limit is None else {truth, "limit"}
+            assert status in allowed
+            if limit == 0.0:
+                assert status == "limit"  # no time at all: the solver must not run
+            if pair:
+                assert defs.is_robust_counterexample(D, t + 1, *pair)
