@@ -14,8 +14,8 @@ from collections.abc import Hashable, Iterable, Mapping
 from typing import Any
 
 from . import definitions as defs
-from .engines import Deadline, Extremum, Search, get_engine, resolve_engine
-from .errors import EngineUnavailable, InternalError
+from .engines import Deadline, Extremum, Search, resolve_engine
+from .errors import InternalError
 from .graph import Digraph
 from .properties import Property, make_property
 from .result import Bound, Measurement, Result, Verdict

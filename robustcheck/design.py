@@ -343,7 +343,8 @@ def minimum_leaders(
     """
     import pulp
 
-    from .engines.leader_ilp import default_backend, new_variable, solve
+    from .engines._solvers import default_backend
+    from .engines.leader_ilp import new_variable, solve
 
     if property not in ("strong", "tlf"):
         raise InvalidParameter(f"leader design supports properties strong and tlf, not {property!r}")

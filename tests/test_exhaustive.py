@@ -8,7 +8,6 @@ search code.
 
 from __future__ import annotations
 
-import itertools
 
 import pytest
 

@@ -10,7 +10,7 @@ import random
 import numpy as np
 import pytest
 
-from conftest import random_digraph
+from conftest import INSTANCES, random_digraph
 from robustcheck import definitions as defs
 from robustcheck.api import measure, optimize, verify
 from robustcheck.engines import Deadline
@@ -132,3 +132,16 @@ def test_measure_api_leader_values_for_the_paper_example():
     D = load_graph(INSTANCES / "paper" / "example_n10_k7.graphml").digraph
     m = measure(D, leaders=[1, 4, 5])
     assert m.values["tlf_F"].lower >= 2
+
+
+def test_measure_with_highs_after_robustness_solves_stays_exact():
+    """A regression: the r/s ILP solves used HiGHS's default thread count and the
+    leader ILP asked for one thread; HiGHS's scheduler is process-wide, so every
+    later leader solve came back 'Not Solved' and measure reported bounds only.
+    Paper example (Section 5): strong_r = 3 and tlf_F = 2 with leaders {1, 4, 5}."""
+    from robustcheck.io import load_graph
+
+    loaded = load_graph(INSTANCES / "paper" / "example_n10_k7.graphml")
+    m = measure(loaded.digraph, engine="ilp:highs", leaders=loaded.leaders)
+    assert m.values["strong_r"].exact and m.values["strong_r"].value == 3
+    assert m.values["tlf_F"].exact and m.values["tlf_F"].value == 2

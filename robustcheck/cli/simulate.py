@@ -119,7 +119,7 @@ def _number(value: float | None) -> str:
 
 def format_simulation(sim) -> str:
     """Human-readable measurements."""
-    m, model, D = sim.measurements, sim.model, sim.D
+    m, model = sim.measurements, sim.model
     lines = [
         f"W-MSR with F = {sim.F}, {sim.steps} steps, {sim.weights} weights, seed {sim.seed}",
         f"  agents: {len(sim.normal)} normal, {len(sim.leaders - sim.adversaries)} leaders following x_r, "

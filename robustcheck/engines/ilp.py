@@ -51,48 +51,27 @@ Output
 ------
 Library code never prints. HiGHS writes a banner from C code, so besides
 ``output_flag = False`` the solve runs with file descriptor 1 pointed at
-/dev/null (:func:`_quiet_stdout`); CBC runs as a subprocess with its output
+/dev/null (:func:`~robustcheck.engines._solvers.quiet_stdout`); CBC runs as a subprocess with its output
 discarded.
 """
 
 from __future__ import annotations
 
-import contextlib
 import math
 import os
 import re
-import sys
 import tempfile
-from collections.abc import Iterator
 
 from ..graph import Digraph
 from ..properties import Property
 from . import define_engine
+from ._solvers import default_backend, highs_solver, quiet_stdout
 from .base import Deadline, Extremum, Search
 from .sat import pair_value, rs_value
 
 __all__ = ["BACKENDS", "r_program", "rs_program", "solve_program", "ProgramAnswer"]
 
 _TOLERANCE = 1e-6
-
-
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Point file descriptor 1 at /dev/null (C-level prints included), then restore it."""
-    try:
-        sys.stdout.flush()
-        saved = os.dup(1)
-    except (OSError, ValueError):  # no real stdout (e.g. captured): nothing to protect
-        yield
-        return
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
 
 
 # -- the programs -----------------------------------------------------------------
@@ -192,8 +171,8 @@ def solve_program(prob, backend: str, deadline: Deadline) -> ProgramAnswer:
         return ProgramAnswer("unknown")
     bound = None
     if backend == "highs":
-        solver = pulp.HiGHS(msg=False, timeLimit=remaining)
-        with _quiet_stdout():
+        solver = highs_solver(remaining)
+        with quiet_stdout():
             prob.solve(solver)
         try:
             bound = float(prob.solverModel.getInfo().mip_dual_bound)
@@ -204,7 +183,7 @@ def solve_program(prob, backend: str, deadline: Deadline) -> ProgramAnswer:
             log_path = os.path.join(folder, "cbc.log")
             limit = None if remaining is None else max(0.01, remaining)
             solver = pulp.PULP_CBC_CMD(msg=False, timeLimit=limit, logPath=log_path, keepFiles=False)
-            with _quiet_stdout():
+            with quiet_stdout():
                 prob.solve(solver)
             bound = _cbc_lower_bound(log_path)
     if prob.status == pulp.LpStatusInfeasible:
@@ -309,13 +288,6 @@ def _register(engine, backend_of) -> None:
     engine.optimizer("s")(lambda D, deadline, r: _optimize_s(backend_of(), D, deadline, r))
 
 
-def _default_backend() -> str:
-    """HiGHS when highspy is installed, else CBC (bundled with PuLP)."""
-    try:
-        import highspy  # noqa: F401
-    except ImportError:
-        return "cbc"
-    return "highs"
 
 
 _register(define_engine("ilp:cbc", "Usevitch-Panagou MILP (Automatica 2020) on CBC via PuLP", requires=("pulp",)),
@@ -323,4 +295,4 @@ _register(define_engine("ilp:cbc", "Usevitch-Panagou MILP (Automatica 2020) on C
 _register(define_engine("ilp:highs", "Usevitch-Panagou MILP (Automatica 2020) on HiGHS via PuLP",
                         requires=("pulp", "highspy")), lambda: "highs")
 _register(define_engine("ilp", "Usevitch-Panagou MILP (Automatica 2020): HiGHS if installed, else CBC",
-                        requires=("pulp",)), _default_backend)
+                        requires=("pulp",)), default_backend)

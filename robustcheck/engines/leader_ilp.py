@@ -20,14 +20,11 @@ Engine names: ``ilp:cbc`` (CBC, shipped with PuLP), ``ilp:highs`` (HiGHS via
 highspy) and ``ilp`` (HiGHS when highspy is installed, else CBC). HiGHS
 prints a banner on stdout the first time a solver object is made; library
 code never prints, so that first construction runs with file descriptor 1
-pointed at the null device (:func:`silence_highs_banner`).
+pointed at the null device (:mod:`robustcheck.engines._solvers`).
 """
 
 from __future__ import annotations
 
-import importlib.util
-import os
-import sys
 import warnings
 
 from .. import definitions as defs
@@ -35,9 +32,10 @@ from ..graph import Digraph
 from ..properties import Property
 from . import define_engine
 from ._leaders import tlf_as_reachability
+from ._solvers import default_backend, highs_solver, quiet_stdout
 from .base import Deadline, Search
 
-__all__ = ["BACKENDS", "new_variable", "counterexample_model", "solve", "silence_highs_banner", "default_backend"]
+__all__ = ["BACKENDS", "new_variable", "counterexample_model", "solve"]
 
 #: Engine name -> PuLP backend.
 BACKENDS = {"ilp:cbc": "cbc", "ilp:highs": "highs", "ilp": "auto"}
@@ -48,37 +46,6 @@ ENGINES = {
     "ilp": define_engine("ilp", "ILP with PuLP: HiGHS if highspy is installed, else CBC", requires=("pulp",)),
 }
 
-_banner_silenced = False
-
-
-def silence_highs_banner() -> None:
-    """Make the first ``highspy.Highs()`` with stdout (fd 1) sent to the null device.
-
-    HiGHS writes its copyright banner from C, once per process, when the
-    first solver object is created, before any option can switch output
-    off. Python-level redirection cannot catch it, so the descriptor itself
-    is redirected for that one call.
-    """
-    global _banner_silenced
-    if _banner_silenced:
-        return
-    import highspy
-
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        with open(os.devnull, "w") as sink:
-            os.dup2(sink.fileno(), 1)
-            highspy.Highs()
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-    _banner_silenced = True
-
-
-def default_backend() -> str:
-    """``highs`` when highspy is installed, else ``cbc``."""
-    return "highs" if importlib.util.find_spec("highspy") is not None else "cbc"
 
 
 def solve(problem, backend: str, deadline: Deadline) -> tuple[int, int]:
@@ -89,15 +56,15 @@ def solve(problem, backend: str, deadline: Deadline) -> tuple[int, int]:
     remaining = deadline.remaining()
     limit = None if remaining is None else max(remaining, 0.01)
     if backend == "highs":
-        silence_highs_banner()
-        solver = pulp.HiGHS(msg=False, timeLimit=limit, threads=1)
+        solver = highs_solver(limit)
     else:
         with warnings.catch_warnings():
             # PuLP 3 deprecates its bundled CBC in favour of a separate install;
             # the bundled one is what a plain `pip install pulp` provides.
             warnings.simplefilter("ignore", DeprecationWarning)
             solver = pulp.PULP_CBC_CMD(msg=False, timeLimit=limit, threads=1)
-    problem.solve(solver)
+    with quiet_stdout():
+        problem.solve(solver)
     return problem.status, problem.sol_status
 
 
