@@ -218,20 +218,18 @@ def _decide_r(backend: str, D: Digraph, prop: Property, deadline: Deadline) -> S
     if prop.r == 0 or D.n < 2:
         return Search("none", stats={"backend": backend})
     prob, _, b = r_program(D, t_max=prop.r - 1)
-    answer = solve_program(prob, backend, deadline)
-    stats = {"backend": backend, "solver_state": answer.state}
-    if answer.state == "infeasible":
-        return Search("none", stats=stats)
-    if answer.state in ("optimal", "feasible"):
-        S1, S2 = _decode(D, b)
-        return Search("violation", {"S1": S1, "S2": S2}, stats)
-    return Search("limit", stats=stats)
+    return _pair_search(D, prob, b, backend, deadline)
 
 
 def _decide_rs(backend: str, D: Digraph, prop: Property, deadline: Deadline) -> Search:
     if prop.r == 0 or D.n < 2:
         return Search("none", stats={"backend": backend})  # X_S^0 = S: (a) always holds
     prob, b = rs_program(D, prop.r, s_max=prop.s - 1)
+    return _pair_search(D, prob, b, backend, deadline)
+
+
+def _pair_search(D: Digraph, prob, b, backend: str, deadline: Deadline) -> Search:
+    """Solve a decision program: proved infeasible is "none", any integer point a pair, else a limit."""
     answer = solve_program(prob, backend, deadline)
     stats = {"backend": backend, "solver_state": answer.state}
     if answer.state == "infeasible":
