@@ -64,7 +64,7 @@ import networkx as nx
 from .errors import GraphInputError, InvalidParameter
 from .graph import Digraph
 
-__all__ = ["FORMATS", "LoadedGraph", "load_graph", "read_graph", "parse_node_list", "write_graph", "detect_format"]
+__all__ = ["FORMATS", "LoadedGraph", "load_graph", "read_graph", "parse_node_list", "write_graph", "detect_format", "read_text_file"]
 
 FORMATS: dict[str, tuple[str, ...]] = {
     "json": (".json",),
@@ -150,7 +150,11 @@ def _leader_flag(path: str, label: Hashable, value: Any) -> bool:
     raise GraphInputError(path, f"node {label!r} has leader = {value!r}, which is not a boolean (true/false)")
 
 
-def _read_text(path: str) -> str:
+def read_text_file(path: str, kind: str = "graph") -> str:
+    """The UTF-8 text of ``path``; every failure is a one-line GraphInputError naming it.
+
+    ``kind`` names what the file should be, for the directory message.
+    """
     try:
         # utf-8-sig: a byte-order mark would otherwise become part of the first label.
         with open(path, encoding="utf-8-sig") as handle:
@@ -158,7 +162,7 @@ def _read_text(path: str) -> str:
     except FileNotFoundError:
         raise GraphInputError(path, "no such file") from None
     except IsADirectoryError:
-        raise GraphInputError(path, "is a directory, not a graph file") from None
+        raise GraphInputError(path, f"is a directory, not a {kind} file") from None
     except PermissionError:
         raise GraphInputError(path, "permission denied") from None
     except UnicodeDecodeError as error:
@@ -484,7 +488,7 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
     if not os.path.exists(path):
         raise GraphInputError(path, "no such file")
     fmt = detect_format(path, format)
-    text = _read_text(path)
+    text = read_text_file(path)
     parsed = _READERS[fmt](path, text, undirected)
     if not parsed.labels:
         raise GraphInputError(path, "the graph is empty: it has no nodes")

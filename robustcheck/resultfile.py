@@ -32,20 +32,14 @@ def load_result(path: str | os.PathLike) -> dict[str, Any]:
     GraphInputError
         When the file is missing, is not JSON, or is neither kind of object.
     """
+    from .io import read_text_file
+
     path = os.fspath(path)
+    text = read_text_file(path, "result")
     try:
-        with open(path, encoding="utf-8") as handle:
-            data = json.load(handle)
-    except FileNotFoundError:
-        raise GraphInputError(path, "no such file") from None
-    except IsADirectoryError:
-        raise GraphInputError(path, "is a directory, not a result file") from None
-    except UnicodeDecodeError as error:
-        raise GraphInputError(path, f"not UTF-8 text (byte {error.start})") from None
+        data = json.loads(text)
     except json.JSONDecodeError as error:
         raise GraphInputError(path, f"not JSON: {error.msg} at line {error.lineno}") from None
-    except OSError as error:
-        raise GraphInputError(path, f"cannot be read: {error.strerror or error}") from None
     check_result(data, path)
     return data
 
