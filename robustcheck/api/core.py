@@ -16,22 +16,29 @@ from __future__ import annotations
 from collections.abc import Hashable, Iterable
 from typing import Any
 
-from ..engines import Deadline, Extremum, resolve_engine
+from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
 from ..properties import Property, Quantity, make_property, quantity
 from ..result import Bound, Result, Verdict
 
-__all__ = ["verify", "decide", "optimize", "optimize_indices"]
+__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for"]
 
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
 
-def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float | None = None) -> Result:
-    """Decide a validated property on ``D``; see :func:`verify`."""
+def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float | None = None, *,
+           parallel: Parallel | None = None) -> Result:
+    """Decide a validated property on ``D``; see :func:`verify`.
+
+    ``parallel`` lets an engine that can (pb, and the portfolio of ``auto``)
+    split its proof into cubes on local worker processes or a Dask cluster.
+    """
     chosen = resolve_engine(engine, D, prop)
+    if engine == "auto" and type(prop) not in chosen.parallel:
+        parallel = None  # auto splits where its engine can (not on small graphs, where exhaustive is faster)
     deadline = Deadline(time_limit)
-    search = chosen.deciders[type(prop)](D, prop, deadline)
+    search = chosen.decide(D, prop, deadline, parallel)
     seconds = deadline.elapsed()
     prop.check(D, search.status, search.witness)
     return Result(
@@ -39,7 +46,7 @@ def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float |
         params=prop.params(D),
         verdict=_VERDICTS[search.status],
         certificate=prop.certificate(D, search.status, search.witness),
-        engine=chosen.name,
+        engine=search.engine or chosen.name,
         seconds=seconds,
         graph=D.summary(),
         stats=dict(search.stats),
@@ -57,6 +64,8 @@ def verify(
     leaders: Iterable[Hashable] | None = None,
     engine: str = "auto",
     time_limit: float | None = None,
+    workers: int | None = None,
+    dask: str | None = None,
 ) -> Result:
     """Decide whether ``G`` has ``property``.
 
@@ -73,6 +82,10 @@ def verify(
         An engine name, or ``auto`` for the fastest exact engine.
     time_limit
         Seconds; when it runs out the verdict is ``unknown``.
+    workers, dask
+        Split the final proof into independent cubes on this many local
+        processes, or on the Dask scheduler at this address (engines pb and
+        auto; see :mod:`robustcheck.engines.cubes`).
 
     Returns
     -------
@@ -96,13 +109,22 @@ def verify(
     """
     D = as_digraph(G)
     prop = make_property(D, property, r=r, s=s, F=F, S=S, leaders=leaders)
-    return decide(D, prop, engine=engine, time_limit=time_limit)
+    return decide(D, prop, engine=engine, time_limit=time_limit, parallel=parallel_for(workers, dask))
+
+
+def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
+    """The :class:`~robustcheck.engines.base.Parallel` of ``--workers``/``--dask``, or None for neither."""
+    if workers is not None and workers < 1:
+        raise InvalidParameter(f"--workers must be at least 1 (got {workers})")
+    if dask is None and (workers is None or workers == 1):
+        return None
+    return Parallel(workers or 1, dask)
 
 
 # -- optimisation -------------------------------------------------------------
 
 def _bisect(D: Digraph, engine_name: str, q: Quantity, deadline: Deadline, low: int, high: int,
-            fixed: dict[str, Any]) -> Extremum:
+            fixed: dict[str, Any], parallel: Parallel | None = None) -> Extremum:
     """Largest v in [low, high] whose decision holds, by bisection over decisions.
 
     For engines without an optimizer. Valid because every quantity is
@@ -110,11 +132,10 @@ def _bisect(D: Digraph, engine_name: str, q: Quantity, deadline: Deadline, low: 
     is never decided.
     """
     engine = resolve_engine(engine_name, D, q.property)
-    decide_at = engine.deciders[q.property]
     witness = None
     while low < high and not deadline.expired():
         mid = (low + high + 1) // 2
-        search = decide_at(D, q.at(mid, **fixed), Deadline(deadline.remaining()))
+        search = engine.decide(D, q.at(mid, **fixed), Deadline(deadline.remaining()), parallel)
         if search.status == "none":
             low = mid
         elif search.status == "violation":
@@ -128,17 +149,22 @@ def _bisect(D: Digraph, engine_name: str, q: Quantity, deadline: Deadline, low: 
 
 
 def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: Deadline | None = None,
-                     **fixed: Any) -> Bound:
-    """:func:`optimize` with its fixed parameters already validated (``leaders`` as node indices)."""
+                     parallel: Parallel | None = None, **fixed: Any) -> Bound:
+    """:func:`optimize` with its fixed parameters already validated (``leaders`` as node indices).
+
+    ``parallel`` as for :func:`decide`.
+    """
     q = quantity(name)
     deadline = deadline or Deadline(None)
     chosen = resolve_engine(engine, D, q.property)
+    if engine == "auto" and q.name not in chosen.parallel:
+        parallel = None  # as in decide
     maximum = q.maximum(D.n)
     start = deadline.elapsed()
     if q.name in chosen.optimizers:
-        ext = chosen.optimizers[q.name](D, deadline, **fixed)
+        ext = chosen.optimize(q.name, D, deadline, parallel, **fixed)
     else:
-        ext = _bisect(D, chosen.name, q, deadline, q.minimum, maximum, fixed)
+        ext = _bisect(D, chosen.name, q, deadline, q.minimum, maximum, fixed, parallel)
     seconds = deadline.elapsed() - start
     if not q.minimum <= ext.lower <= ext.upper <= maximum:
         raise InternalError(f"engine {chosen.name} returned impossible bounds {ext.lower}..{ext.upper} for {q.name}")
@@ -151,11 +177,12 @@ def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: D
     elif ext.lower == ext.upper and ext.upper < maximum:
         raise InternalError(f"engine {chosen.name} claimed {q.name} = {ext.upper} without a witness one level up")
     note = None if ext.lower == ext.upper else "limit reached: proved bounds only"
-    return Bound(q.name, ext.lower, ext.upper, witness, witness_params, chosen.name, seconds, note)
+    return Bound(q.name, ext.lower, ext.upper, witness, witness_params, ext.engine or chosen.name, seconds, note)
 
 
 def optimize(G: Any, name: str, *, r: int | None = None, leaders: Iterable[Hashable] | None = None,
-             engine: str = "auto", time_limit: float | None = None, deadline: Deadline | None = None) -> Bound:
+             engine: str = "auto", time_limit: float | None = None, deadline: Deadline | None = None,
+             workers: int | None = None, dask: str | None = None) -> Bound:
     """Proved bounds on one quantity, with the re-checked counterexample one level up.
 
     Parameters
@@ -168,6 +195,8 @@ def optimize(G: Any, name: str, *, r: int | None = None, leaders: Iterable[Hasha
     time_limit, deadline
         Seconds (or a running :class:`~robustcheck.engines.base.Deadline`);
         when it runs out, the bounds proved so far.
+    workers, dask
+        As for :func:`verify`.
 
     Examples
     --------
@@ -194,4 +223,5 @@ def optimize(G: Any, name: str, *, r: int | None = None, leaders: Iterable[Hasha
         fixed["leaders"] = D.resolve(leaders, "leaders")
     elif leaders is not None:
         raise InvalidParameter(f"quantity {q.name} does not take leaders")
-    return optimize_indices(D, q.name, engine=engine, deadline=deadline or Deadline(time_limit), **fixed)
+    return optimize_indices(D, q.name, engine=engine, deadline=deadline or Deadline(time_limit),
+                            parallel=parallel_for(workers, dask), **fixed)

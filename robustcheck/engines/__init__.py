@@ -18,22 +18,23 @@ import importlib
 
 from ..errors import EngineUnavailable
 from ..graph import Digraph
-from ..properties import LeaderProperty, Property, RReachable
-from .base import Deadline, Engine, Extremum, Search
+from ..properties import LeaderProperty, Property, RReachable, RSRobust
+from .base import Deadline, Engine, Extremum, Parallel, Search
 
 __all__ = [
-    "Deadline", "Engine", "Extremum", "Search",
+    "Deadline", "Engine", "Extremum", "Parallel", "Search",
     "ENGINE_NAMES", "define_engine", "get_engine", "choose_engine", "resolve_engine",
 ]
 
 #: Every engine name the command line accepts, in the order shown by --help.
-ENGINE_NAMES = ("auto", "exhaustive", "sat", "ilp", "ilp:cbc", "ilp:highs", "peel", "naive")
+ENGINE_NAMES = ("auto", "exhaustive", "sat", "pb", "portfolio", "ilp", "ilp:cbc", "ilp:highs", "peel", "naive")
 
 #: Modules that define engines, imported lazily by :func:`get_engine`.
 ENGINE_MODULES = (
     "robustcheck.engines.exhaustive",
     "robustcheck.engines.naive",
     "robustcheck.engines.sat",
+    "robustcheck.engines.pb",
     "robustcheck.engines.ilp",
     "robustcheck.engines.peel",
 )
@@ -77,8 +78,11 @@ def get_engine(name: str) -> Engine:
     return engine
 
 
-#: Above this many nodes ``auto`` leaves the exhaustive engine for SAT.
+#: Up to this many nodes ``auto`` answers r-robustness and r(D) with the exhaustive engine...
 AUTO_EXHAUSTIVE_MAX_NODES = 20
+#: ... and (r,s)-robustness and s*(r) (reports/portfolio.md: there its time, about n·2^n, is
+#: smaller than what the solvers need on the hard (r,s) questions).
+AUTO_EXHAUSTIVE_RS_MAX_NODES = 24
 
 
 def _usable(name: str, property_type: type[Property]) -> bool:
@@ -87,13 +91,19 @@ def _usable(name: str, property_type: type[Property]) -> bool:
 
 
 def choose_engine(D: Digraph, property_type: type[Property]) -> str:
-    """The engine ``auto`` picks: the fastest exact engine for the property and the size."""
+    """The engine ``auto`` picks: the fastest exact engine for the property and the size.
+
+    Leader properties go to peel (polynomial), r-reachable to exhaustive
+    (it looks at every member of S), pair properties to exhaustive on small
+    graphs and to the portfolio above (:mod:`robustcheck.engines.portfolio`).
+    """
     _load()
     if property_type is RReachable:
         return "exhaustive"
     if issubclass(property_type, LeaderProperty):
         return "peel"
-    if D.n > AUTO_EXHAUSTIVE_MAX_NODES and _usable("sat", property_type):
+    limit = AUTO_EXHAUSTIVE_RS_MAX_NODES if property_type is RSRobust else AUTO_EXHAUSTIVE_MAX_NODES
+    if D.n > limit and _usable("sat", property_type):
         return "sat"
     return "exhaustive"
 

@@ -19,10 +19,11 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from ..errors import EngineUnavailable
 from ..graph import Digraph
 from ..properties import QUANTITIES, Property
 
-__all__ = ["Deadline", "Search", "Extremum", "Engine", "Decider", "Optimizer", "Status"]
+__all__ = ["Deadline", "Search", "Extremum", "Engine", "Decider", "Optimizer", "Status", "Parallel"]
 
 
 class Deadline:
@@ -71,6 +72,8 @@ class Search:
     status: Status
     witness: Mapping[str, Any] | None = None
     stats: Mapping[str, Any] = field(default_factory=dict)
+    #: Who answered, when it is not the engine itself: a portfolio names its winner ("portfolio(pb)").
+    engine: str | None = None
 
 
 @dataclass(frozen=True)
@@ -87,6 +90,24 @@ class Extremum:
     upper: int
     witness: Mapping[str, Any] | None = None
     stats: Mapping[str, Any] = field(default_factory=dict)
+    #: Who proved the bounds, when it is not the engine itself (see :attr:`Search.engine`).
+    engine: str | None = None
+
+
+@dataclass(frozen=True)
+class Parallel:
+    """Where an engine may split one proof into independent parts (cubes).
+
+    ``workers`` local processes, or the Dask scheduler at ``dask`` (then
+    ``workers`` is ignored). ``Parallel()`` is one process: no split.
+    """
+
+    workers: int = 1
+    dask: str | None = None
+
+    @property
+    def splits(self) -> bool:
+        return self.dask is not None or self.workers > 1
 
 
 Decider = Callable[[Digraph, Any, Deadline], Search]
@@ -113,23 +134,31 @@ class Engine:
         self.requires = requires
         self.deciders: dict[type[Property], Decider] = {}
         self.optimizers: dict[str, Optimizer] = {}
+        #: The deciders (by property type) and optimizers (by quantity) that take ``parallel=``.
+        self.parallel: set[type[Property] | str] = set()
 
-    def decider(self, *property_types: type[Property]) -> Callable[[Decider], Decider]:
-        """Decorator registering ``func(D, prop, deadline) -> Search`` for the given property types."""
+    def decider(self, *property_types: type[Property], parallel: bool = False) -> Callable[[Decider], Decider]:
+        """Decorator registering ``func(D, prop, deadline) -> Search`` for the given property types.
+
+        ``parallel``: the function also takes ``parallel=`` (a
+        :class:`Parallel`) and can split its proof across workers.
+        """
         def register(func: Decider) -> Decider:
             for property_type in property_types:
                 if property_type in self.deciders:
                     raise RuntimeError(f"engine {self.name} decides {property_type.name} twice")
                 self.deciders[property_type] = func
+                if parallel:
+                    self.parallel.add(property_type)
             return func
         return register
 
-    def optimizer(self, quantity: str) -> Callable[[Optimizer], Optimizer]:
+    def optimizer(self, quantity: str, parallel: bool = False) -> Callable[[Optimizer], Optimizer]:
         """Decorator registering ``func(D, deadline, **fixed) -> Extremum`` for a quantity.
 
         Quantities (:data:`robustcheck.properties.QUANTITIES`): ``r`` (r(D)),
         ``s`` (s*(r), fixed ``r``), ``strong_r`` and ``tlf_F`` (fixed
-        ``leaders``, as indices).
+        ``leaders``, as indices). ``parallel`` as for :meth:`decider`.
         """
         if quantity not in QUANTITIES:
             raise ValueError(f"unknown quantity {quantity!r}")
@@ -138,8 +167,37 @@ class Engine:
             if quantity in self.optimizers:
                 raise RuntimeError(f"engine {self.name} optimizes {quantity} twice")
             self.optimizers[quantity] = func
+            if parallel:
+                self.parallel.add(quantity)
             return func
         return register
+
+    def decide(self, D: Digraph, prop: Property, deadline: Deadline, parallel: Parallel | None = None) -> Search:
+        """Run the decider for ``prop``; ``parallel`` only reaches deciders registered to take it.
+
+        Raises
+        ------
+        EngineUnavailable
+            When ``parallel`` asks for a split this decider cannot do.
+        """
+        func: Callable[..., Search] = self.deciders[type(prop)]
+        if parallel is None or not parallel.splits:
+            return func(D, prop, deadline)
+        if type(prop) not in self.parallel:
+            raise EngineUnavailable(f"engine {self.name} cannot split a {prop.name} proof across workers "
+                                    "(--workers/--dask); use --engine pb or auto")
+        return func(D, prop, deadline, parallel=parallel)
+
+    def optimize(self, name: str, D: Digraph, deadline: Deadline, parallel: Parallel | None = None,
+                 **fixed: Any) -> Extremum:
+        """Run the optimizer for quantity ``name``; ``parallel`` as for :meth:`decide`."""
+        func = self.optimizers[name]
+        if parallel is None or not parallel.splits:
+            return func(D, deadline, **fixed)
+        if name not in self.parallel:
+            raise EngineUnavailable(f"engine {self.name} cannot split the search for {name} across workers "
+                                    "(--workers/--dask); use --engine pb or auto")
+        return func(D, deadline, parallel=parallel, **fixed)
 
     def supports(self, property_type: type[Property]) -> bool:
         return property_type in self.deciders

@@ -33,6 +33,27 @@ scheduler is global, so a solve asking for another thread count than an
 earlier one fails ("Not Solved"). Every HiGHS solve is therefore built here
 with the same options and runs inside :func:`quiet_stdout`.
 
+PB (Exact)
+----------
+:func:`pb_solver` builds an Exact solver (the optional ``exact`` package,
+AGPL-3.0, the ``pb`` extra); :func:`solve_pb` runs it under a deadline and
+answers True, False or None like :func:`solve_sat`. Two habits of Exact's
+Python bindings (exact 2.2) shape both:
+
+* Its constructor installs C handlers for SIGINT, SIGTERM and SIGXCPU that
+  only set a flag Exact polls. Left in place, Ctrl-C no longer raises
+  KeyboardInterrupt anywhere in the process, SIGTERM no longer ends it (a
+  portfolio could not stop a losing racer), and the next solve raises
+  "Program interrupted by user". :func:`pb_solver` puts Python's handlers
+  back after the constructor.
+* ``runFull`` holds the GIL and has no interrupt a thread could call; its
+  timeout is per call, checked only now and then (asked for 0.2 s, it
+  returned after 1.6 s on a loaded machine). A solve that times out resumes
+  where it stopped at no cost (the same proof in 6 chunks took the same
+  conflicts and CPU time as in one call), so :func:`solve_pb` runs chunks of
+  at most :data:`PB_CHUNK` seconds, which lets Ctrl-C through between them,
+  and stops a margin short of the deadline.
+
 CBC comes from the ``cbc`` binary that the optional ``cbcbox`` package (or
 the system) provides, through PuLP's ``COIN_CMD``; with PuLP 3 and no such
 binary, PuLP's own bundled CBC is used.
@@ -58,7 +79,7 @@ from ..errors import EngineUnavailable
 from .base import Deadline
 
 __all__ = [
-    "SAT_SOLVER", "sat_solver", "solve_sat",
+    "SAT_SOLVER", "sat_solver", "solve_sat", "PB_OPTIONS", "PB_CHUNK", "pb_solver", "solve_pb",
     "MILP_BACKENDS", "milp_backend", "milp_solver", "solve_milp", "MilpAnswer", "new_variable", "quiet_stdout",
 ]
 
@@ -116,6 +137,71 @@ def solve_sat(solver: Any, assumptions: list[int], deadline: Deadline, name: str
         if deadline.expired():
             return None
         budget = min(budget * 2, _MAX_BUDGET)
+
+
+# -- PB (Exact) ------------------------------------------------------------------------
+
+#: Exact's options for every robustcheck model, chosen by measurement (reports/pb.md):
+#: ``var-weight`` 0.5 (an ACIDS-like activity decay; Exact's default 0.99 is VMTF-like)
+#: gave 2-4 times fewer conflicts on the final UNSAT level of dense G(n, p).
+PB_OPTIONS: tuple[tuple[str, str], ...] = (("var-weight", "0.5"),)
+
+#: Longest single ``runFull`` call, in seconds (Ctrl-C is seen between calls).
+PB_CHUNK = 1.0
+
+_PB_SIGNALS = ("SIGINT", "SIGTERM")
+
+
+def pb_solver(options: Iterable[tuple[str, str]] = PB_OPTIONS) -> Any:
+    """An Exact solver with ``options`` (name, value-as-text pairs), with Python's signal handlers kept.
+
+    Exact's constructor replaces the SIGINT and SIGTERM handlers (module
+    docstring); the ones Python had are put back, so Ctrl-C and SIGTERM work
+    as before. (Handlers can only be set from the main thread; elsewhere
+    Exact's are left, which only matters to a process that is sent signals.)
+    """
+    import signal
+
+    import exact
+
+    saved = {sig: signal.getsignal(sig) for sig in (getattr(signal, name) for name in _PB_SIGNALS)}
+    solver = exact.Exact([(str(name), str(value)) for name, value in options])
+    if threading.current_thread() is threading.main_thread():
+        for sig, handler in saved.items():
+            if handler is not None:
+                signal.signal(sig, handler)
+    return solver
+
+
+def solve_pb(solver: Any, deadline: Deadline, assumptions: Iterable[tuple[str, int]] = (),
+             chunk: float = PB_CHUNK) -> bool | None:
+    """Solve under ``assumptions`` ((variable, 0 or 1) pairs): True (a solution, read it with
+    ``getLastSolutionFor``), False (none: Exact's UNSAT, or INCONSISTENT under the assumptions)
+    or None (the deadline passed).
+
+    Runs ``runFull`` in chunks of at most ``chunk`` seconds, stopping a margin
+    (a tenth of the time left, at most a second) short of the deadline, since
+    Exact overruns a timeout (module docstring).
+    """
+    solver.clearAssumptions()
+    assumptions = list(assumptions)
+    if assumptions:
+        solver.setAssumptions(assumptions)
+    while True:
+        remaining = deadline.remaining()
+        if remaining is None:
+            ask = chunk
+        else:
+            if remaining <= 0:
+                return None
+            ask = max(0.001, min(chunk, remaining - min(1.0, 0.1 * remaining)))
+        state = solver.runFull(False, ask)
+        if state == "SAT":
+            return True
+        if state in ("UNSAT", "INCONSISTENT"):
+            return False
+        if state != "TIMEOUT":  # pragma: no cover - Exact documents no other state
+            raise RuntimeError(f"Exact answered {state!r}")
 
 
 # -- MILP --------------------------------------------------------------------------

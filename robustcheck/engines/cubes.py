@@ -1,0 +1,271 @@
+"""Cube-and-conquer for the pb engine: one "no pair at this level" proof as independent parts.
+
+A *cube* is a partial assignment of the pb model's variables (``x{k}``: node
+k of the model in S1, ``y{k}``: in S2), solved as assumptions on an Exact
+solver: "none" under the assumptions refutes the cube, a solution is a
+counterexample. The cubes of one question partition its search space, so
+the question is refuted exactly when every cube is, and any cube's solution
+answers it.
+
+The partition
+-------------
+With the swap symmetry break "the smallest node of S1 ∪ S2 lies in S1"
+(docs/definitions.md, *Symmetry constraints*, 1), which every pb model
+carries by default, a pair is determined by the state of each node (in S1,
+in S2, in neither) and its first non-empty state is "in S1".
+
+* :func:`first_node_cubes`: C_i = {x_i = 1, x_j = y_j = 0 for j < i}, one per
+  possible smallest node i (i = n-1 would leave S2 empty). Geometrically
+  unbalanced: C_i holds about 3^-i of the space (the issue measured the
+  first of 36 cubes at 10.0 of 13.2 s).
+* :func:`prefix_cubes` (k): every state of nodes 0..k-1 whose first
+  non-empty state is "in S1", plus C_i for i >= k (nodes 0..k-1 all
+  outside). With the rotation break of a circulant (x_0 = 1) only the states
+  with node 0 in S1 remain.
+* :func:`split` (cube, node): three cubes, the node in S1, in S2, in
+  neither; they partition the cube. A cube that runs longer than its time
+  slice is split on its first free node (the model's node order: highest
+  in-degree first) and the parts are queued first (depth-first), each with
+  twice the slice: the heavy cubes get split further, the light ones never.
+
+tests/test_cubes.py checks by brute force, on every assignment of small n,
+that the cubes of each scheme and of a split cover each admissible pair
+exactly once.
+
+Running them
+------------
+:func:`solve_cubes` runs the cubes in this process, one after another on one
+solver (learned constraints are consequences of the formula alone, so they
+stay valid for the next cube), or, with a :class:`~robustcheck.engines.base.Parallel`
+that splits, on the executor of :mod:`robustcheck.executor`: local worker
+processes or a Dask cluster (``--workers N``, ``--dask ADDRESS``). Each
+worker builds the model once per question and keeps it for every cube it
+gets (:func:`run_cube` caches it per thread). The first counterexample
+stops the search: cubes not started are cancelled, running ones end at
+their slice.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, wait
+from dataclasses import dataclass
+from typing import Any
+
+from ..graph import Digraph
+from .base import Deadline, Parallel, Search
+from .pb import DEFAULTS, Options, PairModel, RSModel
+
+__all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
+           "solve_cubes", "run_cube", "SLICE_S"]
+
+Cube = tuple[tuple[str, int], ...]
+
+#: Seconds a cube may run on a worker before it is split (doubling at each split).
+SLICE_S = 2.0
+
+
+@dataclass(frozen=True)
+class Question:
+    """``Question("r", t)``: a pair in which neither set is (t+1)-reachable?
+    ``Question("rs", r, m)``: a pair failing (a) and (b) with |X_S1^r| + |X_S2^r| <= m?"""
+
+    kind: str
+    level: int
+    bound: int | None = None
+
+    def model(self, D: Digraph, opts: Options) -> PairModel | RSModel:
+        if self.kind == "r":
+            return PairModel(D, self.level, opts)
+        if self.kind == "rs" and self.bound is not None:
+            model = RSModel(D, self.level, opts)
+            model.bound(self.bound)
+            return model
+        raise ValueError(f"unknown question {self!r}")
+
+
+# -- the partition ------------------------------------------------------------------------------
+
+def _outside(j: int) -> list[tuple[str, int]]:
+    return [(f"x{j}", 0), (f"y{j}", 0)]
+
+
+def first_node_cubes(n: int, rotation_fixed: bool = False) -> list[Cube]:
+    """C_i for every possible smallest node i of S1 ∪ S2 (only C_0 when x_0 = 1 is fixed)."""
+    if rotation_fixed:
+        return [(("x0", 1),)]
+    return [tuple([(f"x{i}", 1)] + [lit for j in range(i) for lit in _outside(j)]) for i in range(n - 1)]
+
+
+def prefix_cubes(n: int, k: int, rotation_fixed: bool = False) -> list[Cube]:
+    """Every state of nodes 0..k-1 whose first non-empty state is "in S1", then C_i for i >= k."""
+    k = min(max(k, 1) if rotation_fixed else k, n)  # with x_0 = 1 fixed, node 0's state is part of every cube
+    state_literals = {1: lambda j: [(f"x{j}", 1)], 2: lambda j: [(f"y{j}", 1)], 0: _outside}
+    out: list[Cube] = []
+    for states in itertools.product((1, 2, 0), repeat=k):
+        nonempty = [a for a in states if a]
+        if not nonempty or nonempty[0] != 1 or (rotation_fixed and states[0] != 1):
+            continue
+        out.append(tuple(lit for j, a in enumerate(states) for lit in state_literals[a](j)))
+    if not rotation_fixed:
+        out += [tuple([(f"x{i}", 1)] + [lit for j in range(i) for lit in _outside(j)]) for i in range(k, n - 1)]
+    return out
+
+
+def _fixed(cube: Cube) -> set[int]:
+    return {int(name[1:]) for name, _ in cube}
+
+
+def next_free(cube: Cube, n: int) -> int | None:
+    """The first node (in model order) whose state the cube does not fix, or None."""
+    fixed = _fixed(cube)
+    return next((k for k in range(n) if k not in fixed), None)
+
+
+def split(cube: Cube, node: int) -> list[Cube]:
+    """The cube with ``node`` in S1, in S2, and in neither: a partition of the cube."""
+    return [cube + ((f"x{node}", 1),), cube + ((f"y{node}", 1),), cube + tuple(_outside(node))]
+
+
+def initial_cubes(model: PairModel | RSModel, prefix: int = 3) -> list[Cube]:
+    """The prefix cubes of a model (it must carry the "first" symmetry break)."""
+    if model.opts.sym != "first":
+        raise ValueError("the cubes partition the space only under the 'first' symmetry break")
+    return prefix_cubes(model.D.n, prefix, rotation_fixed=model.circulant is not None)
+
+
+# -- one worker ------------------------------------------------------------------------------------
+
+_LOCAL = threading.local()
+
+
+def _cached_model(D: Digraph, question: Question, opts: Options) -> PairModel | RSModel:
+    key = (D, question, opts)
+    cached = getattr(_LOCAL, "cached", None)
+    if cached is None or cached[0] != key:
+        _LOCAL.cached = cached = (key, question.model(D, opts))
+    return cached[1]
+
+
+def run_cube(D: Digraph, question: Question, opts: Options, cube: Cube, limit: float | None) -> dict[str, Any]:
+    """Solve one cube within ``limit`` seconds (a task for :mod:`robustcheck.executor`).
+
+    Returns ``{"status", "pair", "seconds", "worker"}``; the model is built
+    once per question in each worker thread and reused for its next cubes.
+    """
+    model = _cached_model(D, question, opts)
+    started = time.perf_counter()
+    status, pair = model.solve(Deadline(limit), cube)
+    return {"status": status, "pair": pair, "seconds": time.perf_counter() - started,
+            "worker": f"{os.getpid()}:{threading.get_ident()}"}
+
+
+# -- the driver -----------------------------------------------------------------------------------
+
+def _answer(status: str, pair: Any, stats: dict[str, Any]) -> Search:
+    witness = {"S1": frozenset(pair[0]), "S2": frozenset(pair[1])} if pair else None
+    return Search(status, witness, {"cubes": stats})  # type: ignore[arg-type]
+
+
+def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Options = DEFAULTS,
+                parallel: Parallel | None = None, model: PairModel | RSModel | None = None,
+                cubes: Sequence[Cube] | None = None, slice_s: float = SLICE_S, prefix: int = 3,
+                task: Callable[..., dict[str, Any]] | None = None) -> Search:
+    """Answer ``question`` cube by cube (module docstring).
+
+    ``model``: an existing model of the question to reuse (in-process only).
+    ``cubes``: the starting cubes (default: the prefix cubes of length ``prefix``).
+    ``task``: what a worker runs per cube (default :func:`run_cube`; tests
+    substitute one that makes chosen cubes time out).
+    """
+    if model is None:
+        model = question.model(D, opts)
+    queue = deque(cubes if cubes is not None else initial_cubes(model, prefix))
+    n = model.D.n
+    stats: dict[str, Any] = {"initial": len(queue), "done": 0, "splits": 0, "largest_s": 0.0, "workers": 1}
+    started = time.perf_counter()
+    if parallel is None or not parallel.splits:
+        while queue:
+            cube = queue.popleft()
+            t0 = time.perf_counter()
+            status, pair = model.solve(deadline, cube)
+            stats["largest_s"] = max(stats["largest_s"], round(time.perf_counter() - t0, 3))
+            if status != "none":
+                stats["seconds"] = round(time.perf_counter() - started, 3)
+                return _answer(status, pair, stats)
+            stats["done"] += 1
+        stats["seconds"] = round(time.perf_counter() - started, 3)
+        return _answer("none", None, stats)
+    return _solve_on_executor(D, question, deadline, opts, parallel, queue, n, slice_s, stats, started,
+                              task or run_cube)
+
+
+def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts: Options, parallel: Parallel,
+                       queue: deque, n: int, slice_s: float, stats: dict[str, Any], started: float,
+                       task: Callable[..., dict[str, Any]]) -> Search:
+    from ..executor import default_workers, open_executor
+
+    slices = dict.fromkeys(queue, slice_s)
+    per_worker: dict[str, float] = {}
+    status, pair = "none", None
+    with open_executor(parallel.workers, parallel.dask) as executor:
+        capacity = parallel.workers if parallel.dask is None else _dask_threads(executor, default_workers())
+        stats["workers"] = capacity
+        running: dict[Future, Any] = {}
+        try:
+            while queue or running:
+                while queue and len(running) < capacity and not deadline.expired():
+                    cube = queue.popleft()
+                    remaining = deadline.remaining()
+                    # a cube fixing every node cannot be split: it gets the time left
+                    limit = slices[cube] if next_free(cube, n) is not None else remaining
+                    limit = remaining if limit is None else limit if remaining is None else min(limit, remaining)
+                    running[executor.submit(task, D, question, opts, cube, limit)] = cube
+                if not running:
+                    status = "limit"
+                    break
+                finished, _ = wait(list(running), timeout=deadline.remaining(), return_when=FIRST_COMPLETED)
+                if not finished:
+                    status = "limit"
+                    break
+                for future in finished:
+                    cube = running.pop(future)
+                    result = future.result()
+                    per_worker[result["worker"]] = per_worker.get(result["worker"], 0.0) + result["seconds"]
+                    stats["largest_s"] = max(stats["largest_s"], round(result["seconds"], 3))
+                    if result["status"] == "violation":
+                        status, pair = "violation", result["pair"]
+                    elif result["status"] == "none":
+                        stats["done"] += 1
+                    elif deadline.expired():
+                        status = "limit"
+                    else:  # a heavy cube: split it, the parts first, each with twice the slice
+                        node = next_free(cube, n)
+                        assert node is not None  # a cube fixing every node ran without a slice
+                        parts = split(cube, node)
+                        for part in parts:
+                            slices[part] = 2 * slices[cube]
+                        queue.extendleft(reversed(parts))
+                        stats["splits"] += 1
+                if status != "none":
+                    break
+        finally:
+            for future in running:
+                future.cancel()
+    stats["seconds"] = round(time.perf_counter() - started, 3)
+    stats["busy_s"] = round(sum(per_worker.values()), 3)
+    return _answer(status, pair, stats)
+
+
+def _dask_threads(executor: Any, fallback: int) -> int:
+    """How many tasks a Dask cluster runs at once (its total threads)."""
+    client = getattr(executor, "_client", None)
+    try:
+        return max(1, sum(client.nthreads().values()))  # type: ignore[union-attr]
+    except Exception:
+        return fallback

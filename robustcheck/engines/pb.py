@@ -1,0 +1,485 @@
+"""The ``pb`` engine: counterexamples as pseudo-Boolean constraints, decided by Exact.
+
+Exact (https://gitlab.com/nonfiction-software/exact, PyPI ``exact``) is a
+cutting-planes pseudo-Boolean solver. It is licensed under the AGPL-3.0, so
+it is an optional extra (``pip install 'robustcheck[pb]'``), imported only
+inside :mod:`robustcheck.engines.solvers`; without it this engine is
+unavailable and nothing else changes.
+
+Encoding
+--------
+One 0/1 variable per (set, node): ``x{i}`` is "node i is in S1", ``y{i}``
+"node i is in S2". Every counting condition of docs/definitions.md,
+*Reachability and robustness*, is one linear constraint; there are no
+auxiliary counters (the SAT engine needs a totalizer per node and side).
+
+* disjoint ``x_i + y_i <= 1``; nonempty ``Σ x >= 1``, ``Σ y >= 1``;
+* level t, "neither set is (t+1)-reachable" (every member has at most t
+  in-neighbours outside its set), for each i with d_i > t and each side:
+  ``Σ_{j ∈ V_i} x_j >= (d_i - t)·x_i`` (and the same with y);
+* (r,s): ``u{i}`` / ``v{i}`` over-approximate X_{S1}^r / X_{S2}^r: a member
+  outside X has at most r-1 outside in-neighbours,
+  ``Σ_{j ∈ V_i} x_j >= (d_i - r + 1)·(x_i - u_i)``, ``u_i <= x_i``;
+  ``Σ u <= Σ x - 1`` (S1 is not fully r-reachable: (a) fails), the same for
+  S2 ((b) fails), and ``Σ u + Σ v <= s - 1`` ((c) fails). Nodes with
+  d_i < r never reach and get no ``u``/``v``.
+
+Constraints that hold without loss of generality (docs/definitions.md,
+*Symmetry constraints*; each removes only solutions that have an equivalent
+image, and the tests compare every combination with the exhaustive engine):
+
+* ``sym="first"`` (1, swap): the smallest node of S1 ∪ S2 lies in S1,
+  ``y_i <= Σ_{j<i} x_j``; ``sym="size"``: |S1| <= |S2| instead; ``None``: off.
+* ``rotation`` (2): on a circulant, recognised in any node order by
+  :func:`robustcheck.theorems.recognise_circulant`, the model lists the nodes
+  in the cyclic order and requires ``x_0 = 1``.
+* ``reflection`` (4): on an undirected circulant the reflection p -> -p of
+  the cyclic order fixes position 0; one lexicographic step
+  ``2x_1 + y_1 >= 2x_{n-1} + y_{n-1}``.
+* ``maximality`` (3): a node outside both sets has at least t+1
+  in-neighbours outside each set (r-robust) or at least r ((r,s)).
+
+Node order: the symmetry break and Exact's variable order follow the model's
+node order, so a non-circulant is relabelled by decreasing in-degree
+(``order="deg-desc"``; stable, so regular graphs keep their order). Witnesses
+are mapped back to the caller's indices.
+
+The defaults (:data:`DEFAULTS`: "first", rotation, reflection, no
+maximality, deg-desc, Exact's ``var-weight`` 0.5 from
+:data:`~robustcheck.engines.solvers.PB_OPTIONS`) were chosen by measurement
+(reports/pb.md): on the final UNSAT level of dense G(n, p) the relabelling
+and the option together need 2-4 times fewer conflicts than Exact's defaults
+in node order; "first" beats "size" and no break by 1.4-1.8 times; rotation
+saves 12 times on C_40(1..20); maximality is mixed and stays off.
+
+Searches
+--------
+Decisions build one model for the level asked. r(D) descends from the best
+of the cheap pairs (a least in-degree node against the rest, a bisection) or
+a pair the caller gives (``start``), one fresh model per level (measured:
+fewer conflicts at the final level than one solver carried through the SAT
+levels); each answer's own value is the next bound, and the first UNSAT
+proves the optimum. s*(r) descends over |X_S1^r| + |X_S2^r| on one model,
+tightening the bound; its last question, "a pair with both X empty?", is
+exactly "is D not r-robust?" (docs/definitions.md, *(r,s) versus r*, 3), so
+it is asked of the pair model, which proves it much faster. A caller that
+has proved r-robustness can pass ``lower=1`` and skip it.
+
+Cubes: the final "no pair at level t" proof of a dense graph that is not a
+circulant (arc density at least :data:`CUBE_DENSITY`, n >= :data:`CUBE_MIN_NODES`)
+is solved as the prefix cubes of :mod:`robustcheck.engines.cubes` after a
+short monolithic probe (which answers the easy SAT levels): fixing the first
+(highest-degree) nodes is a branching Exact does not find itself, and the
+same proof needed 0.5-0.6 times the CPU time of the monolithic solve on
+G(36..50, 0.5) (reports/pb.md). On k-in graphs, circulants and SAT levels
+cubes cost more, so those stay monolithic. ``parallel`` runs the cubes on
+worker processes or a Dask cluster.
+
+Time limits: solves run under :func:`robustcheck.engines.solvers.solve_pb`
+(chunks of at most a second, a margin short of the deadline); a limit is
+``limit``, never a guess.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from ..graph import Digraph
+from ..properties import RRobust, RSRobust
+from ..theorems import Circulant, recognise_circulant
+from . import define_engine
+from .base import Deadline, Extremum, Parallel, Search, Status
+from .sat.pairs import cheap_pairs, pair_value, rs_value
+from .solvers import PB_OPTIONS, pb_solver, solve_pb
+
+__all__ = ["ENGINE", "Options", "DEFAULTS", "PairModel", "RSModel", "decide_r_robust", "decide_rs_robust",
+           "decide_level", "finish_level", "robustness", "s_star", "uses_cubes", "CUBE_DENSITY", "CUBE_MIN_NODES", "PROBE_S"]
+
+ENGINE = define_engine("pb", "pseudo-Boolean search (Exact, AGPL-3.0, optional: pip install 'robustcheck[pb]'), "
+                             "any size", requires=("exact",))
+
+#: Cubes are used for the final proof of graphs at least this dense (arcs / (n(n-1)))...
+CUBE_DENSITY = 0.4
+#: ... with at least this many nodes, that are not circulants (module docstring).
+CUBE_MIN_NODES = 30
+#: Seconds of monolithic solving before a dense graph's level is split into cubes.
+PROBE_S = 0.5  # the default of Options.probe_s
+#: Prefix length of the cubes (3: 9 cubes on a circulant, about n cubes otherwise).
+CUBE_PREFIX = 3
+
+Pair = tuple[frozenset[int], frozenset[int]]
+
+
+@dataclass(frozen=True)
+class Options:
+    """The WLOG constraints, node order and Exact options of a model (module docstring).
+
+    ``cubes``: ``"auto"`` (the density rule), True (always split the final
+    proof into cubes), False (never); ``probe_s``: seconds of monolithic
+    solving before a question is split.
+    """
+
+    sym: str | None = "first"
+    rotation: bool = True
+    reflection: bool = True
+    maximality: bool = False
+    order: str = "deg-desc"
+    cubes: bool | str = "auto"
+    probe_s: float = PROBE_S
+    solver_options: tuple[tuple[str, str], ...] = field(default=PB_OPTIONS)
+
+    def __post_init__(self) -> None:
+        if self.sym not in ("first", "size", None):
+            raise ValueError(f"unknown symmetry break {self.sym!r}")
+        if self.order not in ("deg-desc", "deg-asc", "natural"):
+            raise ValueError(f"unknown node order {self.order!r}")
+
+
+DEFAULTS = Options()
+
+
+# -- the model's node order -----------------------------------------------------------------
+
+def _model_order(D: Digraph, opts: Options) -> tuple[list[int] | None, Circulant | None]:
+    """(perm, circulant): model node k is D's node perm[k] (None: the identity).
+
+    A recognised circulant is listed in its cyclic order (rotation and
+    reflection are stated on positions); anything else follows ``opts.order``.
+    """
+    circ = recognise_circulant(D, relabel=True) if D.n >= 2 and opts.rotation else None
+    if circ is not None:
+        return (list(circ.order) if circ.order is not None else None), circ
+    if opts.order == "natural":
+        return None, None
+    sign = -1 if opts.order == "deg-desc" else 1
+    perm = sorted(range(D.n), key=lambda i: (sign * D.in_degrees[i], i))
+    return (None if perm == list(range(D.n)) else perm), None
+
+
+def _relabelled(D: Digraph, perm: list[int] | None) -> Digraph:
+    if perm is None:
+        return D
+    position = {old: k for k, old in enumerate(perm)}
+    return Digraph.from_in_neighbors([[position[j] for j in D.in_neighbors[old]] for old in perm], directed=D.directed)
+
+
+def density(D: Digraph) -> float:
+    """Arcs over n(n-1)."""
+    return D.arc_count / (D.n * (D.n - 1)) if D.n >= 2 else 0.0
+
+
+def uses_cubes(D: Digraph, opts: Options = DEFAULTS) -> bool:
+    """Whether the final proof is split into cubes (the density rule of the module docstring)."""
+    if opts.cubes != "auto":
+        return bool(opts.cubes) and D.n >= 2
+    if D.n < CUBE_MIN_NODES or density(D) < CUBE_DENSITY:
+        return False
+    return not (opts.rotation and recognise_circulant(D, relabel=True) is not None)
+
+
+# -- models ---------------------------------------------------------------------------------
+
+Terms = list[tuple[int, str]]
+
+
+class _Model:
+    """Sets, disjointness, nonemptiness and the WLOG constraints, on an Exact solver."""
+
+    def __init__(self, D: Digraph, opts: Options) -> None:
+        self.original = D
+        self.opts = opts
+        self.perm, self.circulant = _model_order(D, opts)
+        self.D = G = _relabelled(D, self.perm)
+        n = G.n
+        self.solver = pb_solver(opts.solver_options)
+        self.X = [f"x{i}" for i in range(n)]
+        self.Y = [f"y{i}" for i in range(n)]
+        for name in self.X + self.Y:
+            self.solver.addVariable(name)
+        self.constraints = 0
+        self.wlog: list[str] = []
+        self.calls = 0
+        for i in range(n):
+            self.at_most([(1, self.X[i]), (1, self.Y[i])], 1)
+        self.at_least([(1, v) for v in self.X], 1)
+        self.at_least([(1, v) for v in self.Y], 1)
+        if opts.sym == "first":
+            for i in range(1, n):  # y_i <= sum_{j<i} x_j (and y_0 = 0)
+                self.at_least([(1, self.X[j]) for j in range(i)] + [(-1, self.Y[i])], 0)
+            self.at_most([(1, self.Y[0])], 0)
+            self.wlog.append("first")
+        elif opts.sym == "size":
+            self.at_least([(1, v) for v in self.Y] + [(-1, v) for v in self.X], 0)
+            self.wlog.append("size")
+        if self.circulant is not None:
+            self.at_least([(1, self.X[0])], 1)
+            self.wlog.append("rotation")
+            if self.circulant.kind == "undirected" and opts.reflection and n >= 3:
+                self.at_least([(2, self.X[1]), (1, self.Y[1]), (-2, self.X[n - 1]), (-1, self.Y[n - 1])], 0)
+                self.wlog.append("reflection")
+
+    def at_least(self, terms: Terms, bound: int) -> None:
+        self.solver.addConstraint(terms, True, bound, False, 0)
+        self.constraints += 1
+
+    def at_most(self, terms: Terms, bound: int) -> None:
+        self.solver.addConstraint(terms, False, 0, True, bound)
+        self.constraints += 1
+
+    def to_original(self, k: int) -> int:
+        return k if self.perm is None else self.perm[k]
+
+    def pair(self) -> Pair:
+        """The last solution's pair, in the original graph's indices."""
+        values = self.solver.getLastSolutionFor(self.X + self.Y)
+        n = self.D.n
+        return (frozenset(self.to_original(i) for i in range(n) if values[i]),
+                frozenset(self.to_original(i) for i in range(n) if values[n + i]))
+
+    def solve(self, deadline: Deadline, assumptions: Iterable[tuple[str, int]] = ()) -> tuple[Status, Pair | None]:
+        self.calls += 1
+        answer = solve_pb(self.solver, deadline, assumptions)
+        if answer is None:
+            return "limit", None
+        if not answer:
+            return "none", None
+        return "violation", self.pair()
+
+    def conflicts(self) -> int:
+        try:
+            return int(dict(self.solver.getStats()).get("conflicts", 0))
+        except Exception:  # pragma: no cover - statistics are informative only
+            return 0
+
+    def stats(self) -> dict[str, Any]:
+        return {"solver": "exact", "solver_calls": self.calls, "constraints": self.constraints,
+                "wlog": list(self.wlog), "conflicts": self.conflicts(), "relabelled": self.perm is not None}
+
+
+class PairModel(_Model):
+    """Counterexamples to (t+1)-robustness: pairs in which neither set is (t+1)-reachable."""
+
+    def __init__(self, D: Digraph, t: int, opts: Options = DEFAULTS) -> None:
+        super().__init__(D, opts)
+        self.t = t
+        G = self.D
+        for i in range(G.n):
+            d = len(G.in_neighbors[i])
+            if d <= t:
+                continue
+            for V in (self.X, self.Y):
+                self.at_least([(1, V[j]) for j in G.in_neighbors[i]] + [(-(d - t), V[i])], 0)
+        if opts.maximality:
+            for k in range(G.n):
+                d = len(G.in_neighbors[k])
+                for V in (self.X, self.Y):
+                    # x_k = y_k = 0  ->  at most d - t - 1 in-neighbours of k inside the set
+                    self.at_most([(1, V[j]) for j in G.in_neighbors[k]]
+                                 + [(-(t + 1), self.X[k]), (-(t + 1), self.Y[k])], d - t - 1)
+            self.wlog.append("maximality")
+
+
+class RSModel(_Model):
+    """Counterexamples to (r,s)-robustness for one r >= 1; :meth:`bound` (m) asks for |X1| + |X2| <= m."""
+
+    def __init__(self, D: Digraph, r: int, opts: Options = DEFAULTS) -> None:
+        super().__init__(D, opts)
+        G = self.D
+        n = G.n
+        self.r = r
+        self.U = [f"u{i}" for i in range(n)]
+        self.V = [f"v{i}" for i in range(n)]
+        self.counted: list[str] = []
+        self.bounded: int | None = None
+        for B, C in ((self.X, self.U), (self.Y, self.V)):
+            counted = []
+            for i in range(n):
+                c = len(G.in_neighbors[i]) - r + 1
+                if c <= 0:  # never r outside in-neighbours: never in X, no variable
+                    continue
+                self.solver.addVariable(C[i])
+                counted.append(C[i])
+                # B_i and not C_i  ->  at least d_i - r + 1 in-neighbours inside
+                self.at_least([(1, B[j]) for j in G.in_neighbors[i]] + [(-c, B[i]), (c, C[i])], 0)
+                self.at_least([(1, B[i]), (-1, C[i])], 0)  # C_i <= B_i
+            # some member is not counted: the set is not fully r-reachable
+            self.at_least([(1, b) for b in B] + [(-1, c) for c in counted], 1)
+            self.counted += counted
+        if opts.maximality:
+            for k in range(n):
+                d = len(G.in_neighbors[k])
+                for B in (self.X, self.Y):
+                    # x_k = y_k = 0  ->  at most d - r in-neighbours of k inside the set
+                    self.at_most([(1, B[j]) for j in G.in_neighbors[k]] + [(-r, self.X[k]), (-r, self.Y[k])], d - r)
+            self.wlog.append("maximality")
+
+    def bound(self, m: int) -> None:
+        """Require |X1| + |X2| <= m from now on (valid for a downward search)."""
+        if m < 0:
+            self.at_least([], 1)  # no pair has a negative count
+        elif m < len(self.counted) and (self.bounded is None or m < self.bounded):
+            self.at_most([(1, c) for c in self.counted], m)
+        self.bounded = m if self.bounded is None else min(m, self.bounded)
+
+
+# -- deciders -------------------------------------------------------------------------------
+
+def _search(status: Status, pair: Pair | None, stats: dict[str, Any]) -> Search:
+    witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+    return Search(status, witness, stats)
+
+
+def decide_level(D: Digraph, t: int, deadline: Deadline, opts: Options = DEFAULTS,
+                 parallel: Parallel | None = None) -> Search:
+    """Is there a pair in which neither set is (t+1)-reachable? (``violation`` with it, or ``none``.)
+
+    Monolithic, or (the density rule, or ``parallel``) a probe of
+    :data:`PROBE_S` seconds and then the prefix cubes, on this solver or on
+    ``parallel``'s workers.
+    """
+    if D.n < 2 or t < 0:
+        return Search("none", stats={"solver_calls": 0})
+    model = PairModel(D, t, opts)
+    return finish_level(D, model, deadline, opts, parallel)
+
+
+def finish_level(D: Digraph, model: PairModel, deadline: Deadline, opts: Options = DEFAULTS,
+                 parallel: Parallel | None = None) -> Search:
+    """Solve a built (possibly already partly solved) pair model, with cubes where they help."""
+    from . import cubes
+
+    split = (parallel is not None and parallel.splits) or uses_cubes(D, opts)
+    started = time.perf_counter()
+    remaining = deadline.remaining()
+    probe = Deadline(opts.probe_s if remaining is None else min(opts.probe_s, remaining)) if split else deadline
+    status, pair = model.solve(probe)
+    stats: dict[str, Any] = {"level": model.t}
+    if status != "limit" or not split or deadline.expired():
+        return _search(status, pair, {**stats, **model.stats(), "seconds": round(time.perf_counter() - started, 3)})
+    search = cubes.solve_cubes(D, cubes.Question("r", model.t), deadline, opts=opts, parallel=parallel, model=model)
+    return Search(search.status, search.witness, {**stats, **model.stats(), **search.stats,
+                                                  "seconds": round(time.perf_counter() - started, 3)})
+
+
+def decide_r_robust(D: Digraph, prop: RRobust, deadline: Deadline, *, opts: Options = DEFAULTS,
+                    parallel: Parallel | None = None) -> Search:
+    if prop.r == 0 or D.n < 2:
+        return Search("none", stats={"solver_calls": 0})  # 0-robust always; no pair when n = 1
+    return decide_level(D, prop.r - 1, deadline, opts, parallel)
+
+
+def decide_rs_robust(D: Digraph, prop: RSRobust, deadline: Deadline, *, opts: Options = DEFAULTS,
+                     parallel: Parallel | None = None) -> Search:
+    if prop.r == 0 or D.n < 2:
+        return Search("none", stats={"solver_calls": 0})  # X_S^0 = S: (a) always holds
+    if prop.s == 1:
+        # (r,1)-robust is r-robust (docs/definitions.md, *(r,s) versus r*, 1), and a pair in which
+        # neither set is r-reachable has X_S1^r = X_S2^r = ∅: a counterexample to (r,1) as well.
+        return decide_level(D, prop.r - 1, deadline, opts, parallel)
+    if parallel is not None and parallel.splits:
+        from . import cubes
+
+        return cubes.solve_cubes(D, cubes.Question("rs", prop.r, prop.s - 1), deadline, opts=opts,
+                                 parallel=parallel)
+    model = RSModel(D, prop.r, opts)
+    model.bound(prop.s - 1)
+    status, pair = model.solve(deadline)
+    return _search(status, pair, model.stats())
+
+
+# -- optimizers -----------------------------------------------------------------------------
+
+def robustness(D: Digraph, deadline: Deadline, *, opts: Options = DEFAULTS, start: Pair | None = None,
+               parallel: Parallel | None = None, trace: list | None = None) -> Extremum:
+    """r(D) by a descent from the best cheap pair (or ``start``), one fresh model per level.
+
+    ``trace`` (a list) receives (level, status, seconds) per level.
+    """
+    if D.n == 1:
+        return Extremum(1, 1, None, {})
+    pairs = cheap_pairs(D) + ([start] if start is not None else [])
+    best = min(pairs, key=lambda p: pair_value(D, *p))
+    upper, lower = pair_value(D, *best), 0
+    calls, last = 0, {}
+    while lower < upper:
+        calls += 1
+        began = time.perf_counter()
+        search = decide_level(D, upper - 1, deadline, opts, parallel)
+        last = dict(search.stats)
+        if trace is not None:
+            trace.append((upper - 1, search.status, round(time.perf_counter() - began, 3)))
+        if search.status == "limit":
+            break
+        if search.status == "none":
+            lower = upper  # no pair of value <= upper - 1: D is upper-robust
+        else:
+            assert search.witness is not None
+            pair = (frozenset(search.witness["S1"]), frozenset(search.witness["S2"]))
+            value = pair_value(D, *pair)
+            if value >= upper:
+                raise AssertionError("the pb model returned a pair above its level: an encoding bug")
+            best, upper = pair, value
+    return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, {**last, "solver_calls": calls})
+
+
+def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, opts: Options = DEFAULTS,
+           parallel: Parallel | None = None, trace: list | None = None) -> Extremum:
+    """s*(r): the least |X_S1^r| + |X_S2^r| over pairs with neither set fully r-reachable (n if none).
+
+    ``lower``: a bound the caller proved. In particular s*(r) >= 1 exactly
+    when D is r-robust (docs/definitions.md, *(r,s) versus r*, 3), so a
+    caller that proved r-robustness may pass ``lower=1``; without it the
+    search asks that question itself, of the pair model.
+    """
+    n = D.n
+    if r == 0 or n < 2:
+        return Extremum(n, n, None, {"solver_calls": 0})
+    model = RSModel(D, r, opts)
+    calls = 0
+    best: Pair | None = None
+    upper = n
+    stats: dict[str, Any] = {}
+    while lower < upper:
+        calls += 1
+        began = time.perf_counter()
+        if best is not None and upper - 1 == 0:
+            search = decide_level(D, r - 1, deadline, opts, parallel)  # |X1| + |X2| = 0: not r-robust
+            status: Status = search.status
+            pair = (frozenset(search.witness["S1"]), frozenset(search.witness["S2"])) if search.witness else None
+            stats["r_robust_proof"] = {k: v for k, v in search.stats.items() if k in ("seconds", "cubes")}
+        else:
+            if best is not None:
+                model.bound(upper - 1)
+            status, pair = model.solve(deadline)
+        if trace is not None:
+            trace.append((upper - 1 if best is not None else None, status, round(time.perf_counter() - began, 3)))
+        if status == "limit":
+            break
+        if status == "none":
+            lower = upper
+        else:
+            assert pair is not None
+            value = rs_value(D, r, *pair)
+            if best is not None and value >= upper:
+                raise AssertionError("the pb model returned a pair above its bound: an encoding bug")
+            best, upper = pair, value
+    if best is None and lower == upper == n:
+        return Extremum(n, n, None, {**stats, "solver_calls": calls, **model.stats()})  # no pair at all
+    if best is None:
+        return Extremum(min(lower, n), n, None, {**stats, "solver_calls": calls, **model.stats()})
+    return Extremum(min(lower, upper), upper, {"S1": best[0], "S2": best[1]},
+                    {**stats, "solver_calls": calls, **model.stats()})
+
+
+def with_options(opts: Options, **changes: Any) -> Options:
+    """``opts`` with some fields changed (a convenience for tests and benchmarks)."""
+    return replace(opts, **changes)
+
+
+ENGINE.decider(RRobust, parallel=True)(decide_r_robust)
+ENGINE.decider(RSRobust, parallel=True)(decide_rs_robust)
+ENGINE.optimizer("r", parallel=True)(robustness)
+ENGINE.optimizer("s", parallel=True)(s_star)

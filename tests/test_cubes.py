@@ -1,0 +1,173 @@
+"""Cubes of the pb engine: they partition the search space, and solving them answers the question.
+
+The partition is checked by brute force: every assignment of a node state
+(S1, S2, neither) to n <= 7 nodes that the "first" symmetry break admits
+(docs/definitions.md, *Symmetry constraints*, 1; with a circulant's rotation
+break, node 0 in S1) lies in exactly one cube of each scheme, and the three
+parts of a split partition their cube. The answers are checked against the
+exhaustive engine, in this process, on a local process pool with slices so
+short that heavy cubes get split, and on a loopback Dask cluster.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+from conftest import random_cases, random_digraph
+
+from robustcheck import definitions as defs
+from robustcheck.engines import Deadline, Parallel
+
+cubes = pytest.importorskip("robustcheck.engines.cubes")
+pytest.importorskip("exact")
+
+from robustcheck.api import optimize, verify
+from robustcheck.engines import pb
+from robustcheck.families import circulant
+from robustcheck.result import Verdict
+
+
+def admissible(n: int, rotation_fixed: bool):
+    """Every state vector with both sets nonempty whose first non-empty state is S1 (1)."""
+    for states in itertools.product((0, 1, 2), repeat=n):
+        if 1 not in states or 2 not in states:
+            continue
+        first = next(a for a in states if a)
+        if first != 1 or (rotation_fixed and states[0] != 1):
+            continue
+        yield states
+
+
+def holds(cube, states) -> bool:
+    for name, value in cube:
+        node = int(name[1:])
+        member = states[node] == (1 if name[0] == "x" else 2)
+        if member != bool(value):
+            return False
+    return True
+
+
+@pytest.mark.parametrize("n", range(2, 8))
+@pytest.mark.parametrize("rotation_fixed", (False, True))
+def test_cube_schemes_and_splits_partition_the_space(n, rotation_fixed):
+    schemes = [cubes.first_node_cubes(n, rotation_fixed)] + [cubes.prefix_cubes(n, k, rotation_fixed)
+                                                             for k in range(5)]
+    everything = list(admissible(n, rotation_fixed))
+    for scheme in schemes:
+        for states in everything:
+            assert sum(holds(cube, states) for cube in scheme) == 1, (scheme, states)
+        for cube in scheme[:3]:
+            node = cubes.next_free(cube, n)
+            if node is None:
+                continue
+            parts = cubes.split(cube, node)
+            for states in everything:
+                assert sum(holds(part, states) for part in parts) == holds(cube, states)
+
+
+def test_the_prefix_cubes_are_the_states_of_the_first_nodes():
+    # first non-empty state S1 at node 0 (9), at node 1 (3), at node 2 (1), then C_3..C_8 (6)
+    assert len(cubes.prefix_cubes(10, 3)) == 9 + 3 + 1 + 6
+    assert len(cubes.prefix_cubes(10, 3, rotation_fixed=True)) == 9  # node 0 in S1: 3 * 3 states
+    assert cubes.first_node_cubes(5)[2] == (("x2", 1), ("x0", 0), ("y0", 0), ("x1", 0), ("y1", 0))
+
+
+GRAPHS = [random_digraph(n, p, seed) for n, p, seed in random_cases(30, 11, seed=31, n_min=3)]
+GRAPHS += [circulant(10, 4), circulant(11, 3, undirected=True)]
+
+
+def _levels(D):
+    r = optimize(D, "r", engine="exhaustive").lower
+    return [(t, "violation" if t + 1 > r else "none") for t in (r - 1, r) if t >= 0]
+
+
+@pytest.mark.parametrize("scheme", ("first-node", "prefix-1", "prefix-3"))
+def test_cubes_in_process_answer_like_exhaustive(scheme):
+    for D in GRAPHS:
+        for t, want in _levels(D):
+            model = pb.PairModel(D, t)
+            rotation = model.circulant is not None
+            start = (cubes.first_node_cubes(model.D.n, rotation) if scheme == "first-node"
+                     else cubes.prefix_cubes(model.D.n, int(scheme[-1]), rotation))
+            got = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None), model=model, cubes=start)
+            assert got.status == want, (scheme, t, D.arcs())
+            if want == "violation":
+                assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+
+
+def test_rs_cubes_answer_like_exhaustive():
+    for D in GRAPHS[::3]:
+        for r in range(1, 4):
+            s_star = optimize(D, "s", engine="exhaustive", r=r).lower
+            for m, want in ((s_star - 1, "none"), (s_star, "violation")):
+                if m < 0 or s_star >= D.n:
+                    continue
+                got = cubes.solve_cubes(D, cubes.Question("rs", r, m), Deadline(None))
+                assert got.status == want, (r, m, D.arcs())
+                if want == "violation":
+                    assert defs.is_rs_counterexample(D, r, m + 1, got.witness["S1"], got.witness["S2"])
+
+
+def test_probe_then_cubes_through_the_engine():
+    """Options(cubes=True, probe_s=0): every level goes straight to the cubes."""
+    opts = pb.Options(cubes=True, probe_s=0.0)
+    for D in GRAPHS[:12]:
+        want = optimize(D, "r", engine="exhaustive")
+        got = pb.robustness(D, Deadline(None), opts=opts)
+        assert (got.lower, got.upper) == (want.lower, want.upper)
+
+
+def stubborn(D, question, opts, cube, limit):
+    """A cube task whose cubes fixing fewer than 5 nodes all "run out of time" (so they get split)."""
+    if len({name[1:] for name, _ in cube}) < min(5, D.n):
+        return {"status": "limit", "pair": None, "seconds": 0.0, "worker": "stub"}
+    return cubes.run_cube(D, question, opts, cube, limit)
+
+
+def test_heavy_cubes_are_split_on_a_process_pool():
+    """Cubes that time out are split on their next free node until they are solved; the answers
+    stay those of the exhaustive engine, and every split is counted."""
+    for D in GRAPHS[::4]:
+        for t, want in _levels(D):
+            got = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None), parallel=Parallel(workers=2),
+                                    task=stubborn)
+            assert got.status == want, (t, D.arcs())
+            assert got.stats["cubes"]["workers"] == 2
+            if want == "violation":
+                assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+            elif D.n > 5:
+                assert got.stats["cubes"]["splits"] > 0
+                assert got.stats["cubes"]["done"] >= got.stats["cubes"]["initial"]
+
+
+def test_verify_with_workers_splits_and_agrees():
+    D = random_digraph(18, 0.55, 9)
+    r = optimize(D, "r", engine="exhaustive").lower
+    for engine in ("pb", "auto"):
+        held = verify(D, "r-robust", r=r, engine=engine, workers=2)
+        failed = verify(D, "r-robust", r=r + 1, engine=engine, workers=2)
+        assert held.verdict is Verdict.HOLDS and failed.verdict is Verdict.FAILS
+    with pytest.raises(Exception, match="cannot split"):
+        verify(D, "r-robust", r=r, engine="sat", workers=2)
+
+
+def test_a_time_limit_stops_the_cubes():
+    D = random_digraph(40, 0.5, 3)
+    got = cubes.solve_cubes(D, cubes.Question("r", 8), Deadline(0.3), parallel=Parallel(workers=2))
+    assert got.status in ("limit", "none")
+
+
+def test_cubes_on_a_loopback_dask_cluster():
+    distributed = pytest.importorskip("distributed")
+    D = random_digraph(14, 0.5, 5)
+    r = optimize(D, "r", engine="exhaustive").lower
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  host="127.0.0.1") as cluster:
+        for t, want in ((r - 1, "none"), (r, "violation")):
+            got = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(120),
+                                    parallel=Parallel(dask=cluster.scheduler_address), slice_s=0.02)
+            assert got.status == want
+            assert got.stats["cubes"]["workers"] == 2
+        result = verify(D, "r-robust", r=r + 1, engine="pb", dask=cluster.scheduler_address)
+        assert result.verdict is Verdict.FAILS
