@@ -35,6 +35,7 @@ ENGINE_MODULES = (
     "robustcheck.engines.naive",
     "robustcheck.engines.sat",
     "robustcheck.engines.pb",
+    "robustcheck.engines.portfolio",
     "robustcheck.engines.ilp",
     "robustcheck.engines.peel",
 )
@@ -103,8 +104,8 @@ def choose_engine(D: Digraph, property_type: type[Property]) -> str:
     if issubclass(property_type, LeaderProperty):
         return "peel"
     limit = AUTO_EXHAUSTIVE_RS_MAX_NODES if property_type is RSRobust else AUTO_EXHAUSTIVE_MAX_NODES
-    if D.n > limit and _usable("sat", property_type):
-        return "sat"
+    if D.n > limit and _usable("portfolio", property_type):
+        return "portfolio"
     return "exhaustive"
 
 

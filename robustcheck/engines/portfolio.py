@@ -1,0 +1,514 @@
+"""The ``portfolio`` engine, which ``--engine auto`` uses for pair properties above the exhaustive range.
+
+Every question (is D r-robust? (r,s)-robust?) is first *probed* in this
+process for :data:`PROBE_S` seconds by the engine that is usually fastest for
+it: the pb engine (Exact) for r-robustness, the SAT engine (CaDiCaL) for
+(r,s)-robustness (reports/pb.md: Exact was the fastest in-process engine on
+every small r-robust question measured, CaDiCaL the better one for (r,s)).
+Most questions end there, at no overhead. A question still open after the
+probe is *raced*: the racers of :data:`RACERS` run in separate processes
+(``multiprocessing`` with the fork start method, so the child inherits the
+loaded modules and even the probe's solver, which it continues where the
+probe stopped), at most as many as this process may use cores. The first
+proof or counterexample wins; the others get SIGTERM, then SIGKILL after
+:data:`GRACE_S`, and are joined, so no process is left behind, and each
+racer runs with its own temporary folder, removed afterwards, so none of
+their files is either.
+
+Racers
+------
+``pb`` and ``sat``; ``ilp:highs`` (the published MILP) is not raced by
+default: it was never the fastest on any benchmark question (reports/pb.md,
+reports/benchmarks.md), a third racer on two cores slows the winner two to
+three times, and HiGHS's global thread pool does not survive a fork. A
+racer answers as its engine would in-process; the answer (the verdict) does
+not depend on who wins, because each is a proof, and every certificate is
+re-checked by :mod:`robustcheck.api` as from any engine. The results name
+the winner (``engine``: ``portfolio(pb)``) and ``stats`` the racers.
+
+When the race is not possible (one core, or this process is a daemon, such
+as a Dask or multiprocessing pool worker, which may not start processes)
+the probe's engine simply continues in this process. Without Exact
+installed the portfolio is the SAT engine.
+
+Optimisation
+------------
+r(D): the best of the cheap pairs (a least in-degree node against the rest,
+a bisection) or, for dense graphs that are not circulants with n >=
+:data:`SEARCH_MIN_NODES`, a local search (:func:`_local_search`, at most
+:data:`SEARCH_CPU_S` CPU seconds, which found the optimum on every dense
+instance tried), then a descent: each level is one question as above, a
+counterexample's own value is the next level, and the first proof ends it.
+The lower bound comes from that proof and the upper bound from a
+certificate, whichever engine gave them.
+
+s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound; the last
+bound, 0, is the r-robustness question (docs/definitions.md, *(r,s) versus
+r*, 3), asked as such. ``lower=1`` (for callers that proved r-robustness)
+skips it.
+
+``parallel`` (``--workers N``, ``--dask ADDRESS``) splits each question's
+proof into the cubes of :mod:`robustcheck.engines.cubes` on that many
+workers instead of racing (it needs the pb engine).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import random
+import shutil
+import signal
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from multiprocessing.connection import wait
+from typing import Any
+
+import numpy as np
+
+from ..errors import EngineUnavailable, InternalError
+from ..graph import Digraph
+from ..properties import RRobust, RSRobust
+from ..theorems import recognise_circulant
+from . import define_engine
+from .base import Deadline, Extremum, Parallel, Search
+from .sat import pairs as sat_pairs
+
+__all__ = ["ENGINE", "RACERS", "PROBE_S", "GRACE_S", "race", "Racer", "can_race", "pb_available",
+           "decide_r_robust", "decide_rs_robust", "robustness", "s_star", "preload"]
+
+ENGINE = define_engine("portfolio", "probes, then races the exact engines (pb when installed, sat) in separate "
+                                    "processes; what auto uses for pair properties on larger graphs",
+                       requires=("pysat",))
+
+#: The engines raced, in order of preference.
+RACERS = ("pb", "sat")
+#: Seconds a question is probed in-process before it is raced.
+PROBE_S = 0.25
+#: Seconds a losing racer gets to end after SIGTERM before SIGKILL.
+GRACE_S = 0.2
+#: The local search for r(D) runs on dense graphs (arc density >= this) that are not circulants...
+SEARCH_DENSITY = 0.4
+#: ... with at least this many nodes, for at most this many CPU seconds.
+SEARCH_MIN_NODES = 40
+SEARCH_CPU_S = 0.5
+
+Pair = tuple[frozenset[int], frozenset[int]]
+
+
+def pb_available() -> bool:
+    """Whether the pb engine (the optional ``exact`` package) can run."""
+    from . import get_engine
+
+    try:
+        get_engine("pb")
+    except EngineUnavailable:
+        return False
+    return True
+
+
+def preload() -> None:
+    """Import the racers' modules and solver packages, so forked children start warm."""
+    import pysat.card
+    import pysat.solvers  # noqa: F401
+
+    if pb_available():
+        import exact  # noqa: F401
+
+        from . import cubes, pb  # noqa: F401
+
+
+# -- the race ------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Racer:
+    """A named racer: ``run(deadline)`` answers the question in the child process."""
+
+    name: str
+    run: Callable[[Deadline], Search]
+
+
+def can_race() -> bool:
+    """Whether this process may start racers: fork exists, it is no daemon, and it has two cores."""
+    from ..executor import default_workers
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return False
+    return not multiprocessing.current_process().daemon and default_workers() >= 2
+
+
+def _child(conn: Any, racer: Racer, deadline: Deadline, folder: str) -> None:
+    """The racer's process: answer, send one message, exit (multiprocessing then calls os._exit)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle: it stops us
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    tempfile.tempdir = folder
+    os.environ["TMPDIR"] = folder
+    began, cpu = time.perf_counter(), time.process_time()
+    try:
+        search = racer.run(deadline)
+        message: dict[str, Any] = {"status": search.status, "witness": search.witness, "stats": dict(search.stats)}
+    except Exception as error:  # an engine failure is a non-answer here; the parent reports it
+        message = {"status": "error", "error": f"{type(error).__name__}: {error}"}
+    message["run_s"] = round(time.perf_counter() - began, 4)
+    message["cpu_s"] = round(time.process_time() - cpu, 4)
+    try:
+        conn.send(message)
+    finally:
+        conn.close()
+
+
+def _stop(processes: Sequence[Any], grace_s: float) -> None:
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(grace_s)
+        if process.is_alive():
+            process.kill()
+            process.join()
+
+
+def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) -> tuple[Search, dict[str, Any]]:
+    """Run the racers in parallel processes; the first conclusive answer wins.
+
+    Returns (the winning Search, or ``limit`` when the deadline passed
+    first, and ``info``: ``winner`` and per racer its status, seconds and CPU
+    seconds). Every child is stopped and joined, and its temporary folder
+    removed, before this returns, also on an exception or Ctrl-C.
+
+    Raises
+    ------
+    InternalError
+        When every racer failed with an exception.
+    """
+    context = multiprocessing.get_context("fork")
+    started = time.perf_counter()
+    info: dict[str, Any] = {"winner": None, "racers": {}}
+    readers: dict[Any, tuple[Racer, Any]] = {}
+    folders: list[str] = []
+    result = Search("limit")
+    try:
+        for racer in racers:
+            folders.append(tempfile.mkdtemp(prefix="robustcheck-race-"))
+            reader, writer = context.Pipe(duplex=False)
+            process = context.Process(target=_child, args=(writer, racer, deadline, folders[-1]),
+                                      name=f"robustcheck-{racer.name}", daemon=True)
+            process.start()
+            writer.close()
+            readers[reader] = (racer, process)
+        pending = dict(readers)
+        readers_of = {id(reader): reader for reader in readers}  # wait() returns them untyped
+        errors = []
+        while pending and info["winner"] is None:
+            remaining = deadline.remaining()
+            ready = wait(list(pending), timeout=None if remaining is None else remaining + 0.05)
+            if not ready:
+                break  # the deadline passed
+            for done in ready:
+                racer, process = pending.pop(done)
+                try:
+                    message: dict[str, Any] = readers_of[id(done)].recv()
+                except (EOFError, OSError):
+                    message = {"status": "error", "error": f"the process died (exit code {process.exitcode})"}
+                message["wall_s"] = round(time.perf_counter() - started, 4)
+                info["racers"][racer.name] = {k: v for k, v in message.items() if k not in ("witness", "stats")}
+                if message["status"] == "error":
+                    errors.append(f"{racer.name}: {message['error']}")
+                elif message["status"] in ("violation", "none") and info["winner"] is None:
+                    info["winner"] = racer.name
+                    result = Search(message["status"], message.get("witness"), message.get("stats", {}))
+        if info["winner"] is None and len(errors) == len(racers):
+            raise InternalError("every racer failed: " + "; ".join(errors))
+    finally:
+        stopping = time.perf_counter()
+        _stop([process for _, process in readers.values()], grace_s)
+        for reader in readers:
+            reader.close()
+        for folder in folders:
+            shutil.rmtree(folder, ignore_errors=True)
+        info["stop_s"] = round(time.perf_counter() - stopping, 4)
+        info["wall_s"] = round(time.perf_counter() - started, 4)
+    for name, entry in info["racers"].items():
+        entry["won"] = name == info["winner"]
+    return result, info
+
+
+def _answer(search: Search, winner: str, extra: dict[str, Any]) -> Search:
+    return Search(search.status, search.witness, {**dict(search.stats), **extra, "winner": winner},
+                  engine=f"portfolio({winner})")
+
+
+def _run(racers: list[Racer], deadline: Deadline, extra: dict[str, Any]) -> Search:
+    """Race the racers, or, where racing is not possible, run the first in this process."""
+    if len(racers) == 1 or not can_race():
+        began = time.perf_counter()
+        search = racers[0].run(deadline)
+        return _answer(search, racers[0].name, {**extra, "raced": False,
+                                                "run_s": round(time.perf_counter() - began, 4)})
+    search, info = race(racers, deadline)
+    winner = info["winner"] or "none"
+    return Search(search.status, search.witness,
+                  {**dict(search.stats), **extra, "raced": True, "winner": winner, "racers": info["racers"],
+                   "race_s": info["wall_s"]}, engine=f"portfolio({winner})" if info["winner"] else "portfolio")
+
+
+def _probe_deadline(deadline: Deadline) -> Deadline:
+    remaining = deadline.remaining()
+    return Deadline(PROBE_S if remaining is None else min(PROBE_S, remaining))
+
+
+# -- decisions -------------------------------------------------------------------------------------
+
+def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | None) -> Search:
+    """A pair in which neither set is (t+1)-reachable (a counterexample to (t+1)-robustness)?"""
+    if D.n < 2 or t < 0:
+        return Search("none", stats={"solver_calls": 0}, engine="portfolio")
+    prop = RRobust(r=t + 1)
+    if not pb_available():
+        if parallel is not None and parallel.splits:
+            raise EngineUnavailable("--workers/--dask split the proof into cubes, which needs the pb engine: "
+                                    "pip install 'robustcheck[pb]'")
+        return _answer(sat_pairs.decide_r_robust(D, prop, deadline), "sat", {})
+    from . import pb
+
+    if parallel is not None and parallel.splits:
+        return _answer(pb.decide_level(D, t, deadline, parallel=parallel), "pb", {"split": True})
+    began = time.perf_counter()
+    model = pb.PairModel(D, t)
+    status, pair = model.solve(_probe_deadline(deadline))
+    probe = {"probe": "pb", "probe_s": round(time.perf_counter() - began, 4)}
+    if status != "limit" or deadline.expired():
+        witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+        return _answer(Search(status, witness, model.stats()), "pb", probe)
+    racers = [Racer("pb", lambda dl: pb.finish_level(D, model, dl)),
+              Racer("sat", lambda dl: sat_pairs.decide_r_robust(D, prop, dl))]
+    return _run(racers, deadline, probe)
+
+
+def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Parallel | None) -> Search:
+    """A pair failing (a), (b) and (c) of (r,s)-robustness?"""
+    if r == 0 or D.n < 2:
+        return Search("none", stats={"solver_calls": 0}, engine="portfolio")
+    if s == 1:
+        return _decide_level(D, r - 1, deadline, parallel)  # (r,1) is r (docs/definitions.md, *(r,s) versus r*, 1)
+    prop = RSRobust(r=r, s=s)
+    if parallel is not None and parallel.splits:
+        if not pb_available():
+            raise EngineUnavailable("--workers/--dask split the proof into cubes, which needs the pb engine: "
+                                    "pip install 'robustcheck[pb]'")
+        from . import pb
+
+        return _answer(pb.decide_rs_robust(D, prop, deadline, parallel=parallel), "pb", {"split": True})
+    began = time.perf_counter()
+    formula = sat_pairs.RSFormula(D, r)
+    try:
+        assumptions = formula.at_most(s - 1)
+        status, pair = formula.solve(assumptions, _probe_deadline(deadline))
+        probe = {"probe": "sat", "probe_s": round(time.perf_counter() - began, 4)}
+        if status != "limit" or deadline.expired() or not pb_available():
+            if status == "limit" and not deadline.expired():
+                status, pair = formula.solve(assumptions, deadline)
+            witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", probe)
+        from . import pb
+
+        def continue_sat(dl: Deadline) -> Search:
+            status, pair = formula.solve(assumptions, dl)
+            return Search(status, {"S1": pair[0], "S2": pair[1]} if pair else None, {"solver": formula.solver_name})
+
+        racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
+        return _run(racers, deadline, probe)
+    finally:
+        formula.close()
+
+
+def decide_r_robust(D: Digraph, prop: RRobust, deadline: Deadline, *, parallel: Parallel | None = None) -> Search:
+    return _decide_level(D, prop.r - 1, deadline, parallel)
+
+
+def decide_rs_robust(D: Digraph, prop: RSRobust, deadline: Deadline, *, parallel: Parallel | None = None) -> Search:
+    return _decide_rs(D, prop.r, prop.s, deadline, parallel)
+
+
+# -- optimisation -----------------------------------------------------------------------------------
+
+def _pair_of(search: Search) -> Pair:
+    assert search.witness is not None
+    return frozenset(search.witness["S1"]), frozenset(search.witness["S2"])
+
+
+def _label(levels: list[dict[str, Any]], proved: bool) -> str:
+    """portfolio(winner of the proof of the lower bound), else of the last certificate."""
+    decisive = [x for x in levels if x["status"] == ("none" if proved else "violation")] or levels
+    return f"portfolio({decisive[-1]['winner']})" if decisive and decisive[-1].get("winner") else "portfolio"
+
+
+def _level_record(bound: int, search: Search, began: float) -> dict[str, Any]:
+    return {"level": bound, "status": search.status, "winner": search.stats.get("winner"),
+            "raced": search.stats.get("raced", False), "seconds": round(time.perf_counter() - began, 4)}
+
+
+def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = None) -> Extremum:
+    """r(D): a local search or cheap pairs for the first upper bound, then one question per level."""
+    if D.n == 1:
+        return Extremum(1, 1, None, {}, engine="portfolio")
+    best = min(sat_pairs.cheap_pairs(D), key=lambda p: sat_pairs.pair_value(D, *p))
+    upper, lower = sat_pairs.pair_value(D, *best), 0
+    stats: dict[str, Any] = {"start": upper}
+    if _worth_searching(D):
+        began = time.perf_counter()
+        found = _search_upper(D, best, SEARCH_CPU_S)
+        stats["local_search"] = {"value": sat_pairs.pair_value(D, *found), "seconds": round(time.perf_counter() - began, 3)}
+        if sat_pairs.pair_value(D, *found) < upper:
+            best, upper = found, sat_pairs.pair_value(D, *found)
+    levels: list[dict[str, Any]] = []
+    while lower < upper and not deadline.expired():
+        began = time.perf_counter()
+        search = _decide_level(D, upper - 1, deadline, parallel)
+        levels.append(_level_record(upper - 1, search, began))
+        if search.status == "limit":
+            break
+        if search.status == "none":
+            lower = upper
+        else:
+            pair = _pair_of(search)
+            value = sat_pairs.pair_value(D, *pair)
+            if value >= upper:
+                raise InternalError("a racer returned a pair above its level")
+            best, upper = pair, value
+    return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, {**stats, "levels": levels},
+                    engine=_label(levels, lower == upper))
+
+
+def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: Parallel | None = None) -> Extremum:
+    """s*(r), one question per bound (module docstring); ``lower``: a bound the caller proved
+    (s*(r) >= 1 exactly when D is r-robust)."""
+    n = D.n
+    if r == 0 or n < 2:
+        return Extremum(n, n, None, {"solver_calls": 0}, engine="portfolio")
+    best: Pair | None = None
+    upper = n
+    levels: list[dict[str, Any]] = []
+    while lower < upper and not deadline.expired():
+        began = time.perf_counter()
+        # A counterexample to (r, upper)-robustness has |X1| + |X2| <= upper - 1; with upper = n that is
+        # any pair failing (a) and (b), and with upper = 1 it is a counterexample to r-robustness.
+        search = _decide_rs(D, r, upper, deadline, parallel)
+        levels.append(_level_record(upper - 1, search, began))
+        if search.status == "limit":
+            break
+        if search.status == "none":
+            lower = upper
+        else:
+            pair = _pair_of(search)
+            value = sat_pairs.rs_value(D, r, *pair)
+            if value >= upper:
+                raise InternalError("a racer returned a pair above its bound")
+            best, upper = pair, value
+    witness = {"S1": best[0], "S2": best[1]} if best is not None else None
+    return Extremum(min(lower, upper), upper, witness, {"levels": levels}, engine=_label(levels, lower >= upper))
+
+
+ENGINE.decider(RRobust, parallel=True)(decide_r_robust)
+ENGINE.decider(RSRobust, parallel=True)(decide_rs_robust)
+ENGINE.optimizer("r", parallel=True)(robustness)
+ENGINE.optimizer("s", parallel=True)(s_star)
+
+
+# -- a local search for pairs of small value (the first upper bound on r(D)) ------------------------
+
+def _worth_searching(D: Digraph) -> bool:
+    """Dense graphs that are not circulants, n >= SEARCH_MIN_NODES (elsewhere its CPU is a loss)."""
+    if D.n < SEARCH_MIN_NODES or D.arc_count < SEARCH_DENSITY * D.n * (D.n - 1):
+        return False
+    return recognise_circulant(D, relabel=True) is None
+
+
+def _search_upper(D: Digraph, start: Pair, cpu_s: float, seed: int = 0) -> Pair:
+    """Lower the value of ``start`` by local search, within ``cpu_s`` CPU seconds; the best pair found.
+
+    Deterministic for a given amount of work (a seeded generator); the pair
+    is only an upper bound, and the front end re-checks whichever pair is
+    reported.
+    """
+    best, value = start, sat_pairs.pair_value(D, *start)
+    end = time.process_time() + cpu_s
+    while value > 0 and time.process_time() < end:
+        found = _local_search(D, value - 1, end, seed, best)
+        if found is None:
+            break
+        best, value = found, sat_pairs.pair_value(D, *found)
+    return best
+
+
+def _local_search(D: Digraph, t: int, end: float, seed: int, start: Pair) -> Pair | None:
+    """A pair in which every member has at most t outside in-neighbours, or None by CPU time ``end``.
+
+    State: each node in S1 (1), S2 (2) or neither (0). Penalty: the sum over
+    members of their outside count above t. Moves: one node to another
+    state (keeping both sets nonempty), the best by penalty with random
+    ties, a short tabu list; restarts alternate between random
+    near-bisections and perturbations of ``start``.
+    """
+    rng = random.Random(seed)
+    n = D.n
+    A = np.zeros((n, n), dtype=np.int32)  # A[i, j] = 1 when j is an in-neighbour of i
+    for i, sources in enumerate(D.in_neighbors):
+        A[i, list(sources)] = 1
+    At = A.T.copy()
+    d = np.array(D.in_degrees, dtype=np.int32)
+    origin = np.zeros(n, dtype=np.int32)
+    origin[list(start[0])] = 1
+    origin[list(start[1])] = 2
+    restart = 0
+    while time.process_time() < end:
+        if restart % 2 == 1:
+            a = origin.copy()
+            for v in rng.sample(range(n), min(n, restart // 2)):
+                a[v] = rng.choice((0, 1, 2))
+        else:
+            order = list(range(n))
+            rng.shuffle(order)
+            a = np.full(n, 2, dtype=np.int32)
+            a[order[: n // 2]] = 1
+        restart += 1
+        tabu: dict[int, int] = {}
+        for step in range(20 * n):
+            member = {k: (a == k).astype(np.int32) for k in (1, 2)}
+            if not member[1].any() or not member[2].any():
+                break
+            outside = {k: d - A @ member[k] for k in (1, 2)}
+            excess = {k: np.maximum(0, outside[k] - t) for k in (1, 2)}
+            if all(int(excess[k][member[k] == 1].sum()) == 0 for k in (1, 2)):
+                return (frozenset(np.flatnonzero(member[1]).tolist()), frozenset(np.flatnonzero(member[2]).tolist()))
+            if time.process_time() > end:
+                break
+            best_delta, moves = None, []
+            for v in range(n):
+                if tabu.get(v, -1) > step:
+                    continue
+                current = int(a[v])
+                for target in (0, 1, 2):
+                    if target == current or (current and int(member[current].sum()) == 1):
+                        continue
+                    delta = 0
+                    for k in (1, 2):
+                        if k not in (current, target):
+                            continue
+                        new_outside = outside[k] + At[v] if k == current else outside[k] - At[v]
+                        new_member = member[k].copy()
+                        new_member[v] = 0 if k == current else 1
+                        delta += int(np.maximum(0, new_outside - t)[new_member == 1].sum())
+                        delta -= int(excess[k][member[k] == 1].sum())
+                    if best_delta is None or delta < best_delta:
+                        best_delta, moves = delta, [(v, target)]
+                    elif delta == best_delta:
+                        moves.append((v, target))
+            if not moves:
+                break
+            v, target = rng.choice(moves)
+            a[v] = target
+            tabu[v] = step + 1 + rng.randint(0, 3)
+    return None

@@ -1,0 +1,184 @@
+"""The portfolio (what ``auto`` uses above the exhaustive range): same answers, clean races.
+
+Verdicts and optimal values agree with the exhaustive engine whether the
+probe answers or the question is raced (PROBE_S = 0 forces every question
+into a race); every certificate is re-checked by the front end and here.
+A race stops its losers (SIGTERM, then SIGKILL for one that ignores it),
+leaves no child process and no temporary file, and a time limit gives
+``unknown``.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+from conftest import random_cases, random_digraph
+
+from robustcheck import definitions as defs
+from robustcheck.api import optimize, verify
+from robustcheck.engines import Deadline, Search, choose_engine, portfolio
+from robustcheck.errors import InternalError
+from robustcheck.properties import RRobust, RSRobust
+from robustcheck.result import Verdict
+
+CASES = list(random_cases(60, 10, seed=41, n_min=2))
+
+
+def children() -> list[int]:
+    """Process ids of this process's children (Linux /proc), besides multiprocessing's own view."""
+    found = []
+    for task in Path(f"/proc/{os.getpid()}/task").glob("*/children"):
+        found += [int(pid) for pid in task.read_text().split()]
+    return found
+
+
+def no_children_left() -> None:
+    import multiprocessing
+
+    assert multiprocessing.active_children() == []
+    if Path("/proc/self/task").exists():
+        assert children() == []
+
+
+@pytest.fixture
+def raced(monkeypatch):
+    """Every question goes to a race (no in-process probe)."""
+    if not portfolio.can_race():
+        pytest.skip("this process cannot start racers (one core, or a daemon)")
+    monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    return monkeypatch
+
+
+def recheck(D, witness, r, s=None):
+    S1, S2 = D.indices(witness["S1"]), D.indices(witness["S2"])
+    return defs.is_robust_counterexample(D, r, S1, S2) if s is None else defs.is_rs_counterexample(D, r, s, S1, S2)
+
+
+@pytest.mark.parametrize("forced", (False, True), ids=("probe", "race"))
+def test_verdicts_and_values_match_exhaustive(forced, request):
+    if forced:
+        request.getfixturevalue("raced")
+    for n, p, seed in CASES[::2] if forced else CASES:
+        D = random_digraph(n, p, seed)
+        want = optimize(D, "r", engine="exhaustive")
+        got = optimize(D, "r", engine="portfolio")
+        assert (got.lower, got.upper) == (want.lower, want.upper)
+        assert got.engine.startswith("portfolio")
+        if got.witness:
+            assert recheck(D, got.witness, got.upper + 1)
+        r = max(want.lower, 1)
+        for rr in (r, r + 1):
+            want_s = optimize(D, "s", engine="exhaustive", r=rr)
+            got_s = optimize(D, "s", engine="portfolio", r=rr)
+            assert (got_s.lower, got_s.upper) == (want_s.lower, want_s.upper), (rr, D.arcs())
+            if got_s.witness:
+                assert recheck(D, got_s.witness, rr, got_s.upper + 1)
+        for rr in (want.lower, want.lower + 1):
+            result = verify(D, "r-robust", r=rr, engine="portfolio")
+            assert result.verdict is verify(D, "r-robust", r=rr, engine="exhaustive").verdict
+            if result.verdict is Verdict.FAILS:
+                assert recheck(D, result.certificate, rr)
+        result = verify(D, "rs-robust", r=r, s=want_s.lower + 1 if want_s.lower < n else n, engine="portfolio")
+        assert result.verdict is verify(D, "rs-robust", r=r, s=min(want_s.lower + 1, n), engine="exhaustive").verdict
+    no_children_left()
+
+
+def test_the_result_names_the_winner_and_the_racers(raced):
+    D = random_digraph(12, 0.5, 3)
+    result = verify(D, "r-robust", r=2, engine="portfolio")
+    assert result.engine in ("portfolio(pb)", "portfolio(sat)")
+    assert result.stats["raced"] is True
+    racers = result.stats["racers"]
+    assert result.engine == f"portfolio({result.stats['winner']})"
+    assert racers[result.stats["winner"]]["won"] is True
+    no_children_left()
+
+
+def test_auto_uses_exhaustive_on_small_graphs_and_the_portfolio_above():
+    from robustcheck.engines import AUTO_EXHAUSTIVE_MAX_NODES, AUTO_EXHAUSTIVE_RS_MAX_NODES
+
+    small, large = random_digraph(AUTO_EXHAUSTIVE_MAX_NODES, 0.3, 1), random_digraph(AUTO_EXHAUSTIVE_RS_MAX_NODES + 1, 0.3, 1)
+    assert choose_engine(small, RRobust) == "exhaustive"
+    assert choose_engine(large, RRobust) == "portfolio"
+    assert choose_engine(large, RSRobust) == "portfolio"
+    assert choose_engine(random_digraph(AUTO_EXHAUSTIVE_RS_MAX_NODES, 0.3, 1), RSRobust) == "exhaustive"
+    assert verify(large, "r-robust", r=1).engine.startswith("portfolio")
+
+
+# -- the race itself ---------------------------------------------------------------------------
+
+def quick(dl: Deadline) -> Search:
+    return Search("none", stats={"who": "quick"})
+
+
+def sleeper(dl: Deadline) -> Search:
+    time.sleep(60)
+    return Search("none")
+
+
+def stubborn(dl: Deadline) -> Search:
+    """Ignores SIGTERM, writes a temporary file, and sleeps."""
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    handle, _ = tempfile.mkstemp(prefix="stubborn-")
+    os.close(handle)
+    time.sleep(60)
+    return Search("none")
+
+
+def broken(dl: Deadline) -> Search:
+    raise RuntimeError("this racer always fails")
+
+
+@pytest.fixture
+def can_race():
+    if not portfolio.can_race():
+        pytest.skip("this process cannot start racers")
+
+
+def _race_folders() -> set[str]:
+    return {p.name for p in Path(tempfile.gettempdir()).glob("robustcheck-race-*")}
+
+
+def test_first_answer_wins_and_losers_are_stopped(can_race):
+    before = _race_folders()
+    started = time.perf_counter()
+    search, info = portfolio.race([portfolio.Racer("sleeper", sleeper), portfolio.Racer("stubborn", stubborn),
+                                   portfolio.Racer("quick", quick)], Deadline(30))
+    assert search.status == "none" and search.stats["who"] == "quick"
+    assert info["winner"] == "quick"
+    assert time.perf_counter() - started < 20  # not the sleepers' 60 s: they were stopped
+    no_children_left()
+    assert _race_folders() == before  # the stubborn racer's temporary file went with its folder
+
+
+def test_a_time_limit_stops_every_racer(can_race):
+    started = time.perf_counter()
+    search, info = portfolio.race([portfolio.Racer("a", sleeper), portfolio.Racer("b", stubborn)], Deadline(0.3))
+    assert search.status == "limit" and info["winner"] is None
+    assert time.perf_counter() - started < 10
+    no_children_left()
+
+
+def test_a_failing_racer_loses_and_all_failing_is_an_error(can_race):
+    _, info = portfolio.race([portfolio.Racer("broken", broken), portfolio.Racer("quick", quick)], Deadline(30))
+    assert info["winner"] == "quick" and "always fails" in info["racers"]["broken"]["error"]
+    with pytest.raises(InternalError, match="every racer failed"):
+        portfolio.race([portfolio.Racer("a", broken), portfolio.Racer("b", broken)], Deadline(30))
+    no_children_left()
+
+
+def test_time_limits_give_unknown_or_the_truth(raced):
+    for n, p, seed in [(26, 0.5, 1), (30, 0.6, 2)]:
+        D = random_digraph(n, p, seed)
+        for limit in (0.0, 0.05):
+            result = verify(D, "r-robust", r=n // 3, engine="portfolio", time_limit=limit)
+            assert result.verdict in (Verdict.UNKNOWN, verify(D, "r-robust", r=n // 3, engine="sat").verdict)
+            bound = optimize(D, "r", engine="portfolio", time_limit=limit)
+            truth = optimize(D, "r", engine="pb" if portfolio.pb_available() else "sat").lower
+            assert bound.lower <= truth <= bound.upper
+    no_children_left()
