@@ -182,3 +182,35 @@ def test_time_limits_give_unknown_or_the_truth(raced):
             truth = optimize(D, "r", engine="pb" if portfolio.pb_available() else "sat").lower
             assert bound.lower <= truth <= bound.upper
     no_children_left()
+
+
+def test_nothing_imports_exact_unless_asked_and_auto_works_without_it():
+    """Exact (AGPL-3.0) is optional: importing robustcheck, its API and the engine registry does not
+    import it, and with it missing the pb engine says how to install it while auto (the portfolio)
+    still answers, with the SAT engine (checked in fresh interpreters)."""
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    loaded = ("import sys, robustcheck, robustcheck.api, robustcheck.cli\n"
+              "from robustcheck.engines import get_engine\n"
+              "get_engine('portfolio'); get_engine('sat')\n"
+              "print('exact' in sys.modules)\n")
+    done = subprocess.run([sys.executable, "-c", loaded], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert done.stdout.strip() == "False", done.stderr
+    missing = ("import sys\n"
+               "sys.modules['exact'] = None  # import exact raises ImportError\n"
+               "from robustcheck import families\n"
+               "from robustcheck.api import verify, optimize\n"
+               "D = families.random_digraph(30, 0.5, 1, first=0)\n"
+               "try:\n"
+               "    verify(D, 'r-robust', r=2, engine='pb')\n"
+               "except Exception as error:\n"
+               "    print(type(error).__name__, error)\n"
+               "b = optimize(D, 'r')\n"
+               "print(b.engine, b.lower == b.upper)\n")
+    done = subprocess.run([sys.executable, "-c", missing], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("EngineUnavailable") and "exact" in lines[0], done.stdout + done.stderr
+    assert lines[1] == "portfolio(sat) True"

@@ -27,6 +27,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", metavar="LIST", help="the set S for r-reachable, as labels a,b,c")
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
+    p.add_argument("--workers", type=int, metavar="N", help="split the proof into independent cubes on N local "
+                   "processes (engines pb and auto; needs the pb extra)")
+    p.add_argument("--dask", metavar="ADDRESS", help="split the proof into cubes on a dask.distributed scheduler, "
+                   "e.g. tcp://host:8786 (robustcheck and the pb extra must be installed on the workers)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
     p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
                    "(see robustcheck replay); JSON gets the key 'replay'")
@@ -49,7 +53,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
             raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
                                    "or mark nodes with the boolean attribute 'leader' in the file")
         result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
-                        engine=args.engine, time_limit=args.time_limit)
+                        engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask)
     result = stamp(result, args, loaded, argv)
     replayed = replay_if_asked(args, D, result)
     data = result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {})

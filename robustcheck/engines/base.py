@@ -184,7 +184,7 @@ class Engine:
         if parallel is None or not parallel.splits:
             return func(D, prop, deadline)
         if type(prop) not in self.parallel:
-            raise EngineUnavailable(f"engine {self.name} cannot split a {prop.name} proof across workers "
+            raise EngineUnavailable(f"engine {self.name} cannot split a proof of {prop.name} across workers "
                                     "(--workers/--dask); use --engine pb or auto")
         return func(D, prop, deadline, parallel=parallel)
 
