@@ -9,6 +9,14 @@ Every witness an engine returns is re-checked by the property's own checks,
 which call :mod:`robustcheck.definitions` and nothing else (the definitions
 module imports no engine or solver code). A certificate that does not check
 is an :class:`~robustcheck.errors.InternalError`, never a result.
+
+Small certificates: a pair counterexample (r-robust, rs-robust) is shrunk
+before it is returned, by :func:`robustcheck.engines.heuristics.shrink_pair`
+(nodes removed while the pair stays a counterexample at the same level, the
+smaller |S1| + |S2| preferred), and re-checked again after shrinking. The
+verdict never changes; only the certificate gets smaller, so a report shows
+the structure of the failure rather than "one node against everything
+else". ``shrink=False`` keeps the engine's own pair.
 """
 
 from __future__ import annotations
@@ -17,9 +25,10 @@ from collections.abc import Hashable, Iterable
 from typing import Any
 
 from ..engines import Deadline, Extremum, resolve_engine
+from ..engines.heuristics import shrink_pair
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
-from ..properties import Property, Quantity, make_property, quantity
+from ..properties import PairProperty, Property, Quantity, make_property, quantity
 from ..result import Bound, Result, Verdict
 
 __all__ = ["verify", "decide", "optimize", "optimize_indices"]
@@ -27,18 +36,40 @@ __all__ = ["verify", "decide", "optimize", "optimize_indices"]
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
 
-def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float | None = None) -> Result:
-    """Decide a validated property on ``D``; see :func:`verify`."""
+def _shrunk(D: Digraph, prop: Property, witness: Any) -> Any:
+    """A re-checked counterexample to ``prop`` no larger than ``witness`` (pairs only; others unchanged)."""
+    if not isinstance(prop, PairProperty) or not witness or "S1" not in witness or "S2" not in witness:
+        return witness
+    S1, S2 = shrink_pair(D, prop, witness["S1"], witness["S2"])
+    smaller = {**witness, "S1": S1, "S2": S2}
+    prop.check(D, "violation", smaller)
+    return smaller
+
+
+def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float | None = None, *,
+           deadline: Deadline | None = None, shrink: bool = True) -> Result:
+    """Decide a validated property on ``D``; see :func:`verify`.
+
+    ``deadline`` (a running :class:`~robustcheck.engines.base.Deadline`) may
+    replace ``time_limit``. A pair counterexample is shrunk (module
+    docstring) unless ``shrink`` is false.
+    """
+    if deadline is not None and time_limit is not None:
+        raise InvalidParameter("give time_limit or deadline, not both")
     chosen = resolve_engine(engine, D, prop)
-    deadline = Deadline(time_limit)
+    deadline = deadline or Deadline(time_limit)
+    start = deadline.elapsed()
     search = chosen.deciders[type(prop)](D, prop, deadline)
-    seconds = deadline.elapsed()
+    seconds = deadline.elapsed() - start
     prop.check(D, search.status, search.witness)
+    witness = search.witness
+    if search.status == "violation" and shrink:
+        witness = _shrunk(D, prop, witness)
     return Result(
         property=prop.name,
         params=prop.params(D),
         verdict=_VERDICTS[search.status],
-        certificate=prop.certificate(D, search.status, search.witness),
+        certificate=prop.certificate(D, search.status, witness),
         engine=chosen.name,
         seconds=seconds,
         graph=D.summary(),
@@ -128,8 +159,11 @@ def _bisect(D: Digraph, engine_name: str, q: Quantity, deadline: Deadline, low: 
 
 
 def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: Deadline | None = None,
-                     **fixed: Any) -> Bound:
-    """:func:`optimize` with its fixed parameters already validated (``leaders`` as node indices)."""
+                     shrink: bool = True, **fixed: Any) -> Bound:
+    """:func:`optimize` with its fixed parameters already validated (``leaders`` as node indices).
+
+    The pair witness one level up is shrunk (module docstring) unless ``shrink`` is false.
+    """
     q = quantity(name)
     deadline = deadline or Deadline(None)
     chosen = resolve_engine(engine, D, q.property)
@@ -147,7 +181,8 @@ def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: D
         # The level above may exceed the range make_property allows; the definitions do not care.
         above = q.at(ext.upper + 1, **fixed)
         above.check(D, "violation", ext.witness)
-        witness, witness_params = above.certificate(D, "violation", ext.witness), above.params(D)
+        found = _shrunk(D, above, ext.witness) if shrink else ext.witness
+        witness, witness_params = above.certificate(D, "violation", found), above.params(D)
     elif ext.lower == ext.upper and ext.upper < maximum:
         raise InternalError(f"engine {chosen.name} claimed {q.name} = {ext.upper} without a witness one level up")
     note = None if ext.lower == ext.upper else "limit reached: proved bounds only"
