@@ -147,6 +147,9 @@ class Bound:
     ``witness`` is the re-checked counterexample showing the value cannot be
     higher (the certificate at level ``upper + 1``, with ``witness_params``),
     or None when ``upper`` is the largest value the quantity can take.
+    ``proofs``, when given, says how each end was obtained: ``{"lower": ...,
+    "upper": ...}`` in words (an engine's answer, or an implication with the
+    section of docs/definitions.md that proves it).
     """
 
     name: str
@@ -157,6 +160,7 @@ class Bound:
     engine: str = ""
     seconds: float = 0.0
     note: str | None = None
+    proofs: Mapping[str, str] | None = None
 
     __bool__ = _no_bool
 
@@ -191,17 +195,25 @@ class Bound:
         }
         if self.note:
             out["note"] = self.note
+        if self.proofs is not None:
+            out["proofs"] = dict(self.proofs)
         return out
 
 
 @dataclass(frozen=True)
 class Measurement:
-    """The values ``robustcheck measure`` reports, each a :class:`Bound`."""
+    """The values ``robustcheck measure`` reports, each a :class:`Bound`.
+
+    ``seconds`` is the wall time of the whole measurement and ``time_limit``
+    the limit it ran under (None: none), when known.
+    """
 
     graph: Mapping[str, Any]
     values: Mapping[str, Bound]
     leaders: list[Any] | None = None
     command: str | None = None
+    seconds: float | None = None
+    time_limit: float | None = None
 
     __bool__ = _no_bool
 
@@ -224,6 +236,10 @@ class Measurement:
             out["leaders"] = self.leaders
         for name, bound in self.values.items():
             out[name] = bound.to_dict()
+        if self.seconds is not None:
+            out["seconds"] = round(self.seconds, 6)
+        if self.time_limit is not None:
+            out["time_limit"] = self.time_limit
         if self.command is not None:
             out["command"] = self.command
         return out

@@ -1,12 +1,16 @@
-"""``robustcheck measure``: r(D), s*(r(D)), F_total, F_local (and leader values)."""
+"""``robustcheck measure``: r(D), s*(r(D)), F_total, F_local (and leader values), anytime."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
+from typing import Any, TextIO
 
 from ..api import measure
+from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
+from ..errors import InvalidParameter
 from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
@@ -15,21 +19,77 @@ from .text import format_measurement
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("measure", help="compute r(D), s*(r(D)), F_total and F_local with witnesses",
                        description="Measure the robustness of a graph. Each value comes with the counterexample "
-                                   "one level up; with a time limit, proved bounds are reported instead. "
+                                   "one level up; with a time limit, the bounds proved when it runs out (cheap "
+                                   "bounds first, then proofs from the bottom up and counterexamples from the top "
+                                   "down, the time split between the quantities). "
                                    "Exit status: 0 all values exact, 3 some value only bounded (limit), 2 error.")
     add_graph_arguments(p)
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report bounds after this long")
+    p.add_argument("--only", metavar="LIST",
+                   help=f"compute only these quantities, comma-separated, from {','.join(MEASURED)} "
+                        "(s and F_local need r, which is then searched but not shown)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    shown = p.add_mutually_exclusive_group()
+    shown.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    shown.add_argument("--progress", action="store_true",
+                       help="show the progress line on stderr even when it is not a terminal")
     add_report_arguments(p)
+
+
+class StatusLine:
+    """The current bounds and elapsed time on one stderr line, redrawn in place.
+
+    A minimal stand-in until the shared progress helper is merged: drawn only
+    when stderr is a terminal or ``--progress`` was given, never with
+    ``--quiet``, and at most a few times a second.
+    """
+
+    def __init__(self, stream: TextIO, enabled: bool) -> None:
+        self.stream = stream
+        self.enabled = enabled
+        self.width = 0
+        self.last = 0.0
+        self.activity = ""
+        self.terminal = bool(getattr(stream, "isatty", lambda: False)())
+
+    def __call__(self, state: dict[str, Any]) -> None:
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if now - self.last < 0.2 and state["activity"] == self.activity:
+            return
+        self.last, self.activity = now, state["activity"]
+        bounds = "  ".join(f"{name} {lo}" if lo == hi else f"{name} {lo}..{hi}"
+                           for name, (lo, hi) in state["bounds"].items())
+        line = f"measure {state['elapsed']:6.1f} s  {bounds}  [{state['activity']}]"
+        if self.terminal:
+            self.stream.write("\r" + line.ljust(self.width))
+            self.width = len(line)
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled and self.terminal and self.width:
+            self.stream.write("\r" + " " * self.width + "\r")
+            self.stream.flush()
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     check_report_target(args)  # refuse an occupied --report directory before the search, not after
+    only = args.only.split(",") if args.only is not None else None
+    if only is not None and args.report is not None and "r" not in [name.strip() for name in only]:
+        raise InvalidParameter("--report needs r among the --only quantities")
     D = loaded.digraph
-    with about_file(loaded.path):
-        result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders)
+    status = StatusLine(sys.stderr, not args.quiet and (args.progress or sys.stderr.isatty()))
+    try:
+        with about_file(loaded.path):
+            result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
+                             progress=status)
+    finally:
+        status.close()
     result = stamp(result, args, loaded, argv)
     write_cli_report(args, result.to_dict(), D)
     if args.json:

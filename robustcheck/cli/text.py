@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..graph import Digraph
 from ..properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
 from ..result import Measurement, Result, Verdict
@@ -66,20 +68,75 @@ def format_result(result: Result, D: Digraph) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: How a value of -1 reads in words (docs/definitions.md, *Measured quantities*).
+_NONE = {
+    "F_total": "not even F = 0: D is not (1,1)-robust, that is, not 1-robust",
+    "F_local": "r(D) = 0: D is not even 1-robust",
+    "tlf_F": "not even TLF robust with F = 0",
+}
+
+
+def _sets(witness) -> str:
+    return "; ".join(f"{k} = {_labels(v)}" for k, v in witness.items())
+
+
+def _value_text(name: str, b, n: int) -> str:
+    def one(v: int) -> str:
+        return "none" if v == -1 and name in _NONE else str(v)
+
+    if b.exact:
+        return one(b.lower)
+    return f"between {one(b.lower)} and {one(b.upper)}"
+
+
+def _headline(name: str, b, m: Measurement) -> str:
+    """What the value means in plain words, where a bare number misleads."""
+    n = m.graph["nodes"]
+    r = m.values.get("r")
+    if b.exact and b.lower == -1 and name in _NONE:
+        return f"({_NONE[name]}; -1 in JSON)"
+    if name == "r" and b.exact and b.lower == 0 and b.witness is not None:
+        return ("not 1-robust: " + " and ".join(f"{k} = {_labels(v)}" for k, v in b.witness.items())
+                + ": no node of either set has an in-neighbour outside its own set")
+    if name == "s" and b.exact and b.lower == n and r is not None and r.exact and r.lower == 0:
+        return "(= n: with r(D) = 0 this says nothing, since every graph is (0, s)-robust for every s)"
+    return ""
+
+
 def format_measurement(m: Measurement) -> str:
+    """The text of ``measure``: each value with its engine, time, exactness and the proof of each end."""
     g = m.graph
-    lines = [f"graph: {g.get('file', '<memory>')} ({g['nodes']} nodes, {g['edges']} edges, "
+    n = g["nodes"]
+    lines = [f"graph: {g.get('file', '<memory>')} ({n} nodes, {g['edges']} edges, "
              f"{'directed' if g['directed'] else 'undirected'})"]
     if m.leaders is not None:
         lines.append(f"leaders: {_labels(m.leaders)}")
+    engines = sorted({b.engine for b in m.values.values() if b.engine})
+    timing = f"{m.seconds:.1f} s" if m.seconds is not None else "time not recorded"
+    if m.time_limit is not None:
+        timing += f" (time limit {m.time_limit:g} s)"
+    exact = ", ".join(f"{name} {'yes' if b.exact else 'no'}" for name, b in m.values.items())
+    lines.append(f"engine: {', '.join(engines) or '-'}; {timing}; exact: {exact}")
     for name, b in m.values.items():
-        value = str(b.value) if b.exact else f"between {b.lower} and {b.upper}"
-        line = f"{name:8} = {value}"
-        if b.witness is not None:
-            params = ", ".join(f"{k}={v}" for k, v in (b.witness_params or {}).items())
-            sets = "; ".join(f"{k}={_labels(v)}" for k, v in b.witness.items())
-            line += f"   (not higher: counterexample at {params}: {sets})"
-        if b.note:
+        line = f"{name:8} = {_value_text(name, b, n)}"
+        line += "   exact" if b.exact else "   bounds only"
+        line += f"  ({b.engine or '-'}, {b.seconds:.2f} s)"
+        headline = _headline(name, b, m)
+        if headline:
+            line += "   " + headline
+        if b.note and not b.exact:
             line += f"   [{b.note}]"
         lines.append(line)
+        proofs = b.proofs or {}
+        low, high = proofs.get("lower", ""), proofs.get("upper", "")
+        if low and low == high and b.witness is None:
+            lines.append(f"{'':11}proof: {low}")
+            continue
+        if low:
+            lines.append(f"{'':11}{'proof' if b.exact else 'at least ' + _value_text(name, replace(b, upper=b.lower), n)}: {low}")
+        if b.witness is not None:
+            params = ", ".join(f"{k}={v}" for k, v in (b.witness_params or {}).items() if k != "leaders")
+            high = (high + ": " if high else f"counterexample at {params}: ") + _sets(b.witness)
+        if high:
+            lines.append(f"{'':11}{'not higher' if b.exact else 'at most ' + str(b.upper)}: {high}")
     return "\n".join(lines) + "\n"

@@ -1,0 +1,269 @@
+"""The anytime measure: every printed bound is a proof, whatever the budget.
+
+Truth comes from a brute force over every pair, written straight from the
+definitions (robustcheck/definitions.py; docs/definitions.md, *Reachability
+and robustness*). Budgets are deterministic: time is a count of engine and
+heuristic calls, never wall time.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+
+import pytest
+from conftest import INSTANCES, random_cases, random_digraph
+
+from robustcheck import definitions as defs
+from robustcheck.api import measure
+from robustcheck.api.measurement import Budget
+from robustcheck.engines import Deadline
+from robustcheck.graph import Digraph
+from robustcheck.properties import RRobust, RSRobust, all_pairs
+
+DATA = INSTANCES.parent / "tests" / "data"
+
+
+class CallBudget(Budget):
+    """A budget of ``calls`` engine or heuristic calls; calls numbered in ``limited`` hit their limit at once."""
+
+    def __init__(self, calls: int, limited: tuple[int, ...] = ()) -> None:
+        super().__init__(None)
+        self.limit = float(calls)
+        self.used = 0
+        self.limited = set(limited)
+
+    def now(self) -> float:
+        return float(self.used)
+
+    def remaining(self) -> float | None:
+        return max(0.0, self.limit - self.used)
+
+    def expired(self) -> bool:
+        return self.used >= self.limit
+
+    def call(self, cap: float | None) -> Deadline:
+        self.used += 1
+        return Deadline(0) if self.used in self.limited or self.used > self.limit else Deadline(None)
+
+
+@functools.cache
+def _truth_cached(key: tuple) -> dict[str, int]:
+    D = _GRAPHS[key]
+    n = D.n
+    pairs = [(w["S1"], w["S2"]) for w in all_pairs(n)]
+    if not pairs:
+        return {"r": 1, "s": 1, "F_total": 0, "F_local": 0}
+
+    def robust(r: int) -> bool:
+        return not any(defs.is_robust_counterexample(D, r, S1, S2) for S1, S2 in pairs)
+
+    def rs(r: int, s: int) -> bool:
+        return not any(defs.is_rs_counterexample(D, r, s, S1, S2) for S1, S2 in pairs)
+
+    r = max(v for v in range((n + 1) // 2 + 1) if robust(v))
+    s = max((v for v in range(1, n + 1) if rs(r, v)), default=0)
+    F_total = max((F for F in range(n) if rs(F + 1, F + 1)), default=-1)
+    return {"r": r, "s": s, "F_total": F_total, "F_local": (r - 1) // 2}
+
+
+_GRAPHS: dict[tuple, Digraph] = {}
+
+
+def truth(D: Digraph, key: tuple) -> dict[str, int]:
+    _GRAPHS[key] = D
+    return _truth_cached(key)
+
+
+def check_measurement(D: Digraph, m, true: dict[str, int] | None) -> None:
+    """Bounds bracket the truth, witnesses re-check at the stated level, and no bound is weaker than an implied one."""
+    v = m.values
+    n = D.n
+    for name, b in v.items():
+        assert b.lower <= b.upper, (name, b)
+        if true is not None and name in true:
+            assert b.lower <= true[name] <= b.upper, (name, b, true)
+        assert b.proofs and b.proofs.get("lower") and b.proofs.get("upper"), (name, b)
+        if b.witness is not None:
+            params = b.witness_params
+            witness = {k: D.indices(x) for k, x in b.witness.items()}
+            prop = RSRobust(r=params["r"], s=params["s"]) if "s" in params else RRobust(r=params["r"])
+            assert prop.is_counterexample(D, witness), (name, b)
+    r, s, Ft, Fl = v["r"], v["s"], v["F_total"], v["F_local"]
+    # The witness of each bound is stated one level above it.
+    if r.witness is not None:
+        assert r.witness_params == {"r": r.upper + 1}
+    if Fl.witness is not None:
+        assert Fl.witness_params == {"r": 2 * Fl.upper + 3}
+    if Ft.witness is not None:
+        assert Ft.witness_params == {"r": Ft.upper + 2, "s": Ft.upper + 2}
+    if s.witness is not None and r.exact:
+        assert s.witness_params == {"r": r.lower, "s": s.upper + 1}
+    # Implications (docs/definitions.md, *(r,s) versus r* and *Extremal values*).
+    assert s.lower >= 1  # r(D)-robust implies (r(D), 1)-robust
+    assert Fl.lower == (r.lower - 1) // 2 and Fl.upper == (r.upper - 1) // 2
+    assert Ft.lower >= Fl.lower  # (2F+1)-robust implies (F+1, F+1)-robust
+    if r.lower >= 1:
+        assert Ft.lower >= 0
+    if n >= 2:
+        assert Ft.upper <= r.upper - 1  # (F+1, F+1)-robust implies (F+1)-robust
+        assert Fl.upper <= Ft.upper
+    if r.exact and r.lower >= 1:
+        assert Ft.lower >= min(r.lower, s.lower) - 1  # (r, s)-robust implies (a, a) for a <= min(r, s)
+        if s.witness is not None:
+            assert Ft.upper <= max(r.lower, s.upper + 1) - 2
+    if r.exact and r.lower == 0:
+        assert s.exact and s.lower == n  # s*(0) = n
+    if n >= 2 and s.lower == n - 1:
+        raise AssertionError("s*(r) is never n - 1")
+
+
+CASES = list(random_cases(18, 7, seed=11, n_min=2))
+
+
+@pytest.mark.parametrize("engine", ["sat", "exhaustive"])
+@pytest.mark.parametrize("case", CASES, ids=[f"n{n}p{p}s{seed % 1000}" for n, p, seed in CASES])
+def test_bounds_bracket_the_truth_under_every_budget(case, engine):
+    """On small seeded graphs, for budgets of 0 to 8 calls (some calls cut at once), and without a limit."""
+    n, p, seed = case
+    D = random_digraph(n, p, seed)
+    true = truth(D, case)
+    for calls, limited in ((0, ()), (1, ()), (2, ()), (3, (2,)), (5, ()), (6, (1, 3)), (8, (4,))):
+        m = measure(D, engine=engine, budget=CallBudget(calls, limited))
+        check_measurement(D, m, true)
+    m = measure(D, engine=engine)
+    check_measurement(D, m, true)
+    assert {name: b.value for name, b in m.values.items()} == true
+
+
+def test_bounds_on_larger_graphs_against_the_exhaustive_engine():
+    """n = 9..13 (past the brute force): sat-driven anytime bounds bracket the exhaustive engine's values."""
+    for index, (n, p, seed) in enumerate(random_cases(6, 13, seed=5, n_min=9)):
+        D = random_digraph(n, p, seed)
+        exact = measure(D, engine="exhaustive")
+        true = {name: b.value for name, b in exact.values.items()}
+        check_measurement(D, exact, None)
+        for calls in (2, 4, 7):
+            check_measurement(D, measure(D, engine="sat", budget=CallBudget(calls, (index % 3 + 1,))), true)
+        assert {name: b.value for name, b in measure(D, engine="sat").values.items()} == true
+
+
+def test_zero_budget_still_gives_the_cheap_proofs():
+    """With no engine call at all: 1-robust by an out-branching root, r <= ⌈n/2⌉, F_total >= 0."""
+    from robustcheck.families import complete
+
+    D = complete(7)
+    m = measure(D, engine="sat", budget=CallBudget(0))
+    # K_7 is 4-robust by the in-degree bound alone (docs/definitions.md, *Anytime measurement*, 1).
+    assert m.values["r"].exact and m.values["r"].value == 4
+    assert "in-degree bound" in m.values["r"].proofs["lower"]
+    check_measurement(D, m, None)
+
+
+def test_not_one_robust_has_plain_words(cli):
+    """Two source components (docs/definitions.md, *One-robustness and out-branchings*): r = 0 with the two
+    components as the pair, F_total and F_local 'none', s = n explained; JSON keeps -1 and n."""
+    res = cli("measure", DATA / "sample.json")
+    assert res.code == 0
+    lines = {line.split("=")[0].strip(): line for line in res.out.splitlines() if " = " in line and line[0] != " "}
+    assert "not 1-robust: S1 = {1, 2, 3} and S2 = {6}" in lines["r"]
+    assert "F_total  = none" in res.out and "not even F = 0" in lines["F_total"]
+    assert "F_local  = none" in res.out
+    assert "says nothing" in lines["s"]
+    assert "-1" not in lines["F_total"].split("(")[0]
+    data = cli("measure", DATA / "sample.json", "--json").json()
+    assert data["F_total"]["value"] == -1 and data["F_local"]["value"] == -1 and data["s"]["value"] == 6
+
+
+def test_text_shows_engine_time_and_exactness(cli):
+    res = cli("measure", INSTANCES / "paper" / "fig1_n20_k15.graphml")
+    assert res.code == 0
+    assert "engine: exhaustive;" in res.out and " s; exact: r yes, s yes" in res.out
+    assert "r        = 8   exact  (exhaustive," in res.out
+    assert "proof: exhaustive proved D 8-robust" in res.out
+
+
+def test_json_shape_is_unchanged_and_only_adds_keys(cli):
+    data = cli("measure", DATA / "sample.json", "--json").json()
+    for key in ("graph", "nodes", "edges", "r", "s", "F_total", "F_local", "command"):
+        assert key in data
+    for name in ("r", "s", "F_total", "F_local"):
+        assert {"value", "exact", "lower", "upper", "witness", "witness_params", "engine", "seconds"} <= set(data[name])
+        assert set(data[name]["proofs"]) == {"lower", "upper"}
+        assert isinstance(data[name]["engine"], str) and data[name]["engine"]
+    json.dumps(data)
+
+
+def test_only_computes_and_reports_what_is_asked(cli, tmp_path):
+    from robustcheck.io import write_graph
+
+    D = random_digraph(8, 0.6, 3)
+    path = tmp_path / "g.json"
+    write_graph(D, path)
+    full = cli("measure", path, "--json").json()
+    data = cli("measure", path, "--only", "r,F_total", "--json").json()
+    assert "r" in data and "F_total" in data and "s" not in data and "F_local" not in data
+    assert data["r"]["value"] == full["r"]["value"] and data["F_total"]["value"] == full["F_total"]["value"]
+    data = cli("measure", path, "--only", "s", "--json").json()
+    assert "s" in data and "r" not in data and data["s"]["value"] == full["s"]["value"]
+    res = cli("measure", path, "--only", "r,bogus")
+    assert res.code == 2 and "bogus" in res.err and res.out == ""
+    res = cli("measure", path, "--only", "strong_r")
+    assert res.code == 2 and "--leaders" in res.err
+    data = cli("measure", path, "--only", "tlf_F", "--leaders", "0,1", "--json").json()
+    assert set(data) & {"r", "s", "F_total", "F_local", "strong_r"} == set() and data["tlf_F"]["exact"]
+
+
+def test_quiet_and_progress(cli, tmp_path):
+    """Progress goes to stderr only when asked (or on a terminal); --quiet silences it; stdout is unchanged."""
+    from robustcheck.io import write_graph
+
+    path = tmp_path / "g.json"
+    write_graph(random_digraph(12, 0.6, 4), path)
+    shown = cli("measure", path, "--progress", "--engine", "sat")
+    assert shown.err.startswith("measure ") and "r " in shown.err and "F_total" in shown.err
+    quiet = cli("measure", path, "--quiet", "--engine", "sat")
+    assert quiet.err == ""
+    plain = cli("measure", path, "--engine", "sat")  # stderr is not a terminal here
+    assert plain.err == ""
+    assert quiet.out.split("engine:")[0] == shown.out.split("engine:")[0]
+    json_out = cli("measure", path, "--progress", "--json", "--engine", "sat")
+    json.loads(json_out.out)  # progress never reaches stdout
+    both = cli("measure", path, "--quiet", "--progress")
+    assert both.code == 2
+
+
+def test_progress_callback_sees_bounds_tighten():
+    D = random_digraph(12, 0.6, 2)
+    seen: list[dict] = []
+    m = measure(D, engine="sat", progress=seen.append)
+    assert seen and all(set(state) == {"elapsed", "activity", "bounds"} for state in seen)
+    first, last = seen[0]["bounds"]["r"], seen[-1]["bounds"]["r"]
+    assert first[0] <= last[0] <= last[1] <= first[1]
+    assert last == (m.values["r"].lower, m.values["r"].upper)
+
+
+def test_leader_values_tightened_by_their_relations(monkeypatch):
+    """tlf_F + 1 <= strong_r and ⌊(strong_r - 1)/2⌋ <= tlf_F (docs/definitions.md, *Leader-property relations*):
+    when one leader quantity is cut short, the other's bounds and witness tighten it."""
+    from robustcheck.api import measurement
+    from robustcheck.result import Bound
+
+    D = random_digraph(9, 0.6, 7)
+    L = [0, 1, 2, 3]
+    full = measure(D, leaders=L)
+    strong, tlf = full.values["strong_r"], full.values["tlf_F"]
+    real = measurement.optimize_indices
+
+    def cut_tlf(D_, name, **kw):
+        if name == "tlf_F":
+            return Bound("tlf_F", -1, D_.n, None, None, "peel", 0.0, "limit reached: proved bounds only")
+        return real(D_, name, **kw)
+
+    monkeypatch.setattr(measurement, "optimize_indices", cut_tlf)
+    m = measure(D, leaders=L)
+    t = m.values["tlf_F"]
+    assert t.lower == max(-1, (strong.value - 1) // 2) and t.upper == strong.value - 1
+    assert t.lower <= tlf.value <= t.upper
+    C = D.indices(t.witness["C"])
+    assert defs.is_tlf_counterexample(D, t.upper + 1, D.indices(L), C)
