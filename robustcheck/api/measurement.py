@@ -389,6 +389,7 @@ class _Search:
         self.seconds: dict[str, float] = {}
         self.engines: dict[str, str] = {}
         self.calls = 0
+        self.overrun = 0.0
         self.activity = ""
         self.snapshot: Callable[[], dict[str, Any]] = dict
 
@@ -407,13 +408,23 @@ class _Search:
         if self.progress is not None:
             self.progress({"elapsed": self.budget.now(), "activity": self.activity, "bounds": self.snapshot()})
 
-    def decide(self, name: str, prop: Property, cap: float | None) -> str:
-        """Decide ``prop`` within ``cap`` seconds and record the answer; returns the status."""
-        self.report(f"{name}: deciding {prop.describe()}")
+    def decide(self, name: str, prop: Property, cap: float | None, step: str) -> str:
+        """Decide ``prop`` within ``cap`` seconds and record the answer; returns the status.
+
+        ``step`` names the step for the progress line: ``lower`` (proving
+        the level) or ``upper`` (looking for a counterexample at it).
+        """
+        what = "proving" if step == "lower" else "looking for a counterexample to"
+        self.report(f"{name}: {what} {prop.describe()}")
         start = self.budget.now()
-        result = decide(self.D, prop, engine=self.engine, deadline=self.budget.call(cap), shrink=False)
+        asked = None if cap is None else max(MIN_CALL, cap - self.overrun)
+        result = decide(self.D, prop, engine=self.engine, deadline=self.budget.call(asked), shrink=False)
         self.calls += 1
-        self.charge(name, self.budget.now() - start)
+        cost = self.budget.now() - start
+        self.charge(name, cost)
+        if result.verdict is Verdict.UNKNOWN and asked is not None:
+            # An engine stops between chunks of work, a little after its deadline; ask for less next time.
+            self.overrun = max(self.overrun, min(cost - asked, 0.1 * asked))
         self.engines[name] = result.engine
         a, b = _pair_levels(prop)
         if result.verdict is Verdict.HOLDS:
@@ -490,10 +501,10 @@ class _Ladder:
                 break
             b = self.bounds()
             if rest is None:
-                s.decide(self.name, self.at(b.upper), None)  # descending only
+                s.decide(self.name, self.at(b.upper), None, "upper")  # descending only
                 continue
             if b.upper - b.lower == 1:
-                if s.decide(self.name, self.at(b.upper), rest) == "limit":
+                if s.decide(self.name, self.at(b.upper), rest, "lower") == "limit":
                     break
                 continue
             allowance = UPPER_FRACTION * self.spent_low - self.spent_up
@@ -501,7 +512,7 @@ class _Ladder:
                 # An upper step, when the upper steps' part of the time allows its cap.
                 cap = min(rest, self.cap_up)
                 start = budget.now()
-                status = s.decide(self.name, self.at(b.upper), cap)
+                status = s.decide(self.name, self.at(b.upper), cap, "upper")
                 self.spent_up += budget.now() - start
                 if status == "limit":
                     self.cap_up = 2 * cap
@@ -509,7 +520,7 @@ class _Ladder:
             # A lower step, with the rest of the share: a level costs more than the one below it,
             # and a step cut short proves nothing, so it is not retried with less.
             start = budget.now()
-            status = s.decide(self.name, self.at(b.lower + 1), rest)
+            status = s.decide(self.name, self.at(b.lower + 1), rest, "lower")
             self.spent_low += budget.now() - start
             if status == "limit":
                 break
