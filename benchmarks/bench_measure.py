@@ -16,8 +16,11 @@ counterexample at a level).
 
 Graphs: ``instances/bench/gnp_n50_p50.graphml`` (the issue's graph, on which
 the schedule was developed) and graphs that were not used for tuning, made
-here from fixed seeds: G(45, 0.5), G(51, 0.4), the circulant C_45(1..20) and
-a random 11-in digraph on 55 nodes.
+here from fixed seeds: G(45, 0.5), G(51, 0.4), the circulant C_45(1..20), a
+random 11-in digraph on 55 nodes and G(52, 0.45). The first run's G(51, 0.4)
+row (an upper bound weaker than the old descending search's) led to the
+min-conflicts search in the heuristics; G(52, 0.45) was added then and not
+looked at before the committed run.
 """
 
 from __future__ import annotations
@@ -52,6 +55,8 @@ def instances(directory: Path, quick: bool) -> list[tuple[str, Path, bool]]:
         ("gnp_n51_p40_s5104", families.random_digraph(51, 0.4, 5104)),
         ("circulant_n45_k20", families.circulant(45, 20)),
         ("kin_n55_k11_s5511", families.random_k_in(55, 11, 5511)),
+        # added after the first run (whose G(51, 0.4) row led to the min-conflicts search): never looked at
+        ("gnp_n52_p45_s5245", families.random_digraph(52, 0.45, 5245)),
     ]
     for name, D in fresh[:1] if quick else fresh:
         path = directory / f"{name}.graphml"

@@ -126,8 +126,9 @@ MEASURED = ("r", "s", "F_total", "F_local", "strong_r", "tlf_F")
 #: Relative share of the time limit per quantity (module docstring, *Budget*).
 WEIGHTS = {"r": 6.0, "s": 2.0, "F_total": 2.0, "strong_r": 1.0, "tlf_F": 1.0}
 
-#: Fraction of a quantity's share its heuristic search may use.
+#: Fraction of a quantity's share its heuristic search may use (and its seconds without a limit).
 HEURISTIC_SHARE = 0.15
+HEURISTIC_SECONDS = 10.0
 #: Upper steps may use at most this fraction of the time the lower steps used (after a first try).
 UPPER_FRACTION = 0.25
 #: The smallest cap a step gets, in seconds.
@@ -492,7 +493,7 @@ class _Ladder:
             self.heuristics_done = True
             start = budget.now()
             s.report(f"{self.name}: heuristic search")
-            self.heuristics(budget.call(None if share is None else share * HEURISTIC_SHARE))
+            self.heuristics(budget.call(HEURISTIC_SECONDS if share is None else share * HEURISTIC_SHARE))
             s.charge(self.name, budget.now() - start)
             s.report()
         while not self.exact() and not budget.expired():
@@ -880,8 +881,8 @@ def _final(search: _Search, workers: dict[str, Any], name: str) -> Bound:
         raise InternalError(f"measure proved contradictory bounds {b.lower} > {b.upper} on {name}")
     witness, params = _witness(D, b)
     note = None if b.lower == b.upper else "limit reached: proved bounds only"
-    if name == "s" and workers["s"].R() is None:
-        note = "not measured: r(D) is not known exactly"
+    if name == "s" and workers["s"].R() is None and b.lower != b.upper:
+        note = "r(D) is not known exactly: these bounds hold for every value it can take"
     return _bound(name, b.lower, b.upper, witness, params, search.engine_of(name),
                   search.seconds.get(name, 0.0), {"lower": b.lower_how, "upper": b.upper_how}, note)
 

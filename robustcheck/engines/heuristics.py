@@ -34,11 +34,18 @@ and keep the K of least reach seen (docs/definitions.md, *Exact optimisation
 by greedy peeling*, with K starting at A and key κ(i, K) = |V_i ∖ K|, which
 only grows as K shrinks). Every pair (S1, S2) extends to a bipartition
 (A, B) with S1 ⊆ A and S2 ⊆ B, and g(A) <= reach(S1), g(B) <= reach(S2);
-hence r(D) = min over bipartitions of max(g(A), g(B)), and
-:func:`r_pairs` walks bipartitions (2^n of them rather than 3^n pairs) by a
-tabu search over single-node moves, from a least in-degree node against the
-rest, a bisection, the best split along a Fiedler vector of the symmetrised
-graph and seeded random bisections.
+hence r(D) = min over bipartitions of max(g(A), g(B)). :func:`r_pairs`
+evaluates a least in-degree node against the rest, a bisection and the best
+split along a Fiedler vector of the symmetrised graph this way, then runs a
+min-conflicts tabu search for a pair below the best value so far
+(:func:`_conflicts`: the energy is the total excess of the members' outside
+counts over the target, and every single-node move is scored at once), from
+the Fiedler split and from seeded random bisections, and finally a tabu
+search over bipartitions scored by the peel. Measured on the bench graphs
+(instances/bench): the bipartition tabu alone stopped at 12 on gnp_n40_p50
+(r = 11) and at 10 on gnp_n30_p50 (r = 8), where the min-conflicts search
+finds 11 and 8 in about 0.25 s per start; on the geometric graph rgg_n60_r30
+only the peel-scored splits find 4.
 
 The s*(r) search
 ----------------
@@ -60,7 +67,8 @@ For (r, s)-robustness, greedy removal under the shared budget
 |X_S1^r| + |X_S2^r| <= s - 1, in both side orders.
 
 All searches are deterministic for a given seed, bounded by an iteration
-count, and stop early when their deadline passes.
+count, and stop early when their deadline passes. They hold an n × n matrix,
+so above :data:`MAX_NODES` nodes they do nothing.
 """
 
 from __future__ import annotations
@@ -82,6 +90,10 @@ __all__ = ["Pair", "PairCounts", "r_value", "rs_value", "f_value", "robust_core"
 Pair = tuple[frozenset[int], frozenset[int]]
 
 _NEVER = Deadline(None)
+
+#: The searches and the shrinking hold an n x n matrix and take O(n^2) to O(n^3) steps:
+#: above this many nodes they return nothing (searches) or the pair unchanged (shrinking).
+MAX_NODES = 2000
 
 
 # -- arrays -------------------------------------------------------------------------
@@ -347,16 +359,70 @@ def _tabu(a: _Arrays, side: np.ndarray, rng: random.Random, deadline: Deadline, 
             stale += 1
 
 
-def r_pairs(D: Digraph, deadline: Deadline | None = None, *, seed: int = 0, restarts: int = 3,
-            iterations: int = 200) -> list[Pair]:
+def _conflicts(a: _Arrays, colour: np.ndarray, target: int, rng: random.Random, deadline: Deadline,
+               iterations: int, found: list[Pair]) -> int:
+    """Min-conflicts tabu search over colourings (0 outside, 1 in S1, 2 in S2) for a pair of value <= target.
+
+    The energy is the total excess sum over members i of S_k of
+    max(0, |V_i ∖ S_k| - target); a colouring of energy 0 is a pair of value
+    at most ``target``, which is recorded before the target drops by one. The
+    change of the energy under every single-node move is computed at once
+    (four matrix-vector products). Returns the last target tried.
+    """
+    n = a.n
+    M, MT = a.M, a.M.T
+    c = colour.copy()
+    tabu_until = np.zeros(n, dtype=np.int64)
+    tenure = max(3, n // 10)
+    never = 1 << 30
+    for it in range(1, iterations + 1):
+        if target < 0 or (it % 16 == 0 and deadline.expired()):
+            break
+        members = [c == 1, c == 2]
+        outs = [a.deg - M @ m.astype(np.int32) for m in members]
+        excess = [np.maximum(0, out - target) for out in outs]
+        energy = int(sum((m * e).sum() for m, e in zip(members, excess)))
+        if energy == 0:
+            found.append((_as_set(members[0]), _as_set(members[1])))
+            target -= 1
+            continue
+        leave, join = [], []
+        for m, out, e in zip(members, outs, excess):
+            rise = m * (np.maximum(0, out + 1 - target) - e)  # a member gains an outside in-neighbour
+            fall = m * (np.maximum(0, out - 1 - target) - e)  # a member loses one
+            leave.append(MT @ rise - e)
+            join.append(MT @ fall + e)
+        gone = np.where(c == 1, leave[0], np.where(c == 2, leave[1], 0))
+        delta = np.stack([gone, gone + join[0], gone + join[1]], axis=1).astype(np.float64)
+        delta[np.arange(n), c] = never
+        for k in (1, 2):  # keep both sets nonempty
+            if int(members[k - 1].sum()) == 1:
+                delta[members[k - 1], [x for x in (0, 1, 2) if x != k]] = never
+        allowed = (tabu_until < it)[:, None] | (energy + delta <= 0)
+        delta = np.where(allowed, delta, never) + np.array([rng.random() for _ in range(3 * n)]).reshape(n, 3) * 0.5
+        j, colour_j = divmod(int(delta.argmin()), 3)
+        if delta[j, colour_j] >= never:
+            break
+        c[j] = colour_j
+        tabu_until[j] = it + tenure + rng.randrange(3)
+    return target
+
+
+def r_pairs(D: Digraph, deadline: Deadline | None = None, *, seed: int = 0, restarts: int = 4,
+            iterations: int = 2000, tabu_iterations: int = 100) -> list[Pair]:
     """Pairs of low r_value, best last: candidates for an upper bound on r(D).
 
-    Deterministic for a given ``seed`` when the deadline does not pass.
-    Returns [] for n < 2 (there is no pair).
+    From a least in-degree node against the rest, a bisection and the best
+    split along a Fiedler vector (each reduced to its best pair by the
+    peel), then a min-conflicts search from the Fiedler split and from
+    ``restarts`` seeded random bisections, and a tabu search over
+    bipartitions from the best split. Deterministic for a given ``seed``
+    when the deadline does not pass. Returns [] for n < 2 (there is no pair)
+    and above :data:`MAX_NODES`.
     """
     deadline = deadline or _NEVER
     n = D.n
-    if n < 2:
+    if n < 2 or n > MAX_NODES:
         return []
     a = _arrays(D)
     found: list[Pair] = []
@@ -365,22 +431,37 @@ def r_pairs(D: Digraph, deadline: Deadline | None = None, *, seed: int = 0, rest
     starts = [a.mask([low]), a.mask(range(n // 2))]
     if n >= 3:
         starts.append(_best_prefix_split(a, _fiedler_order(a), deadline))
-    for _ in range(restarts):
-        order = list(range(n))
-        rng.shuffle(order)
-        starts.append(a.mask(order[: n // 2]))
     for side in starts:
-        if deadline.expired() and found:
-            break
         _, pair = _split_score(a, side)
         if pair is not None:
             found.append(pair)
-    # Walk from the best starts (by their own score), then from the random ones.
-    ranked = sorted(range(len(starts)), key=lambda k: (_split_score(a, starts[k])[0], k))
-    for k in ranked:
         if deadline.expired():
             break
-        _tabu(a, starts[k].copy(), rng, deadline, iterations, found)
+    best = min(r_value(D, *pair) or 0 for pair in found)
+    colourings = []
+    if len(starts) > 2:
+        colourings.append(np.where(starts[2], 1, 2))
+    for _ in range(restarts):
+        order = list(range(n))
+        rng.shuffle(order)
+        colour = np.full(n, 2)
+        colour[order[: n // 2]] = 1
+        colourings.append(colour)
+    for colour in colourings:
+        if deadline.expired():
+            break
+        before = len(found)
+        _conflicts(a, colour, best - 1, rng, deadline, iterations, found)
+        for pair in found[before:]:
+            best = min(best, r_value(D, *pair) or best)
+    ranked = sorted(starts, key=lambda side: _split_score(a, side)[0])
+    if not deadline.expired():
+        _tabu(a, ranked[0].copy(), rng, deadline, tabu_iterations, found)
+    # The peel may lower a found pair further: the least-reach subsets of its two sets.
+    for S1, S2 in list(found):
+        g1, g2 = min_reach_subset(D, S1), min_reach_subset(D, S2)
+        if g1 is not None and g2 is not None and max(g1[0], g2[0]) < (r_value(D, S1, S2) or 0):
+            found.append((g1[1], g2[1]))
     found.sort(key=lambda p: (-(r_value(D, *p) or 0), len(p[0]) + len(p[1])))
     return found
 
@@ -476,7 +557,7 @@ def rs_pairs(D: Digraph, r: int, starts: Iterable[Pair], deadline: Deadline | No
     Starting pairs that are not in P_r are first extended (*Maximality*).
     """
     deadline = deadline or _NEVER
-    if D.n < 2 or r < 1:
+    if D.n < 2 or r < 1 or D.n > MAX_NODES:
         return []
     a = _arrays(D)
     rng = random.Random(seed)
@@ -587,7 +668,8 @@ def shrink_pair(D: Digraph, prop: Property, S1: Iterable[int], S2: Iterable[int]
     same level (the caller re-checks it).
     """
     s1, s2 = frozenset(S1), frozenset(S2)
-    if not isinstance(prop, (RRobust, RSRobust)) or not prop.is_counterexample(D, {"S1": s1, "S2": s2}):
+    if not isinstance(prop, (RRobust, RSRobust)) or D.n > MAX_NODES or \
+            not prop.is_counterexample(D, {"S1": s1, "S2": s2}):
         return s1, s2
     a = _arrays(D)
     m1, m2 = a.mask(s1), a.mask(s2)
