@@ -267,3 +267,19 @@ def test_leader_values_tightened_by_their_relations(monkeypatch):
     assert t.lower <= tlf.value <= t.upper
     C = D.indices(t.witness["C"])
     assert defs.is_tlf_counterexample(D, t.upper + 1, D.indices(L), C)
+
+
+def test_text_of_bounds_says_what_each_end_rests_on():
+    """A run cut short prints intervals with the proof of each end, and F_total 'possibly none' rather than -1."""
+    from robustcheck.cli.text import format_measurement
+
+    D = random_digraph(12, 0.5, 9)
+    m = measure(D, engine="sat", budget=CallBudget(0))
+    text = format_measurement(m)
+    r = m.values["r"]
+    assert not r.exact
+    assert f"r        = between {r.lower} and {r.upper}   bounds only" in text
+    assert f"at least {r.lower}: " in text and f"at most {r.upper}: " in text
+    assert "exact: r no" in text
+    if m.values["F_total"].lower == -1:
+        assert "F_total  = at most" in text and "possibly none" in text

@@ -86,6 +86,8 @@ def _value_text(name: str, b, n: int) -> str:
 
     if b.exact:
         return one(b.lower)
+    if b.lower == -1 and name in _NONE:
+        return f"at most {b.upper} (possibly none)"
     return f"between {one(b.lower)} and {one(b.upper)}"
 
 
