@@ -221,7 +221,7 @@ def test_quiet_and_progress(cli, tmp_path):
     path = tmp_path / "g.json"
     write_graph(random_digraph(12, 0.6, 4), path)
     shown = cli("measure", path, "--progress", "--engine", "sat")
-    assert shown.err.startswith("measure ") and "r " in shown.err and "F_total" in shown.err
+    assert "measure:" in shown.err and "r " in shown.err and "F_total" in shown.err
     quiet = cli("measure", path, "--quiet", "--engine", "sat")
     assert quiet.err == ""
     plain = cli("measure", path, "--engine", "sat")  # stderr is not a terminal here
@@ -229,8 +229,8 @@ def test_quiet_and_progress(cli, tmp_path):
     assert quiet.out.split("engine:")[0] == shown.out.split("engine:")[0]
     json_out = cli("measure", path, "--progress", "--json", "--engine", "sat")
     json.loads(json_out.out)  # progress never reaches stdout
-    both = cli("measure", path, "--quiet", "--progress")
-    assert both.code == 2
+    both = cli("measure", path, "--quiet", "--progress", "--engine", "sat")
+    assert both.code == 0 and both.err == ""  # --quiet wins, as in regress and sweep
 
 
 def test_progress_callback_sees_bounds_tighten():
@@ -283,3 +283,30 @@ def test_text_of_bounds_says_what_each_end_rests_on():
     assert "exact: r no" in text
     if m.values["F_total"].lower == -1:
         assert "F_total  = at most" in text and "possibly none" in text
+
+
+@pytest.mark.parametrize("calls", [0, 1, 2, 5])
+def test_every_cut_short_measurement_passes_the_saved_result_schema(calls):
+    """What measure writes under any budget is accepted and re-checked by resultfile (one schema for both)."""
+    from robustcheck import resultfile
+
+    for n, p, seed in [(13, 0.3, 2), (13, 0.6, 1), (16, 0.6, 2), (8, 0.6, 1)]:
+        D = random_digraph(n, p, seed)
+        data = json.loads(json.dumps(measure(D, engine="sat", budget=CallBudget(calls)).to_dict()))
+        resultfile.validate_result(data, "m.json")
+        resultfile.assess(data, D, fresh=True)  # every witness re-checked at its stated level
+
+
+def test_saved_s_above_one_without_an_exact_r_is_refused():
+    """With r(D) only bounded, no lower bound above 1 on s*(r(D)) is proved; a file claiming one is refused."""
+    from robustcheck import resultfile
+    from robustcheck.errors import InvalidParameter
+
+    D = random_digraph(16, 0.6, 2)
+    data = json.loads(json.dumps(measure(D, engine="sat", budget=CallBudget(0)).to_dict()))
+    assert not data["r"]["exact"]
+    data["s"]["lower"] = 2
+    data["s"]["exact"] = data["s"]["upper"] == 2
+    data["s"]["value"] = 2 if data["s"]["exact"] else None
+    with pytest.raises(InvalidParameter, match="r\\(D\\) is not exact"):
+        resultfile.assess(resultfile.validate_result(data, "m.json"), D)

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
-from typing import Any, TextIO
+from typing import Any
 
 from ..api import measure
 from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
 from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
+from .progress import progress_for
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
 
@@ -30,50 +30,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help=f"compute only these quantities, comma-separated, from {','.join(MEASURED)} "
                         "(s and F_local need r, which is then searched but not shown)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
-    shown = p.add_mutually_exclusive_group()
-    shown.add_argument("--quiet", action="store_true", help="no progress line on stderr")
-    shown.add_argument("--progress", action="store_true",
-                       help="show the progress line on stderr even when it is not a terminal")
+    p.add_argument("--progress", action="store_true",
+                   help="draw the progress line (current bounds) even when stderr is not a terminal; --quiet hides it")
     add_report_arguments(p)
 
 
-class StatusLine:
-    """The current bounds and elapsed time on one stderr line, redrawn in place.
-
-    A minimal stand-in until the shared progress helper is merged: drawn only
-    when stderr is a terminal or ``--progress`` was given, never with
-    ``--quiet``, and at most a few times a second.
-    """
-
-    def __init__(self, stream: TextIO, enabled: bool) -> None:
-        self.stream = stream
-        self.enabled = enabled
-        self.width = 0
-        self.last = 0.0
-        self.activity = ""
-        self.terminal = bool(getattr(stream, "isatty", lambda: False)())
-
-    def __call__(self, state: dict[str, Any]) -> None:
-        if not self.enabled:
-            return
-        now = time.monotonic()
-        if now - self.last < 0.2 and state["activity"] == self.activity:
-            return
-        self.last, self.activity = now, state["activity"]
-        bounds = "  ".join(f"{name} {lo}" if lo == hi else f"{name} {lo}..{hi}"
-                           for name, (lo, hi) in state["bounds"].items())
-        line = f"measure {state['elapsed']:6.1f} s  {bounds}  [{state['activity']}]"
-        if self.terminal:
-            self.stream.write("\r" + line.ljust(self.width))
-            self.width = len(line)
-        else:
-            self.stream.write(line + "\n")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.enabled and self.terminal and self.width:
-            self.stream.write("\r" + " " * self.width + "\r")
-            self.stream.flush()
+def _bounds_text(state: dict[str, Any]) -> str:
+    """``r 3..5  s 1  F_total 1..2  [activity]``: the live text after the progress counter."""
+    bounds = "  ".join(f"{name} {lo}" if lo == hi else f"{name} {lo}..{hi}"
+                       for name, (lo, hi) in state["bounds"].items())
+    return f"{bounds}  [{state['activity']}]"
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -83,13 +49,18 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if only is not None and args.report is not None and "r" not in [name.strip() for name in only]:
         raise InvalidParameter("--report needs r among the --only quantities")
     D = loaded.digraph
-    status = StatusLine(sys.stderr, not args.quiet and (args.progress or sys.stderr.isatty()))
-    try:
+    with progress_for(args, "measure", unit="step") as bar:
+        last = {"activity": None}
+
+        def shown(state: dict[str, Any]) -> None:
+            if state["activity"] != last["activity"]:  # one step per decision begun
+                last["activity"] = state["activity"]
+                bar.update()
+            bar.status(_bounds_text(state))
+
         with about_file(loaded.path):
             result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
-                             progress=status)
-    finally:
-        status.close()
+                             progress=shown)
     result = stamp(result, args, loaded, argv)
     write_cli_report(args, result.to_dict(), D)
     if args.json:
