@@ -133,14 +133,15 @@ def test_bad_input_is_one_clean_line_and_exit_2(cli, generated, as_json, name, g
 
 
 def test_exhaustive_limit_message_is_the_same_under_auto(cli, generated, monkeypatch):
-    # With the SAT engine (python-sat is a dependency) auto picks it and decides;
-    # with no SAT engine available auto falls back to exhaustive, which must
+    # With the SAT engine (python-sat is a dependency) auto picks the portfolio and decides;
+    # with no SAT or pb engine available auto falls back to exhaustive, which must
     # still refuse clearly.
     res = cli("verify", generated / "k25.edgelist", "--property", "r-robust", "-r", "2")
     assert res.code == 0 and "HOLDS" in res.out  # K_25 is 13-robust
     from robustcheck.engines import get_engine
 
-    monkeypatch.setattr(get_engine("sat"), "unavailable_reason", lambda: "python-sat is not installed")
+    for name in ("sat", "pb", "portfolio"):  # the portfolio races pb and sat; with neither, only exhaustive is left
+        monkeypatch.setattr(get_engine(name), "unavailable_reason", lambda: "python-sat is not installed")
     res = cli("verify", generated / "k25.edgelist", "--property", "r-robust", "-r", "2")
     assert_clean_error(res, str(generated / "k25.edgelist"), "use --engine sat")
 
@@ -357,3 +358,13 @@ def test_subprocess_fails_with_exit_1_and_one_json_object():
     obj = json.loads(proc.stdout)
     check_result_object(obj, "r-robust")
     assert obj["verdict"] == "fails"
+
+
+def test_an_ignored_leaders_file_is_named_too(cli, tmp_path):
+    """--leaders-file, like --leaders, means nothing to r-robust: the user is told, on stderr."""
+    leaders = tmp_path / "leaders.txt"
+    leaders.write_text("1\n")
+    res = cli("verify", DATA / "sample.json", "--property", "r-robust", "-r", "1", "--leaders-file", leaders, "--json")
+    assert res.code in (0, 1)
+    res.json()
+    assert "--leaders-file is ignored for property r-robust" in res.err

@@ -87,4 +87,4 @@ def test_the_catalogue_itself_has_one_line_for_the_benchmarks(cli):
     res = cli("regress", INSTANCES / "closed", INSTANCES / "bench", "--workers", "1", "--json")
     assert json.loads(res.out)["exit"] == 0
     notes = [line for line in res.err.splitlines() if "bench" in line]
-    assert len(notes) == 1 and "skipped 25 graph files" in notes[0]
+    assert len(notes) == 1 and "skipped 40 graph files" in notes[0]

@@ -1,13 +1,17 @@
-"""``robustcheck measure``: r(D), s*(r(D)), F_total, F_local (and leader values)."""
+"""``robustcheck measure``: r(D), s*(r(D)), F_total, F_local (and leader values), anytime."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from typing import Any
 
 from ..api import measure
+from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
+from ..errors import InvalidParameter
 from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
+from .progress import progress_for
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
 
@@ -15,21 +19,48 @@ from .text import format_measurement
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("measure", help="compute r(D), s*(r(D)), F_total and F_local with witnesses",
                        description="Measure the robustness of a graph. Each value comes with the counterexample "
-                                   "one level up; with a time limit, proved bounds are reported instead. "
+                                   "one level up; with a time limit, the bounds proved when it runs out (cheap "
+                                   "bounds first, then proofs from the bottom up and counterexamples from the top "
+                                   "down, the time split between the quantities). "
                                    "Exit status: 0 all values exact, 3 some value only bounded (limit), 2 error.")
     add_graph_arguments(p)
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report bounds after this long")
+    p.add_argument("--only", metavar="LIST",
+                   help=f"compute only these quantities, comma-separated, from {','.join(MEASURED)} "
+                        "(s and F_local need r, which is then searched but not shown)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--progress", action="store_true",
+                   help="draw the progress line (current bounds) even when stderr is not a terminal; --quiet hides it")
     add_report_arguments(p)
+
+
+def _bounds_text(state: dict[str, Any]) -> str:
+    """``r 3..5  s 1  F_total 1..2  [activity]``: the live text after the progress counter."""
+    bounds = "  ".join(f"{name} {lo}" if lo == hi else f"{name} {lo}..{hi}"
+                       for name, (lo, hi) in state["bounds"].items())
+    return f"{bounds}  [{state['activity']}]"
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     check_report_target(args)  # refuse an occupied --report directory before the search, not after
+    only = args.only.split(",") if args.only is not None else None
+    if only is not None and args.report is not None and "r" not in [name.strip() for name in only]:
+        raise InvalidParameter("--report needs r among the --only quantities")
     D = loaded.digraph
-    with about_file(loaded.path):
-        result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders)
+    with progress_for(args, "measure", unit="step") as bar:
+        last = {"activity": None}
+
+        def shown(state: dict[str, Any]) -> None:
+            if state["activity"] != last["activity"]:  # one step per decision begun
+                last["activity"] = state["activity"]
+                bar.update()
+            bar.status(_bounds_text(state))
+
+        with about_file(loaded.path):
+            result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
+                             progress=shown)
     result = stamp(result, args, loaded, argv)
     write_cli_report(args, result.to_dict(), D)
     if args.json:

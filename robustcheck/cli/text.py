@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..graph import Digraph
 from ..properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
 from ..result import Measurement, Result, Verdict
+from ._common import printable, printable_set
 
 __all__ = ["format_result", "format_measurement", "graph_line"]
 
-
-def _labels(labels) -> str:
-    return "{" + ", ".join(str(x) for x in labels) + "}"
 
 
 def _count(number: int, noun: str) -> str:
@@ -20,7 +20,7 @@ def _count(number: int, noun: str) -> str:
 
 def graph_line(g) -> str:
     """``graph: FILE (10 nodes, 1 edge, directed)``: the first line of the text outputs."""
-    return (f"graph: {g.get('file', '<memory>')} ({_count(g['nodes'], 'node')}, {_count(g['edges'], 'edge')}, "
+    return (f"graph: {printable(g.get('file', '<memory>'))} ({_count(g['nodes'], 'node')}, {_count(g['edges'], 'edge')}, "
             f"{'directed' if g['directed'] else 'undirected'})")
 
 
@@ -35,7 +35,7 @@ def format_result(result: Result, D: Digraph) -> str:
     prop = from_params(D, result.property, result.params)
     lines = [
         graph_line(result.graph),
-        f"property: {prop.describe(D)}",
+        f"property: {printable(prop.describe(D))}",
         f"verdict: {result.verdict.value.upper()}  (engine {result.engine}, {result.seconds:.3f} s)",
     ]
     cert = result.certificate
@@ -55,13 +55,13 @@ def format_result(result: Result, D: Digraph) -> str:
             if key not in cert:
                 continue
             members = D.resolve(cert[key], key, by_text=True)
-            lines.append(f"  {key} = {_labels(D.labels[i] for i in sorted(members))}")
+            lines.append(f"  {key} = {printable_set(D.labels[i] for i in sorted(members))}")
             count = 0
             for i in sorted(members):
                 outside = sorted(D.in_neighbors[i] - members)
                 relation = "<" if len(outside) < threshold else ">="
-                line = (f"    {D.labels[i]}: in-neighbours outside {key} = "
-                        f"{_labels(D.labels[j] for j in outside)}: {len(outside)} {relation} {name} = {threshold}")
+                line = (f"    {printable(D.labels[i])}: in-neighbours outside {key} = "
+                        f"{printable_set(D.labels[j] for j in outside)}: {len(outside)} {relation} {name} = {threshold}")
                 if rs:
                     reaches = len(outside) >= threshold
                     count += reaches
@@ -80,12 +80,12 @@ def format_result(result: Result, D: Digraph) -> str:
         lines.append("no node of the set has enough in-neighbours outside it")
     elif result.verdict is Verdict.HOLDS:
         if isinstance(cert, dict) and "order" in cert:
-            lines.append("certificate: in the order [" + ", ".join(str(x) for x in cert["order"]) + "], each node has "
+            lines.append("certificate: in the order [" + ", ".join(printable(x) for x in cert["order"]) + "], each node has "
                          + ("at least F+1 leader in-neighbours, or at least 2F+1 in-neighbours among the leaders "
                             "and the nodes before it" if isinstance(prop, TLFRobust) else
                             "at least r in-neighbours among the leaders and the nodes before it"))
         elif isinstance(prop, RReachable):
-            lines.append(f"witness: node {cert}")
+            lines.append(f"witness: node {printable(cert)}")
         else:
             lines.append("proof: " + ("exhaustive search found no counterexample" if result.engine in ("exhaustive", "naive")
                                        else f"engine {result.engine} proved no counterexample exists"))
@@ -94,20 +94,76 @@ def format_result(result: Result, D: Digraph) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: How a value of -1 reads in words (docs/definitions.md, *Measured quantities*).
+_NONE = {
+    "F_total": "not even F = 0: D is not (1,1)-robust, that is, not 1-robust",
+    "F_local": "r(D) = 0: D is not even 1-robust",
+    "tlf_F": "not even TLF robust with F = 0",
+}
+
+
+def _sets(witness) -> str:
+    return "; ".join(f"{k} = {printable_set(v)}" for k, v in witness.items())
+
+
+def _value_text(name: str, b, n: int) -> str:
+    def one(v: int) -> str:
+        return "none" if v == -1 and name in _NONE else str(v)
+
+    if b.exact:
+        return one(b.lower)
+    if b.lower == -1 and name in _NONE:
+        return f"at most {b.upper} (possibly none)"
+    return f"between {one(b.lower)} and {one(b.upper)}"
+
+
+def _headline(name: str, b, m: Measurement) -> str:
+    """What the value means in plain words, where a bare number misleads."""
+    n = m.graph["nodes"]
+    r = m.values.get("r")
+    if b.exact and b.lower == -1 and name in _NONE:
+        return f"({_NONE[name]}; -1 in JSON)"
+    if name == "r" and b.exact and b.lower == 0 and b.witness is not None:
+        return ("not 1-robust: " + " and ".join(f"{k} = {printable_set(v)}" for k, v in b.witness.items())
+                + ": no node of either set has an in-neighbour outside its own set")
+    if name == "s" and b.exact and b.lower == n and r is not None and r.exact and r.lower == 0:
+        return "(= n: with r(D) = 0 this says nothing, since every graph is (0, s)-robust for every s)"
+    return ""
+
+
 def format_measurement(m: Measurement) -> str:
+    """The text of ``measure``: each value with its engine, time, exactness and the proof of each end."""
     g = m.graph
-    lines = [f"graph: {g.get('file', '<memory>')} ({g['nodes']} nodes, {g['edges']} edges, "
-             f"{'directed' if g['directed'] else 'undirected'})"]
+    n = g["nodes"]
+    lines = [graph_line(g)]
     if m.leaders is not None:
-        lines.append(f"leaders: {_labels(m.leaders)}")
+        lines.append(f"leaders: {printable_set(m.leaders)}")
+    engines = sorted({b.engine for b in m.values.values() if b.engine})
+    timing = f"{m.seconds:.1f} s" if m.seconds is not None else "time not recorded"
+    if m.time_limit is not None:
+        timing += f" (time limit {m.time_limit:g} s)"
+    exact = ", ".join(f"{name} {'yes' if b.exact else 'no'}" for name, b in m.values.items())
+    lines.append(f"engine: {', '.join(engines) or '-'}; {timing}; exact: {exact}")
     for name, b in m.values.items():
-        value = str(b.value) if b.exact else f"between {b.lower} and {b.upper}"
-        line = f"{name:8} = {value}"
-        if b.witness is not None:
-            params = ", ".join(f"{k}={v}" for k, v in (b.witness_params or {}).items())
-            sets = "; ".join(f"{k}={_labels(v)}" for k, v in b.witness.items())
-            line += f"   (not higher: counterexample at {params}: {sets})"
-        if b.note:
-            line += f"   [{b.note}]"
+        line = f"{name:8} = {_value_text(name, b, n)}"
+        line += "   exact" if b.exact else "   bounds only"
+        line += f"  ({b.engine or '-'}, {b.seconds:.2f} s)"
+        headline = _headline(name, b, m)
+        if headline:
+            line += "   " + headline
+        if b.note and not b.exact:
+            line += f"   [{printable(b.note)}]"
         lines.append(line)
+        proofs = b.proofs or {}
+        low, high = proofs.get("lower", ""), proofs.get("upper", "")
+        if low and low == high and b.witness is None:
+            lines.append(f"{'':11}proof: {low}")
+            continue
+        if low:
+            lines.append(f"{'':11}{'proof' if b.exact else 'at least ' + _value_text(name, replace(b, upper=b.lower), n)}: {low}")
+        if b.witness is not None:
+            params = ", ".join(f"{k}={v}" for k, v in (b.witness_params or {}).items() if k != "leaders")
+            high = (high + ": " if high else f"counterexample at {params}: ") + _sets(b.witness)
+        if high:
+            lines.append(f"{'':11}{'not higher' if b.exact else 'at most ' + str(b.upper)}: {high}")
     return "\n".join(lines) + "\n"

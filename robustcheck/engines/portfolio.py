@@ -35,9 +35,10 @@ Optimisation
 ------------
 r(D): the best of the cheap pairs (a least in-degree node against the rest,
 a bisection) or, for dense graphs that are not circulants with n >=
-:data:`SEARCH_MIN_NODES`, a local search (:func:`_local_search`, at most
-:data:`SEARCH_CPU_S` CPU seconds, which found the optimum on every dense
-instance tried), then a descent: each level is one question as above, a
+:data:`SEARCH_MIN_NODES`, the local search of
+:func:`robustcheck.engines.heuristics.r_pairs` (at most :data:`SEARCH_S`
+seconds; on the dense benchmark graphs it matched or beat the cheap pairs
+by 1 to 5), then a descent: each level is one question as above, a
 counterexample's own value is the next level, and the first proof ends it.
 The lower bound comes from that proof and the upper bound from a
 certificate, whichever engine gave them.
@@ -56,7 +57,6 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import random
 import shutil
 import signal
 import tempfile
@@ -66,13 +66,11 @@ from dataclasses import dataclass
 from multiprocessing.connection import wait
 from typing import Any
 
-import numpy as np
-
 from ..errors import EngineUnavailable, InternalError
 from ..graph import Digraph
 from ..properties import RRobust, RSRobust
 from ..theorems import recognise_circulant
-from . import define_engine
+from . import define_engine, heuristics
 from .base import Deadline, Extremum, Parallel, Search
 from .sat import pairs as sat_pairs
 
@@ -91,9 +89,9 @@ PROBE_S = 0.25
 GRACE_S = 0.2
 #: The local search for r(D) runs on dense graphs (arc density >= this) that are not circulants...
 SEARCH_DENSITY = 0.4
-#: ... with at least this many nodes, for at most this many CPU seconds.
+#: ... with at least this many nodes, for at most this many seconds.
 SEARCH_MIN_NODES = 40
-SEARCH_CPU_S = 0.5
+SEARCH_S = 0.5
 
 Pair = tuple[frozenset[int], frozenset[int]]
 
@@ -359,10 +357,10 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
     stats: dict[str, Any] = {"start": upper}
     if _worth_searching(D):
         began = time.perf_counter()
-        found = _search_upper(D, best, SEARCH_CPU_S)
-        stats["local_search"] = {"value": sat_pairs.pair_value(D, *found), "seconds": round(time.perf_counter() - began, 3)}
-        if sat_pairs.pair_value(D, *found) < upper:
-            best, upper = found, sat_pairs.pair_value(D, *found)
+        for found in heuristics.r_pairs(D, Deadline(min(SEARCH_S, deadline.remaining() or SEARCH_S))):
+            if sat_pairs.pair_value(D, *found) < upper:
+                best, upper = found, sat_pairs.pair_value(D, *found)
+        stats["local_search"] = {"value": upper, "seconds": round(time.perf_counter() - began, 3)}
     levels: list[dict[str, Any]] = []
     while lower < upper and not deadline.expired():
         began = time.perf_counter()
@@ -417,98 +415,10 @@ ENGINE.optimizer("r", parallel=True)(robustness)
 ENGINE.optimizer("s", parallel=True)(s_star)
 
 
-# -- a local search for pairs of small value (the first upper bound on r(D)) ------------------------
+# -- where the local search of engines/heuristics.py pays (the first upper bound on r(D)) ---------
 
 def _worth_searching(D: Digraph) -> bool:
     """Dense graphs that are not circulants, n >= SEARCH_MIN_NODES (elsewhere its CPU is a loss)."""
     if D.n < SEARCH_MIN_NODES or D.arc_count < SEARCH_DENSITY * D.n * (D.n - 1):
         return False
     return recognise_circulant(D, relabel=True) is None
-
-
-def _search_upper(D: Digraph, start: Pair, cpu_s: float, seed: int = 0) -> Pair:
-    """Lower the value of ``start`` by local search, within ``cpu_s`` CPU seconds; the best pair found.
-
-    Deterministic for a given amount of work (a seeded generator); the pair
-    is only an upper bound, and the front end re-checks whichever pair is
-    reported.
-    """
-    best, value = start, sat_pairs.pair_value(D, *start)
-    end = time.process_time() + cpu_s
-    while value > 0 and time.process_time() < end:
-        found = _local_search(D, value - 1, end, seed, best)
-        if found is None:
-            break
-        best, value = found, sat_pairs.pair_value(D, *found)
-    return best
-
-
-def _local_search(D: Digraph, t: int, end: float, seed: int, start: Pair) -> Pair | None:
-    """A pair in which every member has at most t outside in-neighbours, or None by CPU time ``end``.
-
-    State: each node in S1 (1), S2 (2) or neither (0). Penalty: the sum over
-    members of their outside count above t. Moves: one node to another
-    state (keeping both sets nonempty), the best by penalty with random
-    ties, a short tabu list; restarts alternate between random
-    near-bisections and perturbations of ``start``.
-    """
-    rng = random.Random(seed)
-    n = D.n
-    A = np.zeros((n, n), dtype=np.int32)  # A[i, j] = 1 when j is an in-neighbour of i
-    for i, sources in enumerate(D.in_neighbors):
-        A[i, list(sources)] = 1
-    At = A.T.copy()
-    d = np.array(D.in_degrees, dtype=np.int32)
-    origin = np.zeros(n, dtype=np.int32)
-    origin[list(start[0])] = 1
-    origin[list(start[1])] = 2
-    restart = 0
-    while time.process_time() < end:
-        if restart % 2 == 1:
-            a = origin.copy()
-            for v in rng.sample(range(n), min(n, restart // 2)):
-                a[v] = rng.choice((0, 1, 2))
-        else:
-            order = list(range(n))
-            rng.shuffle(order)
-            a = np.full(n, 2, dtype=np.int32)
-            a[order[: n // 2]] = 1
-        restart += 1
-        tabu: dict[int, int] = {}
-        for step in range(20 * n):
-            member = {k: (a == k).astype(np.int32) for k in (1, 2)}
-            if not member[1].any() or not member[2].any():
-                break
-            outside = {k: d - A @ member[k] for k in (1, 2)}
-            excess = {k: np.maximum(0, outside[k] - t) for k in (1, 2)}
-            if all(int(excess[k][member[k] == 1].sum()) == 0 for k in (1, 2)):
-                return (frozenset(np.flatnonzero(member[1]).tolist()), frozenset(np.flatnonzero(member[2]).tolist()))
-            if time.process_time() > end:
-                break
-            best_delta, moves = None, []
-            for v in range(n):
-                if tabu.get(v, -1) > step:
-                    continue
-                current = int(a[v])
-                for target in (0, 1, 2):
-                    if target == current or (current and int(member[current].sum()) == 1):
-                        continue
-                    delta = 0
-                    for k in (1, 2):
-                        if k not in (current, target):
-                            continue
-                        new_outside = outside[k] + At[v] if k == current else outside[k] - At[v]
-                        new_member = member[k].copy()
-                        new_member[v] = 0 if k == current else 1
-                        delta += int(np.maximum(0, new_outside - t)[new_member == 1].sum())
-                        delta -= int(excess[k][member[k] == 1].sum())
-                    if best_delta is None or delta < best_delta:
-                        best_delta, moves = delta, [(v, target)]
-                    elif delta == best_delta:
-                        moves.append((v, target))
-            if not moves:
-                break
-            v, target = rng.choice(moves)
-            a[v] = target
-            tabu[v] = step + 1 + rng.randint(0, 3)
-    return None
