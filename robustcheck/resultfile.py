@@ -96,11 +96,16 @@ def _shown(value: Any) -> str:
 class _Checker:
     """Type checks of one result file's fields, each failure a one-line GraphInputError."""
 
-    def __init__(self, source: str) -> None:
+    def __init__(self, source: str, prefix: str = "") -> None:
         self.source = source
+        self.prefix = prefix
+
+    def at(self, field: str) -> _Checker:
+        """The checker of a nested object: its fields are named ``field.key``."""
+        return _Checker(self.source, f"{self.prefix}{field}.")
 
     def fail(self, field: str, problem: str) -> GraphInputError:
-        return GraphInputError(self.source, f"{field} {problem}")
+        return GraphInputError(self.source, f"{self.prefix}{field} {problem}")
 
     def obj(self, value: Any, field: str) -> Mapping[str, Any]:
         if not isinstance(value, dict):
@@ -213,65 +218,65 @@ def _check_certificate(c: _Checker, name: str, verdict: str, certificate: Any, n
         c.labels(certificate[key], f"certificate.{key}", limit=n)
 
 
-def _check_replay(c: _Checker, replay: Any, n: int) -> None:
-    replay = c.obj(replay, "replay")
+def _check_replay(c: _Checker, replay: Any, n: int, name: str = "replay") -> None:
+    replay = c.obj(replay, name)
     for key in ("attack", "behavior", "failure", "kind", "note"):
-        c.text(replay.get(key), f"replay.{key}", optional=True)
+        c.text(replay.get(key), f"{name}.{key}", optional=True)
     for key in ("F", "steps"):
         if replay.get(key) is not None:
-            c.integer(replay[key], f"replay.{key}", -1 if key == "F" else 0)
+            c.integer(replay[key], f"{name}.{key}", -1 if key == "F" else 0)
     for key in ("adversaries", "leaders"):
         if replay.get(key) is not None:
-            c.labels(replay[key], f"replay.{key}", limit=n)
+            c.labels(replay[key], f"{name}.{key}", limit=n)
     for key in ("failure_shown", "attack_exists"):
         if replay.get(key) is not None:
-            c.boolean(replay[key], f"replay.{key}")
+            c.boolean(replay[key], f"{name}.{key}")
     reference = replay.get("reference")
     if reference is not None:
         if not isinstance(reference, list):
-            raise c.fail("replay.reference", f"must be a list of [step, value] pairs, got {_shown(reference)}")
+            raise c.fail(f"{name}.reference", f"must be a list of [step, value] pairs, got {_shown(reference)}")
         for position, pair in enumerate(reference):
             if not (isinstance(pair, list) and len(pair) == 2):
-                raise c.fail(f"replay.reference[{position}]", f"must be a [step, value] pair, got {_shown(pair)}")
-            c.integer(pair[0], f"replay.reference[{position}][0]", 0)
-            c.number(pair[1], f"replay.reference[{position}][1]")
+                raise c.fail(f"{name}.reference[{position}]", f"must be a [step, value] pair, got {_shown(pair)}")
+            c.integer(pair[0], f"{name}.reference[{position}][0]", 0)
+            c.number(pair[1], f"{name}.reference[{position}][1]")
     if replay.get("measured") is not None:
-        measured = c.obj(replay["measured"], "replay.measured")
+        measured = c.obj(replay["measured"], f"{name}.measured")
         for key in ("final_spread", "max_error"):
-            c.number(measured.get(key), f"replay.measured.{key}", optional=True)
+            c.number(measured.get(key), f"{name}.measured.{key}", optional=True)
         if measured.get("converged_step") is not None:
-            c.integer(measured["converged_step"], "replay.measured.converged_step", 0)
+            c.integer(measured["converged_step"], f"{name}.measured.converged_step", 0)
         if measured.get("in_hull") is not None:
-            c.boolean(measured["in_hull"], "replay.measured.in_hull")
+            c.boolean(measured["in_hull"], f"{name}.measured.in_hull")
     if replay.get("adversary_model") is not None:
-        model = c.obj(replay["adversary_model"], "replay.adversary_model")
+        model = c.obj(replay["adversary_model"], f"{name}.adversary_model")
         for key in ("f_total", "f_local"):
             if model.get(key) is not None:
-                c.boolean(model[key], f"replay.adversary_model.{key}")
+                c.boolean(model[key], f"{name}.adversary_model.{key}")
     if replay.get("pinned") is not None:
-        for name, entry in c.obj(replay["pinned"], "replay.pinned").items():
-            entry = c.obj(entry, f"replay.pinned.{name}")
-            c.labels(entry.get("nodes", []), f"replay.pinned.{name}.nodes", limit=n)
-            c.number(entry.get("value"), f"replay.pinned.{name}.value", optional=True)
+        for pin, entry in c.obj(replay["pinned"], f"{name}.pinned").items():
+            entry = c.obj(entry, f"{name}.pinned.{pin}")
+            c.labels(entry.get("nodes", []), f"{name}.pinned.{pin}.nodes", limit=n)
+            c.number(entry.get("value"), f"{name}.pinned.{pin}.value", optional=True)
     if replay.get("trajectory") is not None:
-        trajectory = c.obj(replay["trajectory"], "replay.trajectory")
+        trajectory = c.obj(replay["trajectory"], f"{name}.trajectory")
         steps = trajectory.get("steps", [])
         if not isinstance(steps, list) or len(steps) > _MAX_TRAJECTORY:
-            raise c.fail("replay.trajectory.steps", f"must be a list of at most {_MAX_TRAJECTORY} steps")
+            raise c.fail(f"{name}.trajectory.steps", f"must be a list of at most {_MAX_TRAJECTORY} steps")
         for position, step in enumerate(steps):
-            c.integer(step, f"replay.trajectory.steps[{position}]", 0)
-        agents = c.labels(trajectory.get("agents", []), "replay.trajectory.agents", limit=n)
+            c.integer(step, f"{name}.trajectory.steps[{position}]", 0)
+        agents = c.labels(trajectory.get("agents", []), f"{name}.trajectory.agents", limit=n)
         values = trajectory.get("values", [])
         if not isinstance(values, list) or len(values) != len(steps):
-            raise c.fail("replay.trajectory.values", "must be a list with one row per step")
+            raise c.fail(f"{name}.trajectory.values", "must be a list with one row per step")
         for position, row in enumerate(values):
             if not isinstance(row, list) or len(row) != len(agents):
-                raise c.fail(f"replay.trajectory.values[{position}]", "must be a list with one value per agent")
+                raise c.fail(f"{name}.trajectory.values[{position}]", "must be a list with one value per agent")
             for column, value in enumerate(row):
-                c.number(value, f"replay.trajectory.values[{position}][{column}]")
+                c.number(value, f"{name}.trajectory.values[{position}][{column}]")
         if trajectory.get("roles") is not None:
-            for key, role in c.obj(trajectory["roles"], "replay.trajectory.roles").items():
-                c.text(role, f"replay.trajectory.roles.{key}")
+            for key, role in c.obj(trajectory["roles"], f"{name}.trajectory.roles").items():
+                c.text(role, f"{name}.trajectory.roles.{key}")
 
 
 def _check_bound(c: _Checker, key: str, bound: Any) -> None:
@@ -305,6 +310,195 @@ def _check_bound(c: _Checker, key: str, bound: Any) -> None:
     c.text(bound.get("note"), f"{key}.note", optional=True)
 
 
+#: What ``repair`` can make true, and the statuses of its answer (those of robustcheck.repair.STATUSES).
+REPAIRABLE = ("r-robust", "rs-robust", "strong", "tlf")
+REPAIR_STATUSES = ("optimal", "upper-bound", "unknown", "impossible")
+#: Costs are floats summed in one order; compared with this relative slack (a solver's bound is rounded down
+#: by 1e-6 relative when the costs are not integers: robustcheck.repair.problem.Problem.round_lower).
+_COST_SLACK = 1e-5
+
+
+def _close(a: float, b: float) -> bool:
+    return abs(a - b) <= _COST_SLACK * max(1.0, abs(a), abs(b))
+
+
+def is_repair(data: Mapping[str, Any]) -> bool:
+    """True for the JSON object of ``robustcheck repair --json`` (``kind`` is ``repair``)."""
+    return isinstance(data, Mapping) and data.get("kind") == "repair"
+
+
+def _check_arcs(c: _Checker, value: Any, field: str, n: int) -> list[Mapping[str, Any]]:
+    if not isinstance(value, list):
+        raise c.fail(field, f"must be a list of arcs, got {_shown(value)}")
+    if len(value) > n * (n - 1):
+        raise c.fail(field, f"lists {len(value)} arcs, more than the {n * (n - 1)} a graph on {n} nodes can have")
+    for position, arc in enumerate(value):
+        arc = c.obj(arc, f"{field}[{position}]")
+        for end in ("source", "target"):
+            if end not in arc:
+                raise c.fail(f"{field}[{position}]", f"must have a {end}")
+            c.label(arc[end], f"{field}[{position}].{end}")
+        c.number(arc.get("cost"), f"{field}[{position}].cost", low=0)
+    return value
+
+
+def _check_sets(c: _Checker, value: Any, field: str, keys: tuple[str, ...], n: int) -> None:
+    value = c.obj(value, field)
+    if sorted(value) != sorted(keys):
+        raise c.fail(field, f"must have exactly the sets {', '.join(keys)}, got {_shown(sorted(value))}")
+    for key in keys:
+        c.labels(value[key], f"{field}.{key}", limit=n)
+
+
+def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
+    """The fields of ``repair --json`` (robustcheck/repair/result.py, ``Repair.to_dict``) and how they agree."""
+    name = data.get("property")
+    if not isinstance(name, str) or name not in REPAIRABLE:
+        raise c.fail("property", f"of a repair must be one of {', '.join(REPAIRABLE)}, got {_shown(name)}")
+    for key in ("params", "status", "arcs", "cost", "lower", "upper", "proof", "before", "after", "candidates",
+                "seconds"):
+        if key not in data:
+            raise GraphInputError(c.source, f"is not a repair result (missing {key})")
+    status = data["status"]
+    if not isinstance(status, str) or status not in REPAIR_STATUSES:
+        raise c.fail("status", f"must be one of {', '.join(REPAIR_STATUSES)}, got {_shown(status)}")
+    params = data["params"]
+    _check_params(c, name, params, n)
+    leader_kind = "leaders" in params
+    for key in ("description", "method", "reason", "master", "engine"):
+        c.text(data.get(key), key, optional=True)
+    if data.get("exact") is not None:
+        c.boolean(data["exact"], "exact")
+    c.number(data["seconds"], "seconds", low=0)
+    if data.get("stats") is not None:
+        c.obj(data["stats"], "stats")
+    arcs = None if data["arcs"] is None else _check_arcs(c, data["arcs"], "arcs", n)
+    if data.get("size") is not None or "size" in data:
+        size = data.get("size")
+        if (arcs is None and size is not None) or (arcs is not None and (
+                isinstance(size, bool) or not isinstance(size, int) or size != len(arcs))):
+            raise c.fail("size", f"must be the number of arcs ({'null' if arcs is None else len(arcs)}), "
+                                 f"got {_shown(size)}")
+    added = data.get("leaders_added")
+    if added is not None:
+        if not leader_kind:
+            raise c.fail("leaders_added", f"must be null for {name} (only strong and tlf take new leaders)")
+        c.labels(added, "leaders_added", limit=n)
+    for key in ("cost", "upper"):
+        c.number(data[key], key, optional=True, low=0)
+    c.number(data["lower"], "lower", low=0)
+    proof = c.obj(data["proof"], "proof")
+    for key in ("lower bound", "kind", "upper bound", "note"):
+        c.text(proof.get(key), f"proof.{key}", optional=True)
+    if proof.get("cut count") is not None:
+        c.integer(proof["cut count"], "proof.cut count", 0)
+    keys: tuple[str, ...] = ("C",) if leader_kind else ("S1", "S2")
+    cuts = proof.get("cuts")
+    if cuts is not None:
+        if not isinstance(cuts, list):
+            raise c.fail("proof.cuts", f"must be a list of counterexamples, got {_shown(cuts)}")
+        for position, cut in enumerate(cuts):
+            _check_sets(c, cut, f"proof.cuts[{position}]", keys, n)
+    if data.get("counterexample") is not None:
+        _check_sets(c, data["counterexample"], "counterexample", keys, n)
+    candidates = c.obj(data["candidates"], "candidates")
+    c.text(candidates.get("given"), "candidates.given", optional=True)
+    c.text(candidates.get("file"), "candidates.file", optional=True)
+    if candidates.get("weighted") is not None:
+        c.boolean(candidates["weighted"], "candidates.weighted")
+    if candidates.get("count") is not None:
+        c.integer(candidates["count"], "candidates.count", 0, n * (n - 1))
+    if candidates.get("arcs") is not None:
+        listed = _check_arcs(c, candidates["arcs"], "candidates.arcs", n)
+        if candidates.get("count") is not None and candidates["count"] != len(listed):
+            raise c.fail("candidates.count", f"is {candidates['count']} but candidates.arcs lists {len(listed)} arcs")
+    if candidates.get("leader costs") is not None:
+        if not leader_kind:
+            raise c.fail("candidates.leader costs", f"must be absent for {name} (only strong and tlf take new leaders)")
+        for label, value in c.obj(candidates["leader costs"], "candidates.leader costs").items():
+            c.number(value, f"candidates.leader costs.{label}", low=0)
+    # the verdicts on the original and on the repaired graph
+    verdicts = {}
+    for key in ("before", "after"):
+        if data[key] is None:
+            if key == "before":
+                raise c.fail("before", "must be the verdict on the original graph (a verify --json object), got null")
+            continue
+        sub = c.at(key)
+        result = c.obj(data[key], key)
+        def missing(k: str, key: str = key) -> GraphInputError:
+            return c.fail(key, f"is not a verify result (missing {k})")
+
+        if _check_verdict(sub, result, n, missing) != name:
+            raise c.fail(f"{key}.property", f"must be the repair's property {name}, got {_shown(result['property'])}")
+        for level in ("r", "s", "F"):
+            if result["params"].get(level) != params.get(level):
+                raise c.fail(f"{key}.params.{level}", f"must be the repair's {level} = {params.get(level)}, got "
+                                                      f"{_shown(result['params'].get(level))}")
+        if result.get("graph") is not None:
+            graph = _check_graph(sub, result["graph"])
+            if graph["nodes"] != n:
+                raise c.fail(f"{key}.graph.nodes", f"must be the graph's {n} nodes, got {_shown(graph['nodes'])}")
+        verdicts[key] = result["verdict"]
+    before, after = verdicts["before"], verdicts.get("after")
+    if data.get("replay") is not None:
+        replay = c.obj(data["replay"], "replay")
+        _check_replay(c, replay.get("before"), n, "replay.before")
+        _check_replay(c, replay.get("after"), n, "replay.after")
+        for key in ("sets_held", "attack_defeated"):
+            if replay["after"].get(key) is not None:
+                c.boolean(replay["after"][key], f"replay.after.{key}")
+        c.text(replay["after"].get("statement"), "replay.after.statement", optional=True)
+    # how the fields agree (robustcheck/repair/core.py: what each status carries)
+    cost, lower, upper = data["cost"], data["lower"], data["upper"]
+
+    def disagree(field: str, problem: str) -> GraphInputError:
+        return c.fail(field, f"{problem} (status {status})")
+
+    if after is not None and after != "holds":
+        raise c.fail("after.verdict", f"must be 'holds' (a repair is re-verified), got {_shown(after)}")
+    if status == "impossible":
+        for key, value in (("arcs", arcs), ("cost", cost), ("upper", upper), ("after", data["after"])):
+            if value is not None:
+                raise disagree(key, "must be null: an impossible target has no repair")
+        if before != "fails":
+            raise disagree("before.verdict", f"must be 'fails': a graph that {before} is not impossible to repair")
+        return
+    if data.get("counterexample") is not None:
+        raise disagree("counterexample", "must be null: only an impossible target has a surviving counterexample")
+    if before == "unknown" and (status != "unknown" or arcs is not None):
+        raise disagree("before.verdict", "is 'unknown', so no repair can be stated")
+    if status in ("optimal", "upper-bound") and arcs is None:
+        raise disagree("arcs", "must list the arcs of the repair")
+    if arcs is None:
+        for key, value in (("cost", cost), ("upper", upper), ("after", data["after"]), ("leaders_added", added)):
+            if value is not None:
+                raise disagree(key, "must be null when no repair is known (arcs is null)")
+        return
+    if after is None:
+        raise disagree("after", "must be the verdict on the repaired graph")
+    if cost is None or upper is None or not _close(cost, upper):
+        raise disagree("upper", f"must be the repair's cost {_shown(cost)}, got {_shown(upper)}")
+    leader_costs = candidates.get("leader costs") or {}
+    if added and not leader_costs:
+        raise c.fail("leaders_added", "lists new leaders, but candidates.leader costs gives none their cost")
+    by_text = {str(label): value for label, value in leader_costs.items()}
+    spent = 0.0
+    for label in added or ():
+        if str(label) not in by_text:
+            raise c.fail("leaders_added", f"names {_shown(label)}, which candidates.leader costs does not price")
+        spent += float(by_text[str(label)])
+    total = sum(float(arc["cost"]) for arc in arcs) + spent
+    if not _close(total, cost):
+        raise c.fail("cost", f"is {_shown(cost)}, but the arcs{' and new leaders' if added else ''} cost {total:g}")
+    if lower > cost and not _close(lower, cost):
+        raise disagree("lower", f"is {_shown(lower)}, above the cost {_shown(cost)} of the repair")
+    if status == "optimal" and not _close(lower, cost):
+        raise disagree("lower", f"must be the cost {_shown(cost)} of an optimal repair, got {_shown(lower)}")
+    if before == "holds" and (arcs or added or not _close(cost, 0.0)):
+        raise disagree("arcs", "must be empty: the original graph already holds, so no arc is needed")
+
+
 def is_measurement(data: Mapping[str, Any]) -> bool:
     """True for the JSON object of ``measure --json`` (no ``property`` key, bounds as objects)."""
     return "property" not in data and isinstance(data.get("r"), Mapping) and "lower" in data["r"]
@@ -318,8 +512,6 @@ def validate_result(data: Any, source: str = "the result") -> dict[str, Any]:
     GraphInputError
         One line naming ``source``, the field and what is wrong with it.
     """
-    from .properties import PROPERTIES
-
     c = _Checker(source)
     if not isinstance(data, dict):
         raise GraphInputError(source, "is not a robustcheck result (expected a JSON object)")
@@ -343,12 +535,27 @@ def validate_result(data: Any, source: str = "the result") -> dict[str, Any]:
         if ("strong_r" in data or "tlf_F" in data) and data.get("leaders") is None:
             raise c.fail("leaders", "must be given with strong_r and tlf_F")
         return data
-    name = data["property"]
+    if data.get("kind") is not None:
+        if data["kind"] != "repair":
+            raise c.fail("kind", f"must be 'repair' (the output of repair --json) or absent, got {_shown(data['kind'])}")
+        _check_repair(c, data, n)
+        return data
+    _check_verdict(c, data, n, lambda key: GraphInputError(source, f"is not a robustcheck result (missing {key})"))
+    if data.get("replay") is not None:
+        _check_replay(c, data["replay"], n)
+    return data
+
+
+def _check_verdict(c: _Checker, data: Mapping[str, Any], n: int, missing: Callable[[str], GraphInputError]) -> str:
+    """The fields of a ``verify --json`` object (at the top level, or a repair's before and after); its property."""
+    from .properties import PROPERTIES
+
+    name = data.get("property")
     if not isinstance(name, str) or name not in PROPERTIES:
         raise c.fail("property", f"must be one of {', '.join(PROPERTIES)}, got {_shown(name)}")
     for key in ("params", "verdict", "engine", "seconds"):
         if key not in data:
-            raise GraphInputError(source, f"is not a robustcheck result (missing {key})")
+            raise missing(key)
     if not isinstance(data["verdict"], str) or data["verdict"] not in _VERDICTS:
         raise c.fail("verdict", f"must be one of {', '.join(_VERDICTS)}, got {_shown(data['verdict'])}")
     _check_params(c, name, data["params"], n)
@@ -357,9 +564,7 @@ def validate_result(data: Any, source: str = "the result") -> dict[str, Any]:
     c.number(data["seconds"], "seconds", low=0)
     if data.get("stats") is not None:
         c.obj(data["stats"], "stats")
-    if data.get("replay") is not None:
-        _check_replay(c, data["replay"], n)
-    return data
+    return name
 
 
 def check_result(data: Any, source: str = "the result") -> None:
@@ -375,7 +580,7 @@ def parse_result(text: str, source: str) -> dict[str, Any]:
 
 
 def load_result(path: str | os.PathLike) -> dict[str, Any]:
-    """Read and validate the JSON object of ``verify --json`` or ``measure --json``; ``-`` reads stdin.
+    """Read and validate the JSON object of ``verify --json``, ``measure --json`` or ``repair --json``; ``-`` reads stdin.
 
     Raises
     ------
@@ -524,6 +729,8 @@ class Claim:
     params: Mapping[str, Any] | None = None
     holds: bool = True
     note: str = ""
+    #: ``repaired``: a statement about the graph with a repair's arcs (and leaders) added, not the file's graph.
+    graph: str = "original"
 
     @property
     def proved(self) -> bool:
@@ -689,6 +896,105 @@ def _bound_claims(data: Mapping[str, Any], D: Digraph, key: str, unproved: str) 
     return tuple(claims)
 
 
+def repaired_graph(data: Mapping[str, Any], D: Digraph) -> Digraph:
+    """``D`` with the arcs of a validated repair result added (labels as in the file).
+
+    Raises
+    ------
+    InvalidParameter
+        When an arc names a node that is not in ``D``, is a self-loop, or is
+        already an arc of ``D`` (a repair adds only new arcs).
+    """
+    from .repair.problem import with_arcs
+
+    added = []
+    for arc in data.get("arcs") or ():
+        j = next(iter(D.resolve([arc["source"]], "an added arc's source", by_text=True)))
+        i = next(iter(D.resolve([arc["target"]], "an added arc's target", by_text=True)))
+        if i == j or j in D.in_neighbors[i]:
+            raise InvalidParameter(f"the added arc {D.labels[j]} -> {D.labels[i]} "
+                                   f"is {'a self-loop' if i == j else 'already an arc of the graph'}: a repair adds "
+                                   "only new arcs (the result was edited, or is of another graph)")
+        added.append((j, i))
+    return with_arcs(D, added)
+
+
+#: Above this many nodes an impossible repair's surviving counterexample is not re-checked on the complete graph.
+_COMPLETE_CHECK_MAX = 2000
+
+
+def _repair_claims(data: Mapping[str, Any], D: Digraph, unproved: str) -> tuple[Claim, ...]:
+    """What a saved repair states, each re-checked where a certificate allows (robustcheck/repair/result.py).
+
+    The verdict on the original graph (its counterexample re-checked), the
+    verdict on the repaired graph (its certificate re-checked on D plus the
+    arcs), every cut of the lower-bound proof (each a counterexample on D,
+    so every repair must break it), and for an impossible target the
+    counterexample that survives every allowed arc. The lower bound itself
+    rests on the master problem's solver and is claimed (or computed).
+    """
+    name = data["property"]
+    claims = [replace(c, subject="before", statement=f"before the repair, {c.statement}")
+              for c in _verdict_claims(data["before"], D, unproved)]
+    if data.get("after") is not None:
+        repaired = repaired_graph(data, D)
+        leaders = data["after"]["params"].get("leaders")
+        if leaders is not None:
+            known = set(map(str, (data["params"].get("leaders") or []))) | set(map(str, data.get("leaders_added") or []))
+            extra = [label for label in leaders if str(label) not in known]
+            if extra:
+                raise InvalidParameter(f"the repaired graph's leader set names {set_text(extra)}, which are neither "
+                                       "leaders of the repair nor leaders it added")
+        claims += [replace(c, subject="after", statement=f"with the repair added, {c.statement}", graph="repaired")
+                   for c in _verdict_claims(data["after"], repaired, unproved)]
+    keys = ("S1", "S2") if name in ("r-robust", "rs-robust") else ("C",)
+    prop = _property(D, name, data["params"])
+    cuts = (data.get("proof") or {}).get("cuts") or []
+    for position, cut in enumerate(cuts):
+        sets = {k: D.resolve(cut[k], f"cut {position + 1}'s {k}", by_text=True) for k in keys}
+        if not prop.is_counterexample(D, sets):
+            raise InvalidParameter(f"cut {position + 1} of the lower-bound proof does not check: it is not a "
+                                   f"counterexample to {prop.describe(D)} in this graph (the result was edited, or "
+                                   "is of another graph)")
+    if cuts:
+        claims.append(Claim("cuts", "lower", f"each of the {len(cuts)} cuts of the lower-bound proof is a "
+                                             "counterexample on the original graph, so every repair breaks it",
+                            CHECKED))
+    lower = data["lower"]
+    if lower <= 0:
+        claims.append(Claim("cost", "lower", f"the cheapest repair costs at least {lower:g}", TRIVIAL))
+    else:
+        claims.append(Claim("cost", "lower", f"no repair costs less than {lower:g} (the master problem's solver "
+                                             "proved it over the cuts)", unproved,
+                            note="" if unproved == COMPUTED else "run robustcheck repair again to re-prove it"))
+    survivor = data.get("counterexample")
+    if data["status"] == "impossible" and survivor is not None:
+        claims.append(_survivor_claim(data, D, prop, keys, survivor, unproved))
+    return tuple(claims)
+
+
+def _survivor_claim(data: Mapping[str, Any], D: Digraph, prop: Any, keys: tuple[str, ...], survivor: Any,
+                    unproved: str) -> Claim:
+    """An impossible target's counterexample, re-checked on D with every allowed arc added when that is known."""
+    from .repair.problem import with_arcs
+
+    sets = {k: D.resolve(survivor[k], f"the surviving counterexample's {k}", by_text=True) for k in keys}
+    statement = f"the counterexample {'; '.join(f'{k} = {set_text(D.label_list(v))}' for k, v in sets.items())} " \
+                "survives every allowed arc"
+    candidates = data.get("candidates") or {}
+    every = candidates.get("given") == "every arc not in the graph" and not candidates.get("leader costs")
+    if not every or D.n > _COMPLETE_CHECK_MAX:
+        # the allowed arcs are not in the file
+        return Claim("impossible", "verdict", statement, unproved,
+                     note="" if unproved == COMPUTED else "the allowed arcs are not in the file; run robustcheck repair "
+                                                          "again with them")
+    complete = with_arcs(D, ((j, i) for i in range(D.n) for j in range(D.n) if i != j))
+    if not prop.is_counterexample(complete, sets):
+        raise InvalidParameter("the surviving counterexample does not check: with every arc added it is no longer "
+                               f"a counterexample to {prop.describe(D)} (the result was edited)")
+    return Claim("impossible", "verdict", statement + " (re-checked on the complete graph)", CHECKED)
+
+
 def assess(data: Mapping[str, Any], D: Digraph, *, fresh: bool = False) -> Assessment:
     """Re-check every certificate of a validated result against ``D``; list what it claims.
 
@@ -702,6 +1008,8 @@ def assess(data: Mapping[str, Any], D: Digraph, *, fresh: bool = False) -> Asses
         ``D``, or a value is impossible on ``D``.
     """
     unproved = COMPUTED if fresh else CLAIMED
+    if is_repair(data):
+        return Assessment(_repair_claims(data, D, unproved))
     if not is_measurement(data):
         return Assessment(_verdict_claims(data, D, unproved))
     if data.get("leaders") is not None:
@@ -739,8 +1047,9 @@ def reprove(data: Mapping[str, Any], D: Digraph, assessment: Assessment, *, time
         if remaining is not None and remaining <= 0:
             out.append(replace(claim, note=f"the re-proof time limit of {time_limit:g} s ran out first"))
             continue
-        prop = _property(D, claim.property_name, claim.params, witness_level=True)
-        result = decide(D, prop, engine=engine, time_limit=remaining)
+        G = repaired_graph(data, D) if claim.graph == "repaired" else D
+        prop = _property(G, claim.property_name, claim.params, witness_level=True)
+        result = decide(G, prop, engine=engine, time_limit=remaining)
         if result.verdict.value == "unknown":
             out.append(replace(claim, note=f"the re-proof time limit of {time_limit:g} s ran out first"))
         elif (result.verdict.value == "holds") == claim.holds:

@@ -507,3 +507,93 @@ def test_report_escapes_labels(tmp_path):
 
 def test_instances_paper_example_is_shipped():
     assert Path(PAPER).is_file()
+
+
+def _saved_repair(cli, tmp_path, *args):
+    """A repair result saved next to a copy of its graph, as a user would keep them."""
+    import shutil
+
+    graph = tmp_path / Path(PAPER).name
+    shutil.copy(PAPER, graph)
+    res = cli("repair", graph, *args, "--json")
+    assert res.code in (0, 1), res.err
+    saved = tmp_path / "repair.json"
+    saved.write_text(res.out)
+    return saved, res.json()
+
+
+def test_report_of_a_saved_repair_rechecks_what_it_can_and_labels_the_rest(cli, tmp_path):
+    """`report` on a saved repair: the counterexample before, the cuts and the repaired graph's verdict are
+    re-checked against the graph; the optimality (the master solver's bound) is only claimed by the file."""
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5")
+    assert data["status"] == "optimal" and data["arcs"]
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 0, res.err
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "What this report re-checked" in md
+    assert "before the repair, the graph is not 5-robust: **certificate re-checked here**" in md
+    assert "cuts of the lower-bound proof" in md and "claimed by the file" in md
+    assert "no repair costs less than" in res.err  # the claimed bound is named on stderr
+
+
+@pytest.mark.parametrize("edit, problem", [
+    (lambda d: d.update(size=d["size"] - 1) or d["arcs"].pop(), "arcs cost"),  # an arc removed, the cost kept
+    (lambda d: d["proof"]["cuts"][0].update(S1=d["proof"]["cuts"][0]["S1"] + d["proof"]["cuts"][0]["S2"]),
+     "cut 1 of the lower-bound proof does not check"),                  # a cut that is no counterexample
+    (lambda d: d["before"]["certificate"].update(S2=d["before"]["certificate"]["S1"]), "does not check"),
+])
+def test_an_edited_saved_repair_is_refused(cli, tmp_path, edit, problem):
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5")
+    edit(data)
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 2 and problem in res.err and len(res.err.strip().splitlines()) == 1, res.err
+    assert not (tmp_path / "out" / "report.html").exists()
+
+
+def test_an_added_arc_already_in_the_graph_is_refused(cli, tmp_path):
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5")
+    from robustcheck.io import load_graph
+
+    G = load_graph(tmp_path / Path(PAPER).name).digraph
+    i = next(i for i in range(G.n) if G.in_neighbors[i])
+    j = next(iter(G.in_neighbors[i]))
+    data["arcs"][0].update(source=G.labels[j], target=G.labels[i])
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 2 and "already an arc of the graph" in res.err, res.err
+
+
+def test_report_reprove_decides_a_saved_repairs_verdicts_again(cli, tmp_path):
+    saved, _ = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5")
+    res = cli("report", saved, "--out", tmp_path / "out", "--reprove")
+    assert res.code == 0, res.err
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "with the repair added, the graph is 5-robust: **re-proved here" in md
+
+
+def test_saved_impossible_repair_rechecks_the_survivor_on_the_complete_graph(cli, tmp_path):
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "9")
+    assert data["status"] == "impossible" and data["counterexample"]
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 0, res.err
+    assert "survives every allowed arc (re-checked on the complete graph): **certificate re-checked here**" in (
+        tmp_path / "out" / "report.md").read_text()
+
+
+@pytest.mark.parametrize("name, params", [("r-robust", {"r": 3}), ("rs-robust", {"r": 2, "s": 3}),
+                                          ("strong", {"r": 2, "leaders": [0, 1, 2]}),
+                                          ("tlf", {"F": 1, "leaders": [0, 1, 2]}),
+                                          ("r-robust", {"r": 9})])
+def test_every_repair_result_passes_the_saved_result_schema(name, params):
+    """What repair writes (optimal, upper-bound or impossible) is accepted by the one schema for saved results
+    and every certificate in it re-checks (robustcheck/resultfile.py)."""
+    from robustcheck import resultfile
+
+    for seed in range(4):
+        D = random_digraph(10, 0.35, 300 + seed)
+        data = json.loads(json.dumps(repair(D, name, **params).to_dict()))
+        resultfile.validate_result(data, "repair.json")
+        assessment = resultfile.assess(data, D)
+        assert assessment.of("before") is not None
+        assert (assessment.of("after") is not None) == (data["after"] is not None)

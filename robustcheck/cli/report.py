@@ -1,4 +1,4 @@
-"""``robustcheck report``: turn a saved result (``verify --json`` or ``measure --json``) into a report."""
+"""``robustcheck report``: turn a saved result (``verify``, ``measure`` or ``repair --json``) into a report."""
 
 from __future__ import annotations
 
@@ -18,8 +18,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("report", help="write an HTML and Markdown report of a saved result",
                        description="Write DIR/report.html (self-contained, opens offline), DIR/report.md with its "
-                                   "figures beside it, and DIR/result.json, from the JSON of 'verify --json' or "
-                                   "'measure --json'. The graph is the file the result names in the result file's "
+                                   "figures beside it, and DIR/result.json, from the JSON of 'verify --json', "
+                                   "'measure --json' or 'repair --json'. The graph is the file the result names in "
+                                   "the result file's "
                                    "folder, or --graph FILE; either way it must have the SHA-256 the result records. "
                                    "Every certificate is re-checked against it; what no certificate shows (a 'holds' "
                                    "found by exhaustion or a solver, a measured lower bound) is reported as claimed "
@@ -41,6 +42,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES),
                    help="with --reprove: the engine that decides (default: auto)")
 
+
+#: How a warning names a claim, by its subject (a measured quantity is named with its side).
+_CLAIM_SUBJECTS = {"verdict": "the verdict", "before": "the verdict before the repair",
+                   "after": "the verdict after the repair", "cost": "the lower bound on the repair's cost",
+                   "impossible": "the impossibility of the repair"}
 
 #: Seconds that ``report --reprove`` spends on re-proving by default.
 REPROVE_TIME_LIMIT = 60.0
@@ -102,7 +108,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         assessment = reprove(data, D, assessment, time_limit=limit, engine=args.engine)
     files = write_report(data, args.out, D, force=args.force, assessment=assessment, proved=False)
     for claim in assessment.unproved:
-        what = "the verdict" if claim.subject == "verdict" else f"{claim.subject}'s {claim.side} bound"
+        what = _CLAIM_SUBJECTS.get(claim.subject, f"{claim.subject}'s {claim.side} bound")
         hint = f" ({claim.note})" if claim.note else " (pass --reprove to decide it again)"
         warn(f"{source}: {what} is {STATUS_TEXT[claim.status]}: {claim.statement}{hint}")
     print(f"robustcheck: report written to {printable(files.html)}", file=sys.stderr)

@@ -432,20 +432,19 @@ def render_report(data: Mapping[str, Any] | Any, D: Digraph, *, assessment: Asse
     from .repair import is_repair
 
     template = "report"
+    validate_result(data)
+    expected = data["graph"].get("sha256")
+    if expected is not None and expected != D.digest:
+        raise InvalidParameter(f"the graph is not the one the result was computed on (SHA-256 {D.digest[:16]}…, "
+                               f"the result records {expected[:16]}…)")
+    if assessment is None:
+        assessment = assess(data, D, fresh=fresh)
     if is_repair(data):
-        # A repair report is rendered from the repair just computed; its before and after
-        # certificates are re-checked node by node as they are explained (report/repair.py).
+        # The before and after certificates are also re-checked node by node as they are explained.
         from .repair import repair_context
 
-        context, template = repair_context(data, D, files), "repair"
+        context, template = repair_context(data, D, files, assessment), "repair"
     else:
-        validate_result(data)
-        expected = data["graph"].get("sha256")
-        if expected is not None and expected != D.digest:
-            raise InvalidParameter(f"the graph is not the one the result was computed on (SHA-256 {D.digest[:16]}…, "
-                                   f"the result records {expected[:16]}…)")
-        if assessment is None:
-            assessment = assess(data, D, fresh=fresh)
         if is_measurement(data):
             context = _measure_context(data, D, files, assessment)
         else:

@@ -17,6 +17,7 @@ from typing import Any
 from ..errors import InvalidParameter
 from ..graph import Digraph
 from ..result import value_text
+from ..resultfile import Assessment
 from .explain import explain, resolve_labels
 
 __all__ = ["is_repair", "check_repair", "repair_context"]
@@ -59,8 +60,14 @@ def _explained(result: Mapping[str, Any], D: Digraph, property_name: str) -> dic
             "omitted": None if shown else f"the certificate has {size} members, too many to list (see result.json)"}
 
 
-def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]) -> dict[str, Any]:
-    """The template context of a repair report; figures are added to ``files``."""
+def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
+                   assessment: Assessment | None = None) -> dict[str, Any]:
+    """The template context of a repair report; figures are added to ``files``.
+
+    ``assessment`` (:func:`robustcheck.resultfile.assess`) says how each
+    statement is known: re-checked from a certificate here, computed by this
+    run, or only claimed by a saved file.
+    """
     from ..repair.problem import with_arcs
     from .figures import graph_figure
     from .render import _figure_entry, _graph_facts, _replay_context
@@ -165,6 +172,9 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes])
                                       "the repaired graph with the added arcs in black"),
         "stats": [(str(k), value_text(v)) for k, v in (data.get("stats") or {}).items()],
         "replay": replay_view,
+        "claims": [{"statement": c.statement, "status": c.shown, "claimed": not c.proved}
+                   for c in (assessment.claims if assessment is not None else ())],
+        "claimed": assessment is not None and bool(assessment.unproved),
     }
 
 
