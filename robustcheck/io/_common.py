@@ -10,7 +10,7 @@ import json
 import math
 import os
 import re
-from collections.abc import Hashable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,7 +22,7 @@ from ..graph import Digraph
 
 __all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "Parsed",
            "detect_format", "integer_labels", "check_label", "parse_json", "leader_flag", "read_text_file",
-           "token_lines", "from_text_indices"]
+           "token_lines", "from_text_indices", "fast_or_general"]
 
 FORMATS: dict[str, tuple[str, ...]] = {
     "json": (".json",),
@@ -246,3 +246,13 @@ def from_text_indices(index: dict[str, int], sources: list[int], targets: list[i
     names = integer_labels(index)
     return Parsed(list(names.values()), [], directed,
                   index_arcs=(np.array(sources, dtype=np.int64), np.array(targets, dtype=np.int64)))
+
+
+def fast_or_general(fast: Callable[[str, bool], Parsed | None], general: Callable[..., Parsed], path: str, text: str,
+                    undirected: bool, delimiter: str | None) -> Parsed:
+    """A text format's reading: the numpy path ``fast`` when it applies (integer labels, no delimiter given),
+    else the line-by-line ``general`` path, which names the line of any problem."""
+    if delimiter is not None:
+        return general(path, text, undirected, delimiter)
+    parsed = fast(text, undirected)
+    return parsed if parsed is not None else general(path, text, undirected)

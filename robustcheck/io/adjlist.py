@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import Parsed, from_text_indices, token_lines
+from ._common import Parsed, fast_or_general, from_text_indices, token_lines
 from ._scan import delimited_lines, first_appearance, integer_tokens
 
 __all__ = ["read_adjlist", "parse_fast", "parse_general", "misread_warning"]
@@ -26,10 +26,7 @@ __all__ = ["read_adjlist", "parse_fast", "parse_general", "misread_warning"]
 
 def read_adjlist(path: str, text: str, undirected: bool, delimiter: str | None = None) -> Parsed:
     """The nodes (in order of first appearance) and edges of an adjacency list."""
-    if delimiter is not None:
-        return parse_general(path, text, undirected, delimiter)
-    parsed = parse_fast(text, undirected)
-    return parsed if parsed is not None else parse_general(path, text, undirected)
+    return fast_or_general(parse_fast, parse_general, path, text, undirected, delimiter)
 
 
 def parse_fast(text: str, undirected: bool) -> Parsed | None:

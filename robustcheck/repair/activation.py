@@ -64,7 +64,7 @@ from ..engines.solvers import milp_backend, new_variable, solve_milp
 from ..errors import InternalError
 from ..leaders.oracle import Oracle
 from ..properties import LeaderProperty
-from .master import make_master
+from .master import MasterLoop, make_master
 from .outcome import Outcome
 from .problem import Arc, Problem, with_arcs
 
@@ -463,43 +463,21 @@ def exact_cegar(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, u
     for i in range(n):  # singletons up front: a follower with too few in-neighbours
         if i not in L and len(problem.base[i]) < t and (f is None or _leader_degree(problem, prop, i) < f):
             cut(frozenset({i}))
-    best = list(upper_arcs)
-    upper = problem.total(best)
-    master.set_cutoff(upper)
-    lower = 0.0
-    status, proof, kind = "unknown", "a limit stopped the search before the master proved a lower bound", "none"
-    iterations, master_seconds, peel_seconds = 0, 0.0, 0.0
+    loop = MasterLoop(master, upper_arcs, problem.total(upper_arcs))
+    peel_seconds = 0.0
     try:
         for C in _counterexamples(problem, prop, [], deadline):
             cut(C)
         while not deadline.expired():
-            iterations += 1
-            started = time.perf_counter()
-            answer = master.solve(deadline)
-            master_seconds += time.perf_counter() - started
-            lower = max(lower, answer.lower)
-            if answer.state == "infeasible":
-                lower, status, kind = upper, "optimal", "master infeasible below the best repair"
-                proof = (f"with the {len(cut_sets)} cuts found, the {master.backend} master has no solution cheaper "
-                         f"than {upper:g}")
+            current = loop.ask(deadline, len(cut_sets))
+            if current is None:
                 break
-            if answer.state != "optimal":
-                proof = f"the {master.backend} master's bound when the limit stopped it"
-                kind = "master bound at the limit"
-                break
-            if lower >= upper:
-                status, kind = "optimal", "master optimum"
-                proof = f"the {master.backend} master proved cost >= {lower:g}"
-                break
-            current = sorted(answer.arcs or [])
+            current.sort()
             started = time.perf_counter()
             found = _counterexamples(problem, prop, current, deadline)
             peel_seconds += time.perf_counter() - started
             if not found:
-                best, upper = current, problem.total(current)
-                status, kind = "optimal", "master optimum"
-                proof = (f"the {master.backend} master proved that every repair satisfying the {len(cut_sets)} cuts "
-                         f"costs at least {lower:g}, and D + its choice was verified")
+                loop.verified(current, problem.total(current), len(cut_sets))
                 break
             for C in found:
                 cut(C)
@@ -507,26 +485,19 @@ def exact_cegar(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, u
             extra = greedy_arcs(Problem(with_arcs(problem.D, current), _rest(problem, current),
                                         _rest_costs(problem, current)), prop, deadline)
             trial = _prune(problem, prop, current + extra, deadline)
-            cost = problem.total(trial)
-            if cost < upper:
-                best, upper = trial, cost
-                master.set_cutoff(upper)
-                if lower >= upper:
-                    status, proof, kind = ("optimal", f"the {master.backend} master proved cost >= {lower:g}",
-                                           "master optimum")
-                    break
+            if loop.improve(trial, problem.total(trial)):
+                break
     finally:
-        master.close()
+        lower = loop.finish()
     for C in cut_sets:
         if not prop.is_counterexample(problem.D, {"C": C}):
             raise InternalError("a cut's set is not a counterexample of the original graph")
-    if status != "optimal" and lower >= upper:
-        status = "optimal"
-    return Outcome(status=status, arcs=sorted(_drop_free(problem, prop, best)), lower=min(lower, upper), proof=proof,
+    status, proof, kind, best = loop.status, loop.proof, loop.kind, loop.best
+    return Outcome(status=status, arcs=sorted(_drop_free(problem, prop, best)), lower=lower, proof=proof,
                    proof_kind=kind,
                    method=f"exact: counterexample-guided search ({master.backend} master, peel oracle)",
                    master=master.backend, engine="peel", cuts=[{"C": C} for C in cut_sets],
-                   stats={"iterations": iterations, "cuts": len(cut_sets), "master seconds": round(master_seconds, 3),
+                   stats={"iterations": loop.iterations, "cuts": len(cut_sets), "master seconds": round(loop.seconds, 3),
                           "oracle seconds": round(peel_seconds, 3)})
 
 

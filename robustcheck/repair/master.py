@@ -38,6 +38,7 @@ The building blocks (a *handle* is True, False or a solver variable):
 from __future__ import annotations
 
 import math
+import time
 from abc import ABC, abstractmethod
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -47,7 +48,7 @@ from ..engines.base import Deadline
 from ..engines.solvers import SAT_SOLVER, new_variable, sat_solver, solve_milp, solve_sat
 from .problem import Arc, Problem
 
-__all__ = ["MasterAnswer", "Master", "SatMaster", "MilpMaster", "make_master", "SAT_OBJECTIVE_MAX"]
+__all__ = ["MasterAnswer", "Master", "SatMaster", "MilpMaster", "make_master", "MasterLoop", "SAT_OBJECTIVE_MAX"]
 
 #: The SAT master repeats each arc literal ``cost`` times in its objective; above this many literals
 #: (large integer costs) the MILP master is used instead.
@@ -433,3 +434,72 @@ def make_master(problem: Problem, arcs: Sequence[Arc], name: str = "auto") -> Ma
     if name in ("highs", "cbc"):
         return MilpMaster(problem, arcs, name)
     raise ValueError(f"unknown master {name!r}")
+
+
+class MasterLoop:
+    """The bookkeeping both counterexample-guided repairs share (:mod:`.pairs`, :mod:`.activation`).
+
+    It holds the best repair known (``best``, of cost ``upper``), the
+    master's proved lower bound, and the status, proof and proof kind the
+    search ends with. :meth:`ask` solves the master once and says whether
+    the search goes on; :meth:`verified` records a master choice that the
+    oracle found to be a repair (so it is optimal); :meth:`improve` records a
+    cheaper repair found some other way.
+    """
+
+    def __init__(self, master: Master, best: Sequence[Arc], upper: float) -> None:
+        self.master = master
+        self.best, self.upper = list(best), upper
+        master.set_cutoff(upper)
+        self.lower = 0.0
+        self.status, self.kind = "unknown", "none"
+        self.proof = "a limit stopped the search before the master proved a lower bound"
+        self.iterations = 0
+        self.seconds = 0.0
+
+    def ask(self, deadline: Deadline, cuts: int) -> list[Arc] | None:
+        """The master's cheapest choice under the ``cuts`` cuts so far, or None when the search is over."""
+        self.iterations += 1
+        started = time.perf_counter()
+        answer = self.master.solve(deadline)
+        self.seconds += time.perf_counter() - started
+        self.lower = max(self.lower, answer.lower)
+        backend = self.master.backend
+        if answer.state == "infeasible":
+            self.lower, self.status, self.kind = self.upper, "optimal", "master infeasible below the best repair"
+            self.proof = f"with the {cuts} cuts found, the {backend} master has no solution cheaper than {self.upper:g}"
+            return None
+        if answer.state != "optimal":
+            self.proof, self.kind = f"the {backend} master's bound when the limit stopped it", "master bound at the limit"
+            return None
+        if self.lower >= self.upper:
+            self.status, self.kind = "optimal", "master optimum"
+            self.proof = f"the {backend} master proved cost >= {self.lower:g}"
+            return None
+        return list(answer.arcs or [])
+
+    def verified(self, arcs: Sequence[Arc], cost: float, cuts: int) -> None:
+        """The master's choice ``arcs`` is a repair: being the master's cheapest, it is optimal."""
+        self.best, self.upper = list(arcs), cost
+        self.status, self.kind = "optimal", "master optimum"
+        self.proof = (f"the {self.master.backend} master proved that every repair satisfying the {cuts} cuts costs "
+                      f"at least {self.lower:g}, and D + its choice was verified")
+
+    def improve(self, arcs: Sequence[Arc], cost: float) -> bool:
+        """Keep ``arcs`` (a repair) when cheaper than the best; True when that closes the gap (optimal)."""
+        if cost >= self.upper:
+            return False
+        self.best, self.upper = list(arcs), cost
+        self.master.set_cutoff(cost)
+        if self.lower >= self.upper:
+            self.status, self.kind = "optimal", "master optimum"
+            self.proof = f"the {self.master.backend} master proved cost >= {self.lower:g}"
+            return True
+        return False
+
+    def finish(self) -> float:
+        """Close the solver; the lower bound to report (at most ``upper``; equal means optimal)."""
+        self.master.close()
+        if self.status != "optimal" and self.lower >= self.upper:
+            self.status = "optimal"
+        return min(self.lower, self.upper)

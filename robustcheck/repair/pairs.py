@@ -107,7 +107,7 @@ from ..api import decide
 from ..engines.base import Deadline
 from ..errors import InternalError
 from ..properties import PairProperty, RRobust, RSRobust
-from .master import Master, make_master
+from .master import Master, MasterLoop, make_master
 from .outcome import Outcome
 from .problem import Arc, Problem, with_arcs
 
@@ -322,42 +322,18 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
             if len(problem.base[i]) < r:
                 cut((frozenset({i}), everyone - {i}), [])
     cut(first, [])
-    best = list(problem.arcs)
-    upper = problem.total(best)
-    master.set_cutoff(upper)
-    lower = 0.0
-    status, proof, kind = "unknown", "a limit stopped the search before the master proved a lower bound", "none"
-    master_seconds, iterations, completions = 0.0, 0, 0
+    loop = MasterLoop(master, problem.arcs, problem.total(problem.arcs))
+    completions = 0
     try:
         while not deadline.expired():
-            iterations += 1
-            started = time.perf_counter()
-            answer = master.solve(deadline)
-            master_seconds += time.perf_counter() - started
-            lower = max(lower, answer.lower)
-            if answer.state == "infeasible":
-                lower, status = upper, "optimal"
-                proof = (f"with the {len(cut_pairs)} cuts found, the {master.backend} master has no solution "
-                         f"cheaper than {upper:g}")
-                kind = "master infeasible below the best repair"
+            current = loop.ask(deadline, len(cut_pairs))
+            if current is None:
                 break
-            if answer.state != "optimal":
-                proof = f"the {master.backend} master's bound when the limit stopped it"
-                kind = "master bound at the limit"
-                break
-            if lower >= upper:
-                status, kind = "optimal", "master optimum"
-                proof = f"the {master.backend} master proved cost >= {lower:g}"
-                break
-            current = list(answer.arcs or [])
             pair = oracle(current, deadline)
             if pair == "limit":
                 break
             if pair is None:
-                best, upper = current, problem.total(current)
-                status, kind = "optimal", "master optimum"
-                proof = (f"the {master.backend} master proved that every repair satisfying the {len(cut_pairs)} "
-                         f"cuts costs at least {lower:g}, and D + its choice was verified")
+                loop.verified(current, problem.total(current), len(cut_pairs))
                 break
             assert isinstance(pair, tuple)
             cut(pair, current)
@@ -385,29 +361,22 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
                     chosen = trial
                 elif isinstance(found, tuple):
                     cut(found, trial)
-            cost = problem.total(chosen)
-            if cost < upper:
-                best, upper = sorted(chosen), cost
-                master.set_cutoff(upper)
-                if lower >= upper:
-                    status, proof, kind = ("optimal", f"the {master.backend} master proved cost >= {lower:g}",
-                                           "master optimum")
-                    break
+            if loop.improve(sorted(chosen), problem.total(chosen)):
+                break
     finally:
-        master.close()
+        lower = loop.finish()
     # Every cut is a counterexample of D itself (monotonicity), re-checked by the definitions.
     for S1, S2 in cut_pairs:
         if not prop.is_counterexample(D, {"S1": S1, "S2": S2}):
             raise InternalError("a cut's pair is not a counterexample of the original graph")
-    if status != "optimal" and lower >= upper:
-        status = "optimal"
-    best = _drop_free_arcs(problem, oracle, best, deadline)
+    status, proof, kind = loop.status, loop.proof, loop.kind
+    best = _drop_free_arcs(problem, oracle, loop.best, deadline)
     stats: dict[str, Any] = {
         "oracle engine": engine, "oracle calls": oracle.calls, "oracle seconds": round(oracle.seconds, 3),
-        "master": master.backend, "master seconds": round(master_seconds, 3), "iterations": iterations,
+        "master": master.backend, "master seconds": round(loop.seconds, 3), "iterations": loop.iterations,
         "completions": completions, "cuts": len(cut_pairs), "symmetries broken": broken,
     }
-    return Outcome(status=status, arcs=sorted(best), lower=min(lower, upper), proof=proof, proof_kind=kind,
+    return Outcome(status=status, arcs=sorted(best), lower=lower, proof=proof, proof_kind=kind,
                    method=f"exact: counterexample-guided search ({master.backend} master, {engine} oracle)",
                    master=master.backend, engine=engine, cuts=[{"S1": a, "S2": b} for a, b in cut_pairs],
                    stats=stats)
