@@ -885,7 +885,7 @@ def _bound_claims(data: Mapping[str, Any], D: Digraph, key: str, unproved: str) 
         shown = ", ".join(f"{k} = {v}" for k, v in expected.items())
         raise InvalidParameter(f"{key}'s witness is stated at {_shown(bound.get('witness_params'))}, but the "
                                f"witness that {key} ≤ {upper} is a counterexample at {shown}")
-    keys = ("C",) if name in ("strong", "tlf") else ("S1", "S2")
+    keys = prop.counterexample_keys
     if sorted(witness) != sorted(keys):
         raise InvalidParameter(f"{key}'s witness must have the sets {', '.join(keys)}, got {_shown(sorted(witness))}")
     sets = {k: D.resolve(witness[k], f"{key}'s witness {k}", by_text=True) for k in keys}
@@ -947,8 +947,8 @@ def _repair_claims(data: Mapping[str, Any], D: Digraph, unproved: str) -> tuple[
                                        "leaders of the repair nor leaders it added")
         claims += [replace(c, subject="after", statement=f"with the repair added, {c.statement}", graph="repaired")
                    for c in _verdict_claims(data["after"], repaired, unproved)]
-    keys = ("S1", "S2") if name in ("r-robust", "rs-robust") else ("C",)
     prop = _property(D, name, data["params"])
+    keys = prop.counterexample_keys
     cuts = (data.get("proof") or {}).get("cuts") or []
     for position, cut in enumerate(cuts):
         sets = {k: D.resolve(cut[k], f"cut {position + 1}'s {k}", by_text=True) for k in keys}
