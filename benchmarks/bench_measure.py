@@ -69,7 +69,8 @@ def timeline(stderr: str) -> dict[str, dict[str, float]]:
     """Seconds per quantity and step kind, from the progress lines (one line per update)."""
     marks: list[tuple[float, str]] = []
     for line in stderr.replace("\r", "\n").splitlines():
-        m = re.match(r"measure\s+([\d.]+) s .*\[(.*)\]\s*$", line)
+        # "measure: 3 step [00:01, 2.1 step/s, 12.3 s  r 2..5  ...  [r: proving ...]]" (tqdm, cli/measure.py)
+        m = re.search(r"(?:^measure\s+|, )([\d.]+) s  .*\[([^\[\]]*)\]\]?\s*$", line)
         if m and (not marks or marks[-1][1] != m.group(2)):
             marks.append((float(m.group(1)), m.group(2)))
     spent: dict[str, dict[str, float]] = {}
@@ -133,7 +134,7 @@ def main() -> None:
         f"- Command: `python benchmarks/bench_measure.py --limit {args.limit:g}"
         + (" --baseline BASE" if args.baseline else "") + (" --quick" if args.quick else "") + f"` ({started})",
         "- Each row: one run of `robustcheck measure GRAPH --time-limit "
-        f"{args.limit:g} --json` with the default engine (`auto`: sat above 20 nodes).",
+        f"{args.limit:g} --json` with the default engine (`auto`: the portfolio of pb and sat above 14 nodes, 24 for s).",
         f"- Machine: {os.cpu_count()} cores, {platform.processor() or platform.machine()}, Python "
         f"{platform.python_version()}; shared with other work (load average at the end: "
         + (", ".join(f"{x:.1f}" for x in load) if load else "unknown") + "), so times are noisy.",

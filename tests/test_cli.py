@@ -138,10 +138,15 @@ def test_exhaustive_limit_message_is_the_same_under_auto(cli, generated, monkeyp
     # still refuse clearly.
     res = cli("verify", generated / "k25.edgelist", "--property", "r-robust", "-r", "2")
     assert res.code == 0 and "HOLDS" in res.out  # K_25 is 13-robust
-    from robustcheck.engines import get_engine
+    from robustcheck.engines import ENGINE_NAMES, EngineUnavailable, get_engine
 
     for name in ("sat", "pb", "portfolio"):  # the portfolio races pb and sat; with neither, only exhaustive is left
-        monkeypatch.setattr(get_engine(name), "unavailable_reason", lambda: "python-sat is not installed")
+        assert name in ENGINE_NAMES
+        try:
+            engine = get_engine(name)
+        except EngineUnavailable:  # pb without the extra: unavailable already
+            continue
+        monkeypatch.setattr(engine, "unavailable_reason", lambda: "python-sat is not installed")
     res = cli("verify", generated / "k25.edgelist", "--property", "r-robust", "-r", "2")
     assert_clean_error(res, str(generated / "k25.edgelist"), "use --engine sat")
 

@@ -176,7 +176,7 @@ def test_not_one_robust_has_plain_words(cli):
 
 
 def test_text_shows_engine_time_and_exactness(cli):
-    res = cli("measure", INSTANCES / "paper" / "fig1_n20_k15.graphml")
+    res = cli("measure", INSTANCES / "paper" / "fig1_n20_k15.graphml", "--engine", "exhaustive")
     assert res.code == 0
     assert "engine: exhaustive;" in res.out and " s; exact: r yes, s yes" in res.out
     assert "r        = 8   exact  (exhaustive," in res.out

@@ -50,6 +50,8 @@ def raced(monkeypatch):
     """Every question goes to a race (no in-process probe)."""
     if not portfolio.can_race():
         pytest.skip("this process cannot start racers (one core, or a daemon)")
+    if not portfolio.pb_available():
+        pytest.skip("the pb extra (Exact) is not installed: without it the portfolio is the SAT engine, no race")
     monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
     return monkeypatch
 
