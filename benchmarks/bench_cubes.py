@@ -28,9 +28,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from bench_robustness import load_instance  # noqa: E402
+from bench_robustness import load_instance
 
-from robustcheck.api import optimize, verify  # noqa: E402
+from robustcheck.api import optimize, verify
 
 REPORT = ROOT / "reports" / "cubes.md"
 
