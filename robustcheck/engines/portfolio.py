@@ -361,10 +361,23 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
             if sat_pairs.pair_value(D, *found) < upper:
                 best, upper = found, sat_pairs.pair_value(D, *found)
         stats["local_search"] = {"value": upper, "seconds": round(time.perf_counter() - began, 3)}
+    lower, upper, last, levels = _descend(lambda bound: _decide_level(D, bound - 1, deadline, parallel),
+                                          lambda pair: sat_pairs.pair_value(D, *pair), deadline, lower, upper)
+    best = last or best
+    return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, {**stats, "levels": levels},
+                    engine=_label(levels, lower == upper))
+
+
+def _descend(ask: Callable[[int], Search], value: Callable[[Pair], int], deadline: Deadline, lower: int,
+             upper: int) -> tuple[int, int, Pair | None, list[dict[str, Any]]]:
+    """The descent both optimizers share: ``ask(upper)`` whether a pair of value below ``upper`` exists;
+    a pair's own value is the next bound, a proof (``none``) closes the gap, a limit stops it.
+    Returns the bounds, the last pair found (None when none was) and one record per question."""
+    best: Pair | None = None
     levels: list[dict[str, Any]] = []
     while lower < upper and not deadline.expired():
         began = time.perf_counter()
-        search = _decide_level(D, upper - 1, deadline, parallel)
+        search = ask(upper)
         levels.append(_level_record(upper - 1, search, began))
         if search.status == "limit":
             break
@@ -372,12 +385,11 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
             lower = upper
         else:
             pair = _pair_of(search)
-            value = sat_pairs.pair_value(D, *pair)
-            if value >= upper:
+            found = value(pair)
+            if found >= upper:
                 raise InternalError("a racer returned a pair above its level")
-            best, upper = pair, value
-    return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, {**stats, "levels": levels},
-                    engine=_label(levels, lower == upper))
+            best, upper = pair, found
+    return lower, upper, best, levels
 
 
 def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: Parallel | None = None) -> Extremum:
@@ -386,25 +398,10 @@ def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: 
     n = D.n
     if r == 0 or n < 2:
         return Extremum(n, n, None, {"solver_calls": 0}, engine="portfolio")
-    best: Pair | None = None
-    upper = n
-    levels: list[dict[str, Any]] = []
-    while lower < upper and not deadline.expired():
-        began = time.perf_counter()
-        # A counterexample to (r, upper)-robustness has |X1| + |X2| <= upper - 1; with upper = n that is
-        # any pair failing (a) and (b), and with upper = 1 it is a counterexample to r-robustness.
-        search = _decide_rs(D, r, upper, deadline, parallel)
-        levels.append(_level_record(upper - 1, search, began))
-        if search.status == "limit":
-            break
-        if search.status == "none":
-            lower = upper
-        else:
-            pair = _pair_of(search)
-            value = sat_pairs.rs_value(D, r, *pair)
-            if value >= upper:
-                raise InternalError("a racer returned a pair above its bound")
-            best, upper = pair, value
+    # A counterexample to (r, bound)-robustness has |X1| + |X2| <= bound - 1; with bound = n that is
+    # any pair failing (a) and (b), and with bound = 1 it is a counterexample to r-robustness.
+    lower, upper, best, levels = _descend(lambda bound: _decide_rs(D, r, bound, deadline, parallel),
+                                          lambda pair: sat_pairs.rs_value(D, r, *pair), deadline, lower, n)
     witness = {"S1": best[0], "S2": best[1]} if best is not None else None
     return Extremum(min(lower, upper), upper, witness, {"levels": levels}, engine=_label(levels, lower >= upper))
 
