@@ -31,6 +31,32 @@ def random_cases(count: int, n_max: int, seed: int, n_min: int = 1):
         yield rng.randint(n_min, n_max), densities[index % len(densities)], rng.randrange(10**9)
 
 
+def batch_graphs(batch) -> list[Digraph]:
+    """The digraphs of a batch of :func:`random_cases` triples."""
+    return [random_digraph(n, p, seed) for n, p, seed in batch]
+
+
+def top(D: Digraph) -> int:
+    """The largest r(D) on D.n nodes: ceil(n/2), and 1 for one node (docs/definitions.md, *Extremal values*)."""
+    return 1 if D.n == 1 else (D.n + 1) // 2
+
+
+def shuffled(D: Digraph, seed: int) -> Digraph:
+    """D with its nodes listed in a seeded random order (same labels, same arcs, another node order)."""
+    order = list(D.labels)
+    random.Random(seed).shuffle(order)
+    return Digraph.from_edges(order, [(D.labels[j], D.labels[i]) for j, i in D.arcs()], directed=D.directed)
+
+
+def recheck_pair(D: Digraph, witness, r: int, s: int | None = None) -> bool:
+    """Whether ``witness`` (labels S1, S2) is a counterexample to r-robustness, or to (r,s)-robustness when s is given,
+    straight from robustcheck.definitions."""
+    from robustcheck import definitions as defs
+
+    S1, S2 = D.indices(witness["S1"]), D.indices(witness["S2"])
+    return defs.is_robust_counterexample(D, r, S1, S2) if s is None else defs.is_rs_counterexample(D, r, s, S1, S2)
+
+
 class CLIResult:
     def __init__(self, code: int, out: str, err: str) -> None:
         self.code, self.out, self.err = code, out, err

@@ -14,7 +14,8 @@ import subprocess
 import sys
 
 import pytest
-from conftest import ROOT, random_cases, random_digraph
+from conftest import ROOT, random_cases, random_digraph, recheck_pair, top
+from conftest import batch_graphs as graphs
 
 from robustcheck import definitions as defs
 from robustcheck.api import optimize, verify
@@ -29,21 +30,6 @@ SAT_AND_ILP = ("sat", "ilp:cbc", "ilp:highs", "ilp")
 CASES = list(random_cases(300, 10, seed=3))
 BATCHES = 6
 BATCH = [CASES[b::BATCHES] for b in range(BATCHES)]
-
-
-def graphs(batch):
-    return [random_digraph(n, p, seed) for n, p, seed in batch]
-
-
-def top(D: Digraph) -> int:
-    return 1 if D.n == 1 else (D.n + 1) // 2
-
-
-def recheck_pair(D: Digraph, witness, r: int, s: int | None = None) -> bool:
-    S1, S2 = D.indices(witness["S1"]), D.indices(witness["S2"])
-    if s is None:
-        return defs.is_robust_counterexample(D, r, S1, S2)
-    return defs.is_rs_counterexample(D, r, s, S1, S2)
 
 
 def check_r(D: Digraph, engine: str) -> None:

@@ -11,13 +11,14 @@ Skipped when the optional ``exact`` package is not installed.
 from __future__ import annotations
 
 import itertools
-import random
 import signal
 import subprocess
 import sys
 
 import pytest
-from conftest import ROOT, random_cases, random_digraph
+from conftest import ROOT, random_cases, random_digraph, shuffled, top
+from conftest import batch_graphs as graphs
+from conftest import recheck_pair as recheck
 
 pytest.importorskip("exact")
 
@@ -25,33 +26,11 @@ from robustcheck import definitions as defs
 from robustcheck.api import optimize, verify
 from robustcheck.engines import Deadline, pb
 from robustcheck.families import circulant, random_k_in
-from robustcheck.graph import Digraph
 from robustcheck.result import Verdict
 
 CASES = list(random_cases(240, 10, seed=21))
 BATCHES = 4
 BATCH = [CASES[b::BATCHES] for b in range(BATCHES)]
-
-
-def graphs(batch):
-    return [random_digraph(n, p, seed) for n, p, seed in batch]
-
-
-def top(D: Digraph) -> int:
-    return 1 if D.n == 1 else (D.n + 1) // 2
-
-
-def shuffled(D: Digraph, seed: int) -> Digraph:
-    """D with its nodes listed in a random order (the same graph, another node order)."""
-    order = list(range(D.n))
-    random.Random(seed).shuffle(order)
-    return Digraph.from_edges([D.labels[v] for v in order], [(D.labels[j], D.labels[i]) for j, i in D.arcs()],
-                              directed=D.directed)
-
-
-def recheck(D: Digraph, witness, r: int, s: int | None = None) -> bool:
-    S1, S2 = D.indices(witness["S1"]), D.indices(witness["S2"])
-    return defs.is_robust_counterexample(D, r, S1, S2) if s is None else defs.is_rs_counterexample(D, r, s, S1, S2)
 
 
 # -- through the front end, default options --------------------------------------------------------

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 from conftest import random_cases, random_digraph
+from conftest import recheck_pair as recheck
 
-from robustcheck import definitions as defs
 from robustcheck.api import optimize, verify
 from robustcheck.engines import Deadline, Search, choose_engine, portfolio
 from robustcheck.errors import InternalError
@@ -54,11 +54,6 @@ def raced(monkeypatch):
         pytest.skip("the pb extra (Exact) is not installed: without it the portfolio is the SAT engine, no race")
     monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
     return monkeypatch
-
-
-def recheck(D, witness, r, s=None):
-    S1, S2 = D.indices(witness["S1"]), D.indices(witness["S2"])
-    return defs.is_robust_counterexample(D, r, S1, S2) if s is None else defs.is_rs_counterexample(D, r, s, S1, S2)
 
 
 @pytest.mark.parametrize("forced", (False, True), ids=("probe", "race"))

@@ -13,7 +13,7 @@ import json
 import random
 
 import pytest
-from conftest import INSTANCES
+from conftest import INSTANCES, shuffled
 
 from robustcheck.api import verify
 from robustcheck.families import circulant
@@ -149,15 +149,6 @@ def test_theorem_violation_is_loud(cli, monkeypatch):
 
 
 # -- circulants in any node order, and K_n (issue 13, item 5) ---------------------------------
-
-def shuffled(D, seed: int):
-    """D with its nodes listed in a seeded random order (same labels, same arcs)."""
-    from robustcheck.graph import Digraph
-
-    order = list(D.labels)
-    random.Random(seed).shuffle(order)
-    return Digraph.from_edges(order, [(D.labels[j], D.labels[i]) for j, i in D.arcs()], directed=D.directed)
-
 
 def _template(kind: str, n: int, k: int):
     return circulant(n, k, undirected=kind == "undirected", labels=range(n))
