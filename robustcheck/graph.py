@@ -289,6 +289,14 @@ class Digraph:
         >>> sorted(D.resolve(["1"], "the certificate", by_text=True))
         [0]
         """
+        return frozenset(self.resolve_each(labels, what, by_text=by_text))
+
+    def resolve_each(self, labels: Iterable[Any], what: str, *, by_text: bool = False) -> list[int]:
+        """The node index of each of ``labels``, in their order (repeats kept); the rules of :meth:`resolve`.
+
+        >>> Digraph.from_edges(["a", "b"], []).resolve_each(["b", "a", "b"], "the order")
+        [1, 0, 1]
+        """
         if isinstance(labels, (str, bytes)):
             raise InvalidParameter(f"{what} must be a collection of node labels, not the string {labels!r}")
         out = []
@@ -305,7 +313,7 @@ class Digraph:
                     out.append(match)
                     continue
             raise InvalidParameter(f"{what} names {label!r}, which is not a node of the graph")
-        return frozenset(out)
+        return out
 
     def label_list(self, nodes: Iterable[int]) -> list[Hashable]:
         """Labels of node indices, in node order."""

@@ -41,7 +41,7 @@ import os
 import re
 import stat
 import sys
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -757,18 +757,14 @@ class Assessment:
 
 
 
-def _by_text(D: Digraph, labels: Any, what: str) -> list[Hashable]:
-    """The graph's labels for labels read back from JSON (see :meth:`Digraph.resolve`), in their order."""
-    return [D.labels[next(iter(D.resolve([label], what, by_text=True)))] for label in labels]
-
-
 def _property(D: Digraph, name: str, params: Mapping[str, Any], witness_level: bool = False) -> Any:
     from .properties import from_params
 
     given = dict(params)
     for key in ("leaders", "set"):
         if key in given:
-            given[key] = _by_text(D, given[key], "the leader set" if key == "leaders" else "the set S")
+            what = "the leader set" if key == "leaders" else "the set S"
+            given[key] = [D.labels[i] for i in D.resolve_each(given[key], what, by_text=True)]
     return from_params(D, name, given, witness_level=witness_level)
 
 
@@ -810,7 +806,7 @@ def _verdict_claims(data: Mapping[str, Any], D: Digraph, unproved: str) -> tuple
                                    f"{prop.r} in-neighbours outside S in this graph")
         return (claim,)
     assert isinstance(prop, LeaderProperty)
-    order = [D.index[label] for label in _by_text(D, certificate["order"], "the order certificate")]
+    order = D.resolve_each(certificate["order"], "the order certificate", by_text=True)
     if not prop.is_proof(D, {"order": order}):
         raise InvalidParameter(f"the order certificate does not check: it does not prove the graph {described}")
     return (claim,)
@@ -909,8 +905,8 @@ def repaired_graph(data: Mapping[str, Any], D: Digraph) -> Digraph:
 
     added = []
     for arc in data.get("arcs") or ():
-        j = next(iter(D.resolve([arc["source"]], "an added arc's source", by_text=True)))
-        i = next(iter(D.resolve([arc["target"]], "an added arc's target", by_text=True)))
+        [j] = D.resolve_each([arc["source"]], "an added arc's source", by_text=True)
+        [i] = D.resolve_each([arc["target"]], "an added arc's target", by_text=True)
         if i == j or j in D.in_neighbors[i]:
             raise InvalidParameter(f"the added arc {D.labels[j]} -> {D.labels[i]} "
                                    f"is {'a self-loop' if i == j else 'already an arc of the graph'}: a repair adds "
@@ -984,7 +980,7 @@ def _survivor_claim(data: Mapping[str, Any], D: Digraph, prop: Any, keys: tuple[
     candidates = data.get("candidates") or {}
     every = candidates.get("given") == "every arc not in the graph" and not candidates.get("leader costs")
     if not every or D.n > _COMPLETE_CHECK_MAX:
-        # the allowed arcs are not in the file
+        # the file does not list restricted candidates, and the complete graph is too big to build above the cap
         return Claim("impossible", "verdict", statement, unproved,
                      note="" if unproved == COMPUTED else "the allowed arcs are not in the file; run robustcheck repair "
                                                           "again with them")

@@ -179,7 +179,7 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
         ends = []
         for label in (u, v):
             try:
-                ends.append(D.labels[next(iter(D.resolve([label], "the arc", by_text=True)))])
+                ends.append(D.labels[D.resolve_each([label], "the arc", by_text=True)[0]])
             except InvalidParameter:
                 raise GraphInputError(path, f"{where}: names {label!r}, which is not a node of the graph") from None
         a, b = ends
@@ -230,8 +230,7 @@ def resolve_candidates(D: Digraph, candidates: Any) -> tuple[list[Arc] | None, d
             raise InvalidParameter(f"candidate {item!r} is not an arc (u, v) or (u, v, cost)") from None
         if len(rest) > 1:
             raise InvalidParameter(f"candidate {item!r} is not an arc (u, v) or (u, v, cost)")
-        j = next(iter(D.resolve([u], "a candidate arc")))
-        i = next(iter(D.resolve([v], "a candidate arc")))
+        j, i = D.resolve_each([u, v], "a candidate arc")
         if i == j:
             raise InvalidParameter(f"candidate {item!r} is a self-loop, which W-MSR ignores")
         c = float(rest[0]) if rest else 1.0

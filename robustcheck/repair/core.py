@@ -84,7 +84,7 @@ def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidate
     allowed = (frozenset(range(D.n)) if leader_candidates is None
                else D.resolve(leader_candidates, "--leader-candidates"))
     if isinstance(leader_cost, Mapping):
-        costs = {next(iter(D.resolve([label], "leader_cost"))): float(c) for label, c in leader_cost.items()}
+        costs = {i: float(c) for i, c in zip(D.resolve_each(leader_cost, "leader_cost"), leader_cost.values())}
     else:
         costs = {i: float(leader_cost) for i in range(D.n)}
     out = {i: c for i, c in costs.items() if i in allowed and i not in prop.leaders}

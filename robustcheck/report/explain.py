@@ -84,7 +84,7 @@ class Explanation:
 
 def resolve_labels(D: Digraph, labels: Iterable[Any], what: str) -> list[Hashable]:
     """The digraph's labels for labels read back from JSON (see :meth:`Digraph.resolve`), in their order."""
-    return [D.labels[next(iter(D.resolve([label], what, by_text=True)))] for label in labels]
+    return [D.labels[i] for i in D.resolve_each(labels, what, by_text=True)]
 
 
 
@@ -252,7 +252,7 @@ EXPLAINERS: dict[type[Property], Any] = {RRobust: _explain_pair, RSRobust: _expl
 
 
 def _explain_order(D: Digraph, prop: LeaderProperty, order_labels: Sequence[Any], roles: dict) -> Explanation:
-    order = [D.index[label] for label in resolve_labels(D, order_labels, "the order certificate")]
+    order = D.resolve_each(order_labels, "the order certificate", by_text=True)
     if not prop.is_proof(D, {"order": order}):
         what = (f"strong {prop.threshold}-robustness" if isinstance(prop, StrongRobust)
                 else f"TLF robustness with F = {getattr(prop, 'F', '?')}")

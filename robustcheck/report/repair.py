@@ -68,7 +68,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     statement is known: re-checked from a certificate here, computed by this
     run, or only claimed by a saved file.
     """
-    from ..repair.problem import with_arcs
+    from ..resultfile import repaired_graph
     from .figures import graph_figure
     from .render import _figure_entry, _graph_facts, _replay_context
 
@@ -79,7 +79,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     arcs = data.get("arcs") or []
     added = [(resolve_labels(D, [a["source"]], "an added arc")[0], resolve_labels(D, [a["target"]], "an added arc")[0])
              for a in arcs]
-    repaired = with_arcs(D, [(D.index[u], D.index[v]) for u, v in added])
+    repaired = repaired_graph(data, D)
     leaders = resolve_labels(D, params["leaders"], "the leader set") if "leaders" in params else None
     new_leaders = resolve_labels(D, data.get("leaders_added") or [], "the new leaders")
     candidates = data.get("candidates") or {}
