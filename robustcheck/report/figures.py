@@ -16,7 +16,8 @@ from __future__ import annotations
 import io
 import math
 from collections.abc import Collection, Hashable, Mapping, Sequence
-from typing import Any
+from dataclasses import dataclass, replace
+from typing import Any, Literal
 
 from ..cli._common import printable
 from ..graph import Digraph
@@ -335,6 +336,28 @@ def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversar
     return figure, caption
 
 
+@dataclass(frozen=True)
+class LineStyle:
+    """How one kind of agent's trajectory is drawn (a typed record, so matplotlib's typed
+    keyword arguments are checked one by one instead of through a ``**dict``)."""
+
+    color: str
+    linestyle: Literal["-", "--", ":"]
+    linewidth: float
+    alpha: float
+    zorder: float
+
+    def recoloured(self, color: str) -> LineStyle:
+        return replace(self, color=color)
+
+    def handle(self, label: str) -> Any:
+        """A legend entry drawn in this style."""
+        from matplotlib.lines import Line2D
+
+        return Line2D([], [], color=self.color, linestyle=self.linestyle, linewidth=self.linewidth,
+                      alpha=self.alpha, zorder=self.zorder, label=label)
+
+
 def trajectory_figure(replay: Mapping[str, Any], sets: Mapping[str, Sequence[Hashable]] | None = None
                       ) -> tuple[Any, str]:
     """Each agent's value over time from a replay's trajectory, with the reference x_r.
@@ -353,19 +376,20 @@ def trajectory_figure(replay: Mapping[str, Any], sets: Mapping[str, Sequence[Has
     in_set = {str(label): key for key in SET_ORDER for label in (sets or {}).get(key, ())}
     figure = _new_figure(8.0, 4.5)
     ax = figure.add_axes((0.09, 0.12, 0.88, 0.78))
-    normal: dict[str, Any] = dict(color="#5A7FA8", linestyle="-", linewidth=0.9, alpha=0.7, zorder=2)
-    styles: dict[str, dict[str, Any]] = {"normal": normal,
-              "leader": dict(color="#009E73", linestyle="--", linewidth=1.2, alpha=0.9, zorder=3),
-              "adversary": dict(color="#D62728", linestyle=":", linewidth=1.6, alpha=0.95, zorder=4)}
+    normal = LineStyle("#5A7FA8", "-", 0.9, 0.7, 2)
+    styles = {"normal": normal,
+              "leader": LineStyle("#009E73", "--", 1.2, 0.9, 3),
+              "adversary": LineStyle("#D62728", ":", 1.6, 0.95, 4)}
     used_sets = []
     for column, agent in enumerate(agents):
         role = roles.get(str(agent), "normal")
-        style = dict(styles.get(role, normal))
+        style = styles.get(role, normal)
         if role == "normal" and str(agent) in in_set:
-            style["color"] = ROLE_COLOURS[in_set[str(agent)]]
+            style = style.recoloured(ROLE_COLOURS[in_set[str(agent)]])
             if in_set[str(agent)] not in used_sets:
                 used_sets.append(in_set[str(agent)])
-        ax.plot(steps, [row[column] for row in values], **style)
+        ax.plot(steps, [row[column] for row in values], color=style.color, linestyle=style.linestyle,
+                linewidth=style.linewidth, alpha=style.alpha, zorder=style.zorder)
     reference = sorted((int(step), float(value)) for step, value in replay.get("reference") or [])
     if reference:
         last = max(steps[-1] if steps else 0, int(replay.get("steps") or 0))
@@ -378,15 +402,15 @@ def trajectory_figure(replay: Mapping[str, Any], sets: Mapping[str, Sequence[Has
     ax.set_xlabel("step t")
     ax.set_ylabel("value x_i[t]")
     ax.grid(True, color="#E5E5E5", linewidth=0.6)
-    handles = [Line2D([], [], **dict(normal, color=ROLE_COLOURS[key]), label=f"normal agent in {key}")
+    handles = [normal.recoloured(ROLE_COLOURS[key]).handle(f"normal agent in {key}")
                for key in sorted(used_sets, key=SET_ORDER.index)]
     if any(role == "normal" and str(agent) not in in_set for agent, role in
            ((agent, roles.get(str(agent), "normal")) for agent in agents)):
-        handles.append(Line2D([], [], **normal, label="normal agent"))
+        handles.append(normal.handle("normal agent"))
     if "leader" in roles.values():
-        handles.append(Line2D([], [], **styles["leader"], label="leader"))
+        handles.append(styles["leader"].handle("leader"))
     if "adversary" in roles.values():
-        handles.append(Line2D([], [], **styles["adversary"], label="misbehaving agent"))
+        handles.append(styles["adversary"].handle("misbehaving agent"))
     if reference:
         handles.append(Line2D([], [], color="#000000", linewidth=2.0, label="reference x_r"))
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
