@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
 import random
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -16,6 +18,31 @@ from robustcheck import families
 from robustcheck.graph import Digraph
 
 INSTANCES = ROOT / "instances"
+
+
+@pytest.fixture(autouse=True)
+def own_temp_root(tmp_path, monkeypatch) -> Path:
+    """Each test gets a temporary root of its own: TMPDIR (inherited by the processes it starts) and
+    ``tempfile.gettempdir()`` point into its ``tmp_path``. A test that looks for leftovers (race folders,
+    temporary files) then sees only what it, and the code it ran, made there; another pytest worker or a
+    user's robustcheck run elsewhere on the machine cannot change what it finds."""
+    root = tmp_path / "tmp-root"
+    root.mkdir()
+    monkeypatch.setenv("TMPDIR", str(root))
+    monkeypatch.setattr(tempfile, "tempdir", str(root))
+    return root
+
+
+def child_pids(pid: int | None = None) -> set[int]:
+    """Process ids of the direct children of ``pid`` (this process by default), from Linux /proc;
+    empty where there is no procfs."""
+    found: set[int] = set()
+    for task in Path(f"/proc/{pid or os.getpid()}/task").glob("*/children"):
+        try:
+            found |= {int(child) for child in task.read_text().split()}
+        except OSError:  # the thread ended while we read
+            pass
+    return found
 
 
 def random_digraph(n: int, p: float, seed: int) -> Digraph:

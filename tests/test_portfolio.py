@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import os
 import signal
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import pytest
-from conftest import random_cases, random_digraph
+from conftest import child_pids, random_cases, random_digraph
 from conftest import recheck_pair as recheck
 
 from robustcheck.api import optimize, verify
@@ -29,20 +30,16 @@ from robustcheck.result import Verdict
 CASES = list(random_cases(60, 10, seed=41, n_min=2))
 
 
-def children() -> list[int]:
-    """Process ids of this process's children (Linux /proc), besides multiprocessing's own view."""
-    found = []
-    for task in Path(f"/proc/{os.getpid()}/task").glob("*/children"):
-        found += [int(pid) for pid in task.read_text().split()]
-    return found
-
-
-def no_children_left() -> None:
+@pytest.fixture(autouse=True)
+def no_children_left():
+    """After each test, this process has no child that it did not have before the test (multiprocessing's
+    view and Linux /proc): every racer was stopped and reaped."""
     import multiprocessing
 
+    before = child_pids()
+    yield
     assert multiprocessing.active_children() == []
-    if Path("/proc/self/task").exists():
-        assert children() == []
+    assert child_pids() - before == set()
 
 
 @pytest.fixture
@@ -82,7 +79,6 @@ def test_verdicts_and_values_match_exhaustive(forced, request):
                 assert recheck(D, result.certificate, rr)
         result = verify(D, "rs-robust", r=r, s=want_s.lower + 1 if want_s.lower < n else n, engine="portfolio")
         assert result.verdict is verify(D, "rs-robust", r=r, s=min(want_s.lower + 1, n), engine="exhaustive").verdict
-    no_children_left()
 
 
 def test_the_result_names_the_winner_and_the_racers(raced):
@@ -93,7 +89,6 @@ def test_the_result_names_the_winner_and_the_racers(raced):
     racers = result.stats["racers"]
     assert result.engine == f"portfolio({result.stats['winner']})"
     assert racers[result.stats["winner"]]["won"] is True
-    no_children_left()
 
 
 def test_auto_uses_exhaustive_on_small_graphs_and_the_portfolio_above():
@@ -113,8 +108,19 @@ def quick(dl: Deadline) -> Search:
     return Search("none", stats={"who": "quick"})
 
 
+#: Where the sleeping racers leave a mark if they ever finish their sleep (set by the tests that race them;
+#: a forked racer inherits it). No mark means the race stopped them instead of waiting for them.
+FINISHED: Path | None = None
+
+
+def _finished(name: str) -> None:
+    if FINISHED is not None:
+        (FINISHED / f"{name}-finished").touch()
+
+
 def sleeper(dl: Deadline) -> Search:
     time.sleep(60)
+    _finished("sleeper")
     return Search("none")
 
 
@@ -124,6 +130,7 @@ def stubborn(dl: Deadline) -> Search:
     handle, _ = tempfile.mkstemp(prefix="stubborn-")
     os.close(handle)
     time.sleep(60)
+    _finished("stubborn")
     return Search("none")
 
 
@@ -137,28 +144,33 @@ def can_race():
         pytest.skip("this process cannot start racers")
 
 
-def _race_folders() -> set[str]:
-    return {p.name for p in Path(tempfile.gettempdir()).glob("robustcheck-race-*")}
+@pytest.fixture
+def marks(tmp_path, monkeypatch) -> Path:
+    folder = tmp_path / "marks"
+    folder.mkdir()
+    monkeypatch.setattr(sys.modules[__name__], "FINISHED", folder)
+    return folder
 
 
-def test_first_answer_wins_and_losers_are_stopped(can_race):
-    before = _race_folders()
-    started = time.perf_counter()
+def test_first_answer_wins_and_losers_are_stopped(can_race, own_temp_root, marks):
     search, info = portfolio.race([portfolio.Racer("sleeper", sleeper), portfolio.Racer("stubborn", stubborn),
                                    portfolio.Racer("quick", quick)], Deadline(30))
     assert search.status == "none" and search.stats["who"] == "quick"
     assert info["winner"] == "quick"
-    assert time.perf_counter() - started < 20  # not the sleepers' 60 s: they were stopped
-    no_children_left()
-    assert _race_folders() == before  # the stubborn racer's temporary file went with its folder
+    # The sleepers were stopped, not waited for: neither sent an answer, and the autouse fixture finds
+    # no child left. This test's own temporary root is empty again: the stubborn racer's temporary file
+    # went with its folder.
+    assert set(info["racers"]) == {"quick"}
+    assert list(marks.iterdir()) == []
+    assert list(own_temp_root.iterdir()) == []
 
 
-def test_a_time_limit_stops_every_racer(can_race):
-    started = time.perf_counter()
+def test_a_time_limit_stops_every_racer(can_race, own_temp_root, marks):
     search, info = portfolio.race([portfolio.Racer("a", sleeper), portfolio.Racer("b", stubborn)], Deadline(0.3))
     assert search.status == "limit" and info["winner"] is None
-    assert time.perf_counter() - started < 10
-    no_children_left()
+    assert info["racers"] == {}  # neither answered: both were stopped at the deadline
+    assert list(marks.iterdir()) == []
+    assert list(own_temp_root.iterdir()) == []
 
 
 def test_a_failing_racer_loses_and_all_failing_is_an_error(can_race):
@@ -166,7 +178,6 @@ def test_a_failing_racer_loses_and_all_failing_is_an_error(can_race):
     assert info["winner"] == "quick" and "always fails" in info["racers"]["broken"]["error"]
     with pytest.raises(InternalError, match="every racer failed"):
         portfolio.race([portfolio.Racer("a", broken), portfolio.Racer("b", broken)], Deadline(30))
-    no_children_left()
 
 
 def test_time_limits_give_unknown_or_the_truth(raced):
@@ -178,7 +189,6 @@ def test_time_limits_give_unknown_or_the_truth(raced):
             bound = optimize(D, "r", engine="portfolio", time_limit=limit)
             truth = optimize(D, "r", engine="pb" if portfolio.pb_available() else "sat").lower
             assert bound.lower <= truth <= bound.upper
-    no_children_left()
 
 
 def test_nothing_imports_exact_unless_asked_and_auto_works_without_it():
