@@ -8,7 +8,8 @@ from conftest import ROOT
 
 SCRIPT = ROOT / ".ci" / "test-command"
 #: The README's second set-up command, which must stay true word for word.
-TEST_COMMAND = "python3 -m venv .venv && . .venv/bin/activate && pip install -q -e '.[test]' && python -m pytest"
+TEST_COMMAND = ("python3 -m venv .venv && . .venv/bin/activate && pip install -q -e '.[test]' -c .ci/constraints.txt "
+                "&& python -m pytest")
 
 
 def run(readme) -> subprocess.CompletedProcess:
@@ -41,3 +42,29 @@ def test_ci_takes_the_first_line_after_the_marker_and_ignores_crlf(tmp_path):
     done = run(readme)
     assert done.returncode == 0, done.stderr
     assert done.stdout == "python -m pytest -x\n"
+
+
+def test_ci_runs_the_command_the_readme_states():
+    """.ci/run holds the command it runs and refuses a README that says otherwise."""
+    run_script = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+    assert f'expected="{TEST_COMMAND}"' in run_script
+    assert '[ "$test_command" != "$expected" ]' in run_script
+
+
+def test_the_toolchain_is_pinned_and_the_runtime_is_not():
+    """Every tool of the test extra, and matplotlib (whose types mypy reads), has one exact pin in
+    .ci/constraints.txt; pyproject.toml's runtime dependencies stay ranges (issue 23)."""
+    import pytest
+
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    pins = {}
+    for line in (ROOT / ".ci" / "constraints.txt").read_text(encoding="utf-8").splitlines():
+        if line and not line.startswith("#"):
+            name, _, version = line.partition("==")
+            assert version, f"not an exact pin: {line}"
+            pins[name.lower().replace("_", "-")] = version
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    for requirement in project["optional-dependencies"]["test"] + ["matplotlib"]:
+        name = requirement.split("[")[0].split(">")[0].split("=")[0].split("<")[0].strip().lower()
+        assert name in pins, f"{name} is not pinned in .ci/constraints.txt"
+    assert all("==" not in requirement for requirement in project["dependencies"])
