@@ -49,7 +49,10 @@ ODD = [
     '"id": [1]', '"id": {"a": 1}', '"id": true', '"source": 99', "é日本😀", "\U0010ffff",
 ]
 
-_WORK = Path(tempfile.mkdtemp(prefix="robustcheck-fuzz-"))
+def _work() -> Path:
+    """Where the fuzzed files go: this test's own temporary root (conftest's autouse ``own_temp_root``
+    points ``tempfile.gettempdir()`` there), removed with the test's tmp_path."""
+    return Path(tempfile.gettempdir())
 
 
 def _text_of(fmt: str, D: Digraph, leaders: list | None) -> bytes:
@@ -64,7 +67,7 @@ def _text_of(fmt: str, D: Digraph, leaders: list | None) -> bytes:
         nodes = "".join(f"  node [ id {i} label \"{D.labels[i]}\" ]\n" for i in range(D.n))
         edges = "".join(f"  edge [ source {j} target {i} ]\n" for j, i in D.arcs())
         return f"graph [\n  directed 1\n{nodes}{edges}]\n".encode()
-    path = _WORK / f"seed{FORMATS[fmt]}"
+    path = _work() / f"seed{FORMATS[fmt]}"
     if path.exists():
         path.unlink()
     write_graph(D, path, leaders=leaders, attributes={"name": "fuzz"})
@@ -121,7 +124,7 @@ def _one_line(error: Exception) -> None:
 def test_every_file_gives_a_graph_or_one_graph_input_error_line(fmt, data):
     D, leaders = data.draw(graphs())
     payload = data.draw(mutated(_text_of(fmt, D, leaders)))
-    path = _WORK / f"case{FORMATS[fmt]}"
+    path = _work() / f"case{FORMATS[fmt]}"
     path.write_bytes(payload)
     for undirected in (False, True):
         try:
@@ -141,7 +144,7 @@ def test_the_valid_seeds_read_back_as_the_same_graph(D_leaders):
     """The unmutated seeds are read back exactly (so the mutations start from real files)."""
     D, leaders = D_leaders
     for fmt in ("json", "graphml"):
-        path = _WORK / f"back{FORMATS[fmt]}"
+        path = _work() / f"back{FORMATS[fmt]}"
         path.write_bytes(_text_of(fmt, D, leaders))
         E = load_graph(path, fmt).digraph
         assert E.directed == D.directed and sorted(map(str, E.labels)) == sorted(map(str, D.labels))
@@ -163,7 +166,7 @@ def _seed_results() -> dict[str, dict]:
     from robustcheck.families import circulant
 
     D = circulant(6, 2)
-    write_graph(D, _WORK / "g.json")
+    write_graph(D, _work() / "g.json")
     out = {}
     for name, result in {"fails": verify(D, "r-robust", r=2), "holds": verify(D, "r-robust", r=1),
                          "strong": verify(D, "strong", r=2, leaders=[1, 2], engine="peel"),
@@ -225,7 +228,7 @@ def test_a_tampered_result_gives_a_report_or_one_error_line(quick_figures, data)
     from robustcheck.resultfile import assess, is_measurement, load_result_graph, parse_result
     from robustcheck.simulate.replay import replay
 
-    path = _WORK / "result.json"
+    path = _work() / "result.json"
     path.write_text(json.dumps(data))
     try:
         saved = parse_result(path.read_text(), str(path))
