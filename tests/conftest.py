@@ -58,6 +58,15 @@ def random_cases(count: int, n_max: int, seed: int, n_min: int = 1):
         yield rng.randint(n_min, n_max), densities[index % len(densities)], rng.randrange(10**9)
 
 
+def sweep(items, fast: int = 1, before: tuple = ()) -> list:
+    """Parameters of a long seeded sweep split into parts: the first ``fast`` parts run in the inner loop
+    (``python -m pytest -m "not slow"``), the others carry the ``slow`` marker. The README's test
+    command and CI run every part, so the sweep as a whole stays what it was. ``before``: values of
+    the test's earlier parameters, put in front of each part (``parametrize("engine, batch", ...)``)."""
+    return [pytest.param(*before, item, marks=() if index < fast else pytest.mark.slow)
+            for index, item in enumerate(items)]
+
+
 def batch_graphs(batch) -> list[Digraph]:
     """The digraphs of a batch of :func:`random_cases` triples."""
     return [random_digraph(n, p, seed) for n, p, seed in batch]

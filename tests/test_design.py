@@ -60,9 +60,13 @@ def _kwargs(name, level):
     return {"r": level} if name == "strong" else {"F": level}
 
 
-@pytest.mark.parametrize("batch", range(CASES // BATCH))
-@pytest.mark.parametrize("backend,compact", [("highs", True), ("cbc", True), ("highs", False)],
-                         ids=["highs-order", "cbc-order", "highs-cuts-only"])
+# CBC solves the same model as HiGHS through another backend, one subprocess per solve: it gets the
+# first batch, HiGHS every batch in both model variants.
+@pytest.mark.parametrize("batch, backend, compact",
+                         [pytest.param(batch, "highs", True, id=f"highs-order-{batch}") for batch in range(CASES // BATCH)]
+                         + [pytest.param(0, "cbc", True, id="cbc-order-0", marks=pytest.mark.slow)]
+                         + [pytest.param(batch, "highs", False, id=f"highs-cuts-only-{batch}")
+                            for batch in range(CASES // BATCH)])
 def test_minimum_matches_brute_force(batch, backend, compact):
     """The size is the brute-force minimum, the set is valid and within the rules, and its
     order certificate checks against the definitions."""

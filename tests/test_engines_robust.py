@@ -14,7 +14,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import ROOT, random_cases, random_digraph, recheck_pair, top
+from conftest import ROOT, random_cases, random_digraph, recheck_pair, sweep, top
 from conftest import batch_graphs as graphs
 
 from robustcheck import definitions as defs
@@ -26,10 +26,15 @@ from robustcheck.result import Verdict
 
 SAT_AND_ILP = ("sat", "ilp:cbc", "ilp:highs", "ilp")
 
-#: 300 seeded graphs in batches, so each parametrized test stays short.
+#: 300 seeded graphs in batches of 25, so each parametrized test stays short; batch 0 is the inner
+#: loop's share (conftest.sweep), the others are marked slow.
 CASES = list(random_cases(300, 10, seed=3))
-BATCHES = 6
+BATCHES = 12
 BATCH = [CASES[b::BATCHES] for b in range(BATCHES)]
+#: CBC solves the same model as HiGHS (engines/ilp/pairs.py) through another backend and another
+#: status reader, at 50-100 ms a solve in a subprocess: it gets 75 of the 300 graphs, the model itself
+#: is checked on all 300 through HiGHS.
+CBC_BATCHES = 3
 
 
 def check_r(D: Digraph, engine: str) -> None:
@@ -50,8 +55,8 @@ def check_s(D: Digraph, engine: str, r: int) -> None:
 
 # -- r(D) on all 300 graphs, for every engine ------------------------------------------
 
-@pytest.mark.parametrize("batch", range(BATCHES))
-@pytest.mark.parametrize("engine", ("sat", "ilp:cbc", "ilp:highs"))
+@pytest.mark.parametrize("engine, batch", sweep(range(BATCHES), before=("sat",)) + sweep(range(BATCHES), before=("ilp:highs",))
+                         + sweep(range(CBC_BATCHES), fast=0, before=("ilp:cbc",)))
 def test_r_matches_exhaustive(engine, batch):
     for D in graphs(BATCH[batch]):
         check_r(D, engine)
@@ -59,9 +64,11 @@ def test_r_matches_exhaustive(engine, batch):
 
 # -- s*(r) at every r from 1 to ⌈n/2⌉ + 1 -------------------------------------------------
 # SAT on all 300 graphs; the ILP engines pay 50-100 ms per PuLP solve, so they
-# get a seeded 50-graph (HiGHS) and 25-graph (CBC) share of the same cases.
+# get a seeded 50-graph (HiGHS) and 13-graph (CBC) share of the same cases.
 
-S_PLAN = [("sat", batch, 1) for batch in range(BATCHES)] + [("ilp:highs", 0, 1), ("ilp:cbc", 0, 2)]
+S_PLAN = ([pytest.param("sat", 0, 1)] + [pytest.param("sat", batch, 1, marks=pytest.mark.slow) for batch in range(1, BATCHES)]
+          + [pytest.param("ilp:highs", batch, 1, marks=pytest.mark.slow) for batch in (0, 1)]
+          + [pytest.param("ilp:cbc", 0, 2, marks=pytest.mark.slow)])
 
 
 @pytest.mark.parametrize("engine, batch, stride", S_PLAN)
@@ -83,7 +90,7 @@ def check_decisions(D: Digraph, engine: str, levels) -> None:
             assert recheck_pair(D, got.certificate, r, s)
 
 
-@pytest.mark.parametrize("batch", range(BATCHES))
+@pytest.mark.parametrize("batch", sweep(range(BATCHES)))
 def test_sat_decisions_at_every_level(batch):
     """r-robust at every r; (r,s)-robust at every r and, by monotonicity in s,
     at the boundary s*(r), s*(r)+1 (every s on the first batch)."""
@@ -96,10 +103,10 @@ def test_sat_decisions_at_every_level(batch):
         check_decisions(D, "sat", levels)
 
 
-@pytest.mark.parametrize("engine", ("ilp:cbc", "ilp:highs", "ilp"))
+@pytest.mark.parametrize("engine", sweep(("ilp:highs", "ilp", "ilp:cbc"), fast=2))
 def test_ilp_decisions_around_the_optimum(engine):
     """Each ILP decision at r(D), r(D)+1 and at s*(r), s*(r)+1 (where they exist) on 10 graphs."""
-    for D in graphs(BATCH[1])[::5]:
+    for D in graphs(CASES[1::30]):
         r = optimize(D, "r", engine="exhaustive").lower
         levels = [(v, None) for v in (r, r + 1) if 1 <= v <= D.n]
         if r >= 1:
@@ -125,7 +132,7 @@ def _prop(D, r):
 # -- the WLOG constraints of the SAT formula ----------------------------------------------
 
 @pytest.mark.parametrize("maximal", (False, True))
-@pytest.mark.parametrize("batch", range(BATCHES))
+@pytest.mark.parametrize("batch", sweep(range(BATCHES)))
 def test_symmetry_breaking_and_maximality_keep_every_answer(batch, maximal):
     """With symmetry breaking (always on) and with or without maximality, the
     formula has a model at level t exactly when a counterexample to
@@ -258,7 +265,7 @@ def test_highs_json_output_is_one_object(tmp_path, command):
     json.loads(done.stdout)  # exactly one JSON object, nothing else on stdout
 
 
-@pytest.mark.parametrize("solver_name", ("cadical195", "glucose4"))
+@pytest.mark.parametrize("solver_name", sweep(("cadical195", "glucose4")))
 def test_solver_limits_interrupt_or_budget_never_guess(solver_name):
     """CaDiCaL runs in conflict budgets, Glucose is interrupted by a timer; under a
     tiny limit either gives up (None) or returns the true answer."""

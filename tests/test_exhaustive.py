@@ -9,7 +9,7 @@ search code.
 from __future__ import annotations
 
 import pytest
-from conftest import INSTANCES, random_cases, random_digraph
+from conftest import INSTANCES, random_cases, random_digraph, sweep
 
 from robustcheck import definitions as defs
 from robustcheck.api import optimize, verify
@@ -53,7 +53,7 @@ def brute_force_profile(D: Digraph) -> tuple[int, dict[int, int]]:
 CASES = list(random_cases(320, n_max=8, seed=20261213))
 
 
-@pytest.mark.parametrize("batch", range(8))
+@pytest.mark.parametrize("batch", sweep(range(8)))
 def test_exhaustive_matches_brute_force(batch):
     """r(D) and s*(r) at every r agree on 320 seeded digraphs, n <= 8, sparse to complete."""
     for n, p, seed in CASES[batch::8]:
@@ -68,7 +68,7 @@ def test_exhaustive_matches_brute_force(batch):
             assert s_bound.exact and s_bound.value == expected, (n, p, seed, r)
 
 
-@pytest.mark.parametrize("batch", range(4))
+@pytest.mark.parametrize("batch", sweep(range(4)))
 def test_decisions_match_naive_engine(batch):
     """verify() with exhaustive and naive engines gives the same verdict at every (r, s)."""
     for n, p, seed in CASES[batch::32]:

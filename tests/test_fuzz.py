@@ -161,12 +161,17 @@ json_values = st.recursive(
 )
 
 
-def _seed_results() -> dict[str, dict]:
-    from robustcheck.api import measure, verify
+def _seed_graph() -> Digraph:
     from robustcheck.families import circulant
 
-    D = circulant(6, 2)
-    write_graph(D, _work() / "g.json")
+    return circulant(6, 2)
+
+
+def _seed_results() -> dict[str, dict]:
+    """Saved results of every kind on the seed graph, which each test writes as g.json beside them."""
+    from robustcheck.api import measure, verify
+
+    D = _seed_graph()
     out = {}
     for name, result in {"fails": verify(D, "r-robust", r=2), "holds": verify(D, "r-robust", r=1),
                          "strong": verify(D, "strong", r=2, leaders=[1, 2], engine="peel"),
@@ -228,6 +233,8 @@ def test_a_tampered_result_gives_a_report_or_one_error_line(quick_figures, data)
     from robustcheck.resultfile import assess, is_measurement, load_result_graph, parse_result
     from robustcheck.simulate.replay import replay
 
+    if not (_work() / "g.json").exists():
+        write_graph(_seed_graph(), _work() / "g.json")
     path = _work() / "result.json"
     path.write_text(json.dumps(data))
     try:

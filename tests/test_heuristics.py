@@ -8,7 +8,7 @@ pairs (docs/definitions.md, *Reachability and robustness*).
 from __future__ import annotations
 
 import pytest
-from conftest import random_cases, random_digraph
+from conftest import random_cases, random_digraph, sweep
 
 from robustcheck import definitions as defs
 from robustcheck.api import decide, optimize
@@ -79,7 +79,7 @@ def test_min_reach_subset_is_exact():
         assert g == min(reach(D, frozenset(c)) for k in range(1, len(A) + 1) for c in combinations(A, k))
 
 
-@pytest.mark.parametrize("case", list(random_cases(14, 9, seed=21, n_min=2)))
+@pytest.mark.parametrize("case", sweep(list(random_cases(14, 9, seed=21, n_min=2)), fast=4))
 def test_r_pairs_are_pairs_and_never_below_r(case):
     """Every heuristic pair is a pair; its value is an upper bound on r(D), so never below it."""
     n, p, seed = case
@@ -94,6 +94,7 @@ def test_r_pairs_are_pairs_and_never_below_r(case):
     assert H.r_pairs(D, seed=seed) == pairs  # deterministic for a seed
 
 
+@pytest.mark.slow
 def test_r_pairs_find_the_value_of_small_graphs():
     """On most small graphs the tabu search already finds r(D) (a quality check, with slack)."""
     hits = total = 0
@@ -120,7 +121,7 @@ def test_rs_pairs_are_in_p_r_and_never_below_s_star():
             assert defs.is_rs_counterexample(D, r, x + 1, S1, S2)
 
 
-@pytest.mark.parametrize("case", list(random_cases(16, 9, seed=13, n_min=2)))
+@pytest.mark.parametrize("case", sweep(list(random_cases(16, 9, seed=13, n_min=2)), fast=4))
 def test_shrunk_pairs_recheck_and_are_no_larger(case):
     """shrink_pair keeps a counterexample at the same level, inside the original sets, never larger."""
     n, p, seed = case

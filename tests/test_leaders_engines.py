@@ -14,13 +14,17 @@ import random
 from functools import cache
 
 import pytest
-from conftest import random_digraph
+from conftest import random_digraph, sweep
 
 from robustcheck import definitions as defs
 from robustcheck.api import verify
 from robustcheck.result import Verdict
 
-ENGINES = ["peel", "exhaustive", "sat", "ilp", "ilp:cbc", "ilp:highs"]
+ENGINES = ["peel", "exhaustive", "sat", "ilp:highs"]
+#: "ilp" is HiGHS under another name (checked on the first batch), and CBC solves the same MILP through
+#: another backend in a subprocess per solve (1-2 s a case on a loaded machine): both get the first
+#: batch of 100 cases; the MILP itself is checked on all 600 through HiGHS.
+ALIASES_AND_SLOW_BACKENDS = ["ilp", "ilp:cbc"]
 CASES = 600
 BATCH = 100
 
@@ -58,8 +62,8 @@ def _recheck(D, name, params, leaders, result) -> None:
         assert check(D, params.get("r", params.get("F")), L, order)
 
 
-@pytest.mark.parametrize("batch", range(CASES // BATCH))
-@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("engine, batch", [param for engine in ENGINES for param in sweep(range(CASES // BATCH), before=(engine,))]
+                         + [pytest.param(engine, 0, marks=pytest.mark.slow) for engine in ALIASES_AND_SLOW_BACKENDS])
 def test_engine_agrees_with_definitions(engine, batch):
     """Verdicts equal the naive enumeration of the definitions on every case of the batch."""
     for index in range(batch * BATCH, (batch + 1) * BATCH):
@@ -69,7 +73,7 @@ def test_engine_agrees_with_definitions(engine, batch):
         _recheck(D, name, params, leaders, result)
 
 
-@pytest.mark.parametrize("batch", range(CASES // BATCH))
+@pytest.mark.parametrize("batch", sweep(range(CASES // BATCH)))
 def test_peel_returns_the_largest_counterexample(batch):
     """Counterexamples are closed under union (peel module docstring), so the largest is unique:
     peel's C must equal the largest one the exhaustive engine finds by enumeration."""

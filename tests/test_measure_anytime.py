@@ -12,7 +12,7 @@ import functools
 import json
 
 import pytest
-from conftest import INSTANCES, random_cases, random_digraph
+from conftest import INSTANCES, random_cases, random_digraph, sweep
 
 from robustcheck import definitions as defs
 from robustcheck.api import measure
@@ -136,6 +136,7 @@ def test_bounds_bracket_the_truth_under_every_budget(case, engine):
     assert {name: b.value for name, b in m.values.items()} == true
 
 
+@pytest.mark.slow
 def test_bounds_on_larger_graphs_against_the_exhaustive_engine():
     """n = 9..13 (past the brute force): sat-driven anytime bounds bracket the exhaustive engine's values."""
     for index, (n, p, seed) in enumerate(random_cases(6, 13, seed=5, n_min=9)):
@@ -219,7 +220,7 @@ def test_quiet_and_progress(cli, tmp_path):
     from robustcheck.io import write_graph
 
     path = tmp_path / "g.json"
-    write_graph(random_digraph(12, 0.6, 4), path)
+    write_graph(random_digraph(9, 0.6, 4), path)
     shown = cli("measure", path, "--progress", "--engine", "sat")
     assert "measure:" in shown.err and "r " in shown.err and "F_total" in shown.err
     quiet = cli("measure", path, "--quiet", "--engine", "sat")
@@ -285,7 +286,7 @@ def test_text_of_bounds_says_what_each_end_rests_on():
         assert "F_total  = at most" in text and "possibly none" in text
 
 
-@pytest.mark.parametrize("calls", [0, 1, 2, 5])
+@pytest.mark.parametrize("calls", sweep([0, 1, 2, 5]))
 def test_every_cut_short_measurement_passes_the_saved_result_schema(calls):
     """What measure writes under any budget is accepted and re-checked by resultfile (one schema for both)."""
     from robustcheck import resultfile

@@ -91,7 +91,10 @@ def _expected_r(D):
     return optimize(D, "r", engine="exhaustive").lower
 
 
-@pytest.mark.parametrize("option", range(len(OPTIONS)), ids=lambda i: str(OPTIONS[i])[8:-1])
+#: Every option runs in the whole suite; the inner loop takes every seventh, which still has each
+#: symmetry break, with and without rotation, maximality and each node order.
+@pytest.mark.parametrize("option", [pytest.param(i, marks=() if i % 7 == 0 else pytest.mark.slow, id=str(OPTIONS[i])[8:-1])
+                                    for i in range(len(OPTIONS))])
 def test_every_wlog_option_keeps_r_and_s(option):
     opts = OPTIONS[option]
     for D in WLOG_GRAPHS:

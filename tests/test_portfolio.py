@@ -183,11 +183,12 @@ def test_a_failing_racer_loses_and_all_failing_is_an_error(can_race):
 def test_time_limits_give_unknown_or_the_truth(raced):
     for n, p, seed in [(26, 0.5, 1), (30, 0.6, 2)]:
         D = random_digraph(n, p, seed)
+        verdict = verify(D, "r-robust", r=n // 3, engine="sat").verdict
+        truth = optimize(D, "r", engine="pb" if portfolio.pb_available() else "sat").lower
         for limit in (0.0, 0.05):
             result = verify(D, "r-robust", r=n // 3, engine="portfolio", time_limit=limit)
-            assert result.verdict in (Verdict.UNKNOWN, verify(D, "r-robust", r=n // 3, engine="sat").verdict)
+            assert result.verdict in (Verdict.UNKNOWN, verdict)
             bound = optimize(D, "r", engine="portfolio", time_limit=limit)
-            truth = optimize(D, "r", engine="pb" if portfolio.pb_available() else "sat").lower
             assert bound.lower <= truth <= bound.upper
 
 
