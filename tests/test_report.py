@@ -469,7 +469,31 @@ def test_undirected_edge_list_round_trips_through_report_and_replay(cli, tmp_pat
         S = D.resolve(data["certificate"][key], key)
         for i in S:  # every node's outside count, as the undirected graph has it, is what the report says
             outside = sorted(D.labels[j] for j in D.in_neighbors[i] - S)
-            assert f"| {D.labels[i]} | {', '.join(map(str, outside)) or 'none'} | {len(outside)} < 2 |" in markdown
+            assert f"| {D.labels[i]} | {{{', '.join(map(str, outside))}}} | {len(outside)} < 2 |" in markdown
     replayed = cli("replay", saved, "--json")
     assert replayed.code == 0, replayed.err
     assert replayed.json()["replay"]["failure_shown"] is True
+
+
+def test_neighbour_cells_are_sets(tmp_path):
+    """The in-neighbours column writes a set as a set: {0} for the node 0, {} for none (issue 21, item 3).
+
+    On the undirected path 0 - 1 - 2 - 3 with S1 = {0, 1} and S2 = {2, 3}
+    (docs/definitions.md, *r-reachable*), node 1 has the one in-neighbour 2
+    outside S1 and node 0 has none; a bare "0" or "2" would read as a count.
+    """
+    import networkx as nx
+
+    path = tmp_path / "path.edgelist"
+    nx.write_edgelist(nx.path_graph(4), path, data=False)
+    from robustcheck.io import load_graph
+
+    D = load_graph(path, undirected=True).digraph
+    data = verify(D, "r-robust", r=2).to_dict()
+    data["certificate"] = {"S1": [0, 1], "S2": [2, 3]}
+    files = render_report(data, D)
+    html = files["report.html"].decode()
+    cells = re.findall(r"<tr[^>]*>\s*<td>(\d)</td>\s*<td>([^<]*)</td>", html)
+    assert ("1", "{2}") in cells and ("0", "{}") in cells and ("2", "{1}") in cells, cells
+    markdown = files["report.md"].decode()
+    assert "| 0 | \\{\\} | 0 < 2 |" in markdown or "| 0 | {} | 0 < 2 |" in markdown

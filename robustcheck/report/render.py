@@ -200,7 +200,8 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
 
 
 def _join(labels: Any) -> str:
-    return ", ".join(str(x) for x in labels) if labels else "none"
+    """A cell that lists nodes is a set, written as every output writes sets: ``{0}``, ``{}`` when empty."""
+    return set_text(labels or ())
 
 
 def set_tables(explanation: Explanation, property_name: str, params: Mapping[str, Any]) -> list[dict[str, Any]]:
