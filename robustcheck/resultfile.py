@@ -170,6 +170,8 @@ def _check_graph(c: _Checker, value: Any) -> Mapping[str, Any]:
         raise c.fail("graph.format", f"must be one of {', '.join(FORMATS)}, got {_shown(graph['format'])}")
     if "undirected" in graph:
         c.boolean(graph["undirected"], "graph.undirected")
+    if "header" in graph:
+        c.boolean(graph["header"], "graph.header")
     return graph
 
 
@@ -679,7 +681,7 @@ def load_result_graph(data: Mapping[str, Any], result_path: str | os.PathLike | 
         fmt = recorded.get("format")
         try:
             loaded = load_graph(path, fmt, undirected=bool(recorded.get("undirected", False)),
-                                delimiter=recorded.get("delimiter"))
+                                delimiter=recorded.get("delimiter"), header=recorded.get("header"))
         except GraphInputError:
             # The reader's message may quote the file, which the user did not choose: say only that it failed.
             raise GraphInputError(recorded["file"], f"cannot be read as {fmt or 'a graph'} (the result {source} "

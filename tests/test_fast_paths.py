@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import math
 import random
 
 import numpy as np
@@ -136,29 +137,50 @@ def generated_file(rng: random.Random, fmt: str) -> bytes:
     return prefix + text.encode("utf-8")
 
 
-def reference_read(path: str, text: str, fmt: str, undirected: bool) -> Digraph | str:
+def _weight(token: str) -> bool:
+    """A third column that is a number: the edge's weight (docs/definitions.md, *Files*)."""
+    try:
+        return math.isfinite(float(token))
+    except ValueError:
+        return False
+
+
+def reference_read(path: str, text: str, fmt: str, undirected: bool, headers: bool = False) -> Digraph | str:
     """The text readers as they were before the fast paths (the robustcheck/io.py this package replaced):
-    one line at a time, label pairs, Digraph.from_edges. The digraph, or the error message."""
+    one line at a time, label pairs, Digraph.from_edges. The digraph, or the error message.
+
+    Since then, a third column that is a number is an edge list's weight, and (``headers``, as
+    load_graph reads edge lists) a first line of two non-integer labels is skipped when every
+    other line's labels are integers."""
     import re
 
     integer, bad_token = re.compile(r"(0|-?[1-9][0-9]*)\Z"), re.compile(r'[,{}\[\]"]')
     labels: dict[str, None] = {}
     edges = []
-    for number, raw in enumerate(text.splitlines(), start=1):
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
+    data = [(number, raw.split("#", 1)[0].strip()) for number, raw in enumerate(text.splitlines(), start=1)]
+    data = [(number, line) for number, line in data if line]
+    if headers and fmt == "edgelist" and len(data) > 1:
+        first = data[0][1].split()[:2]
+        rest = [end for _, line in data[1:] for end in line.split()[:2]]
+        if len(first) == 2 and not any(integer.match(t) for t in first) and all(integer.match(t) for t in rest):
+            data = data[1:]
+    for number, line in data:
         tokens = line.split()
         for token in tokens:
             bad = bad_token.search(token)
             if bad:
                 return (f"{path}: line {number}: bad token {token!r} (the character {bad.group()!r} cannot appear "
-                        "in a label; separate the two ends of an edge with whitespace, and give no data columns)")
+                        + ("in a label; separate the two ends of an edge with whitespace; a data column is a number "
+                           "or a dict such as {'weight': 1})" if fmt == "edgelist" else
+                           "in a label; separate the two ends of an edge with whitespace, and give no data columns)"))
         if fmt == "edgelist":
+            if len(tokens) == 3 and _weight(tokens[2]):
+                tokens = tokens[:2]
             if len(tokens) > 2:
-                return (f"{path}: line {number}: expected 'u v' (an edge) or a single node, got {len(tokens)} "
-                        f"tokens: {' '.join(tokens)!r} (edge weights and data columns are not supported; for "
-                        "labels with spaces, separate the two ends with another character and pass --delimiter)")
+                return (f"{path}: line {number}: expected 'u v' (an edge), 'u v DATA' or a single node, got "
+                        f"{len(tokens)} tokens: {' '.join(tokens)!r} (a data column is one number, the weight, or a "
+                        "dict such as {'weight': 1}; for labels with spaces, separate the two ends with another "
+                        "character and pass --delimiter)")
             for token in tokens:
                 labels.setdefault(token)
             if len(tokens) == 2:
@@ -203,18 +225,21 @@ def test_fast_and_general_text_readers_give_identical_digraphs(tmp_path, fmt):
         text = data.decode("utf-8-sig")
         expected = reference_read(str(path), text, fmt, undirected)
         fast = module.parse_fast(text, undirected)
+        if isinstance(expected, str):
+            assert fast is None or expected.endswith("it has no nodes"), (case, data)
+        else:
+            same_digraph(build(module.parse_general(str(path), text, undirected)), expected)
+            if fast is not None:
+                fast_used += 1
+                same_digraph(build(fast), expected)
+        expected = reference_read(str(path), text, fmt, undirected, headers=True)  # as load_graph reads it
         try:
             loaded = load_graph(path, fmt, undirected=undirected)
         except GraphInputError as error:
             loaded = str(error)
         if isinstance(expected, str):
             assert loaded == expected, (case, data)
-            assert fast is None or expected.endswith("it has no nodes"), (case, data)
             continue
-        same_digraph(build(module.parse_general(str(path), text, undirected)), expected)
-        if fast is not None:
-            fast_used += 1
-            same_digraph(build(fast), expected)
         same_digraph(loaded.digraph, expected)
         for part_loaded, part_expected in zip(loaded.digraph.in_csr, expected.in_csr):
             assert np.array_equal(part_loaded, part_expected)

@@ -125,8 +125,8 @@ def test_graphml_explicitly_directed_edge_refuses_undirected(tmp_path):
         load_graph(path, undirected=True)
 
 
-@pytest.mark.parametrize("line", ["1 2 {'weight': 3}", "1 [2]", '"1" 2'])
-def test_data_columns_and_quoting_are_bad_tokens(tmp_path, line):
+@pytest.mark.parametrize("line", ["1 [2]", '"1" 2', "1{ 2 3", "1 2, 3", "1 2 3,"])
+def test_quoting_and_broken_data_columns_are_bad_tokens(tmp_path, line):
     path = tmp_path / "g.edgelist"
     path.write_text(f"0 1\n{line}\n")
     with pytest.raises(GraphInputError, match="line 2: bad token"):

@@ -189,7 +189,11 @@ def test_weights_below_alpha_and_formats_without_weights(cli, tmp_path):
     edges = tmp_path / "k4.edgelist"
     nx.write_edgelist(G, edges, data=False)
     none = cli("simulate", edges, "-F", "1", "--weights", "file")
-    assert none.code == 2 and "edgelist files carry no edge weights" in none.err
+    assert none.code == 2 and "the edge list has no data column" in none.err
+    adjacency = tmp_path / "k4.adjlist"
+    nx.write_adjlist(G, adjacency)
+    refused = cli("simulate", adjacency, "-F", "1", "--weights", "file")
+    assert refused.code == 2 and "adjlist files carry no edge weights" in refused.err
 
 
 def test_replay_takes_file_weights(cli, tmp_path):

@@ -163,7 +163,13 @@ def add_graph_arguments(parser: argparse.ArgumentParser, leaders: bool = True) -
                              "directions); without it the line 'u v' is the one arc u -> v")
     parser.add_argument("--delimiter", type=delimiter, metavar="CHAR",
                         help="separator of an edge list, adjacency list or CSV file (default: runs of whitespace; "
-                             "',' for CSV), e.g. ';' or tab, so that labels may contain spaces")
+                             "',' for CSV; tab for .tsv), e.g. ';' or tab, so that labels may contain spaces")
+    headers = parser.add_mutually_exclusive_group()
+    headers.add_argument("--header", dest="header", action="store_const", const=True, default=None,
+                         help="an edge list's first non-comment line is a header: skip it (default: skipped only "
+                              "when its two labels are not integers and every other line's are, with a warning)")
+    headers.add_argument("--no-header", dest="header", action="store_const", const=False,
+                         help="read an edge list's first line as an edge, even if it looks like a header")
     if leaders:
         group = parser.add_mutually_exclusive_group()
         group.add_argument("--leaders", metavar="LIST",
@@ -198,9 +204,12 @@ def load_from_args(args: argparse.Namespace):
     from ..io.reader import direction_hint
 
     loaded = load_graph(args.graph, args.format, undirected=args.undirected,
-                        delimiter=getattr(args, "delimiter", None))
+                        delimiter=getattr(args, "delimiter", None), header=getattr(args, "header", None))
     for message in loaded.warnings:
         warn(message)
+    if not getattr(args, "json", False) and not getattr(args, "quiet", False):
+        for message in loaded.notes:  # how the reader chose (a header line): silenced like the hints
+            warn(message)
     direction = None if args.undirected else direction_hint(loaded)
     if direction is not None:
         hint(args, direction)
@@ -239,13 +248,16 @@ def stamp(output: T, args: argparse.Namespace, loaded: Any, argv: list[str]) -> 
     The one writer of the source record: ``graph`` gains ``file``,
     ``format`` and ``undirected`` (whether ``--undirected`` was given, so
     that ``report`` and ``replay`` reload the file the same way; and
-    ``delimiter`` when ``--delimiter`` was given), and
+    ``delimiter`` when ``--delimiter`` was given, ``header`` when
+    ``--header`` or ``--no-header`` was), and
     ``command`` is set. ``output`` is a result dataclass with ``graph`` and
     ``command`` fields, or a JSON dict with a ``graph`` object.
     """
     source = {"file": loaded.path, "format": loaded.format, "undirected": bool(getattr(args, "undirected", False))}
     if getattr(args, "delimiter", None) is not None:  # only when given, so older readers see what they know
         source["delimiter"] = args.delimiter
+    if getattr(args, "header", None) is not None:  # --header / --no-header, so report and replay read it alike
+        source["header"] = args.header
     command = command_line(argv)
     if isinstance(output, dict):
         output["graph"] = {**output.get("graph", {}), **source}

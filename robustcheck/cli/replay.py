@@ -132,7 +132,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         path = result_graph_path(data, args.result, graph=args.graph)
         undirected = args.undirected if args.graph is not None else bool(graph.get("undirected"))
         weights = file_weights(D, path, (args.format if args.graph is not None else graph.get("format")) or "", args,
-                               undirected=undirected, delimiter=graph.get("delimiter"))
+                               undirected=undirected, delimiter=graph.get("delimiter"),
+                               header=graph.get("header") if args.graph is None else None)
     outcome = run_replay(D, result, F=args.F, steps=args.steps, seed=args.seed, plot=args.plot, force=args.force,
                          weights=weights, args=args)
     if args.json:

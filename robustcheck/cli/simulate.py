@@ -49,13 +49,13 @@ def add_weights_argument(p: argparse.ArgumentParser) -> None:
     """--weights uniform|file (simulate, replay and verify --replay)."""
     p.add_argument("--weights", choices=["uniform", "file"], default="uniform",
                    help="W-MSR weights: uniform (default; random with --alpha), or 'file': the graph file's 'weight' "
-                        "edge attribute (GraphML, JSON, GML) or CSV column, w_ij on the edge j -> i, checked (each "
+                        "edge attribute (GraphML, JSON, GML), CSV column or edge-list data column, w_ij on the edge j -> i, checked (each "
                         "positive, each agent's row summing to 1 over its in-neighbours and itself, the own weight "
                         "from a self-loop or 1 minus the rest) and renormalised over the values W-MSR keeps")
 
 
 def file_weights(D, path: str, format: str, args: argparse.Namespace, *, alpha: float | None = None,
-                 undirected: bool | None = None, delimiter: str | None = None):
+                 undirected: bool | None = None, delimiter: str | None = None, header: bool | None = None):
     """The checked weights of the graph file when ``--weights file`` was given, else None."""
     if getattr(args, "weights", "uniform") != "file":
         return None
@@ -65,7 +65,7 @@ def file_weights(D, path: str, format: str, args: argparse.Namespace, *, alpha: 
         return read_weights(D, path, format,
                             undirected=bool(getattr(args, "undirected", False) if undirected is None else undirected),
                             delimiter=getattr(args, "delimiter", None) if delimiter is None else delimiter,
-                            alpha=alpha)
+                            alpha=alpha, header=getattr(args, "header", None) if header is None else header)
 
 
 def parse_initial(D, text: str) -> Any:

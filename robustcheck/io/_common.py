@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import GraphInputError
 from ..graph import Digraph
 
-__all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "Parsed",
+__all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "EdgeData", "Parsed",
            "detect_format", "integer_labels", "check_label", "parse_json", "leader_flag", "read_text_file",
            "token_lines", "from_text_indices", "fast_or_general"]
 
@@ -29,6 +29,7 @@ FORMATS: dict[str, tuple[str, ...]] = {
     "graphml": (".graphml", ".xml"),
     "gml": (".gml",),
     "edgelist": (".edgelist", ".edges", ".txt"),
+    "tsv": (".tsv",),  # an edge list whose two ends (and data column) are separated by tabs
     "adjlist": (".adjlist", ".adj"),
     "csv": (".csv",),  # robustcheck.io.csvfile: source,target header, as pandas writes edge lists
 }
@@ -69,7 +70,12 @@ class LoadedGraph:
     """A graph read from a file, with what else the file said.
 
     ``leaders`` is None when no node has a ``leader`` attribute, else the
-    labels (in node order) whose attribute is true.
+    labels (in node order) whose attribute is true. ``edge_data`` holds the
+    data columns of an edge list (weights, costs), in file order; other
+    formats leave it empty. ``notes`` say how the file was read where a
+    reader had to choose (a header line skipped, or one that may be a
+    header); the command line shows them as warnings, silenced by
+    ``--quiet`` and ``--json`` as its hints are.
     """
 
     digraph: Digraph
@@ -79,6 +85,23 @@ class LoadedGraph:
     attributes: Mapping[str, Any] = field(default_factory=dict)
     node_attributes: Mapping[Hashable, Mapping[str, Any]] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
+    edge_data: tuple[EdgeData, ...] = ()
+    notes: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class EdgeData:
+    """The data column of one edge line: ``{'weight': 4}`` (networkx's ``write_edgelist``) or ``4``
+    (``write_weighted_edgelist``, read as ``{'weight': 4}``).
+
+    ``source -> target`` as the line wrote it (an undirected file means both
+    directions); ``line`` is its line number.
+    """
+
+    line: int
+    source: Hashable
+    target: Hashable
+    attributes: Mapping[str, Any]
 
 
 @dataclass
@@ -97,6 +120,9 @@ class Parsed:
     node_attributes: dict[Hashable, dict[str, Any]] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     index_arcs: tuple[Any, Any] | None = None
+    #: ``(line, source position, target position, attributes)`` for each edge line with a data column.
+    edge_data: list[tuple[int, int, int, dict[str, Any]]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
 
 def detect_format(path: str | os.PathLike, format: str | None = None) -> str:
@@ -217,13 +243,17 @@ def read_text_file(path: str, kind: str = "graph") -> str:
 
 
 def token_lines(path: str, text: str) -> Iterator[tuple[int, list[str]]]:
-    """(line number, tokens) for every non-blank line, comments removed, tokens checked."""
+    """(line number, tokens) for every non-blank line, comments removed, tokens checked.
+
+    ``#`` starts a comment anywhere; a line whose first token starts with
+    ``%`` is a comment (KONECT files).
+    """
     check = BAD_TOKEN.search(text) is not None  # else no line can hold a bad token
     for number, raw in enumerate(text.splitlines(), start=1):
         if "#" in raw:
             raw = raw.split("#", 1)[0]
         tokens = raw.split()
-        if not tokens:
+        if not tokens or tokens[0].startswith("%"):
             continue
         if check and BAD_TOKEN.search(raw):
             for token in tokens:

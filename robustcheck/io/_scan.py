@@ -44,11 +44,15 @@ _MAX_LENGTH = 18
 #: would end it (so the general reader drops exactly the same text).
 _COMMENT = re.compile("#[^\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029]*")
 
+#: A ``%`` comment line (KONECT files): a line whose first token starts with ``%``. ``^`` finds only the
+#: starts of lines after LF (and of the text); a ``%`` left elsewhere sends the file to the general reader.
+_PERCENT = re.compile("^[ \t]*%[^\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029]*", re.MULTILINE)
+
 
 def integer_tokens(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     """The tokens of ``text`` as int64 values, and for each whether it begins a line.
 
-    Comments (``#`` to the end of the line) are ignored. Lines end at LF,
+    Comments (``#`` to the end of the line, and lines starting with ``%``) are ignored. Lines end at LF,
     CR LF or CR, as :meth:`str.splitlines` ends them; the tokens of a line
     are separated by spaces and tabs. Returns None unless every token is a
     canonical decimal integer of at most 18 characters and the text has no
@@ -56,6 +60,8 @@ def integer_tokens(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     """
     if "#" in text:
         text = _COMMENT.sub("", text)
+    if "%" in text:
+        text = _PERCENT.sub("", text)
     if not text.isascii():
         return None
     data = text.encode("ascii")
@@ -147,7 +153,7 @@ def first_appearance(values: np.ndarray) -> tuple[list[int], np.ndarray]:
 def delimited_lines(path: str, text: str, delimiter: str) -> Iterator[tuple[int, list[str]]]:
     """(line number, tokens) for every non-blank line, split at ``delimiter``.
 
-    ``#`` starts a comment, as without a delimiter. Each token is stripped of
+    ``#`` starts a comment and a line starting with ``%`` is one, as without a delimiter. Each token is stripped of
     surrounding whitespace, so ``a; b`` and ``a;b`` agree, and may contain any
     other character, spaces and commas included (a label such as ``Evelyn
     Jefferson`` or ``(0, 1)``). An empty token (``a;;b``, a trailing
@@ -156,7 +162,7 @@ def delimited_lines(path: str, text: str, delimiter: str) -> Iterator[tuple[int,
     for number, raw in enumerate(text.splitlines(), start=1):
         if "#" in raw:
             raw = raw.split("#", 1)[0]
-        if not raw.strip():
+        if not raw.strip() or raw.lstrip().startswith("%"):
             continue
         tokens = [token.strip() for token in raw.split(delimiter)]
         if not all(tokens):

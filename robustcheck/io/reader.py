@@ -8,19 +8,20 @@ import numpy as np
 
 from ..errors import GraphInputError
 from ..graph import Digraph
-from ._common import InputLimit, LoadedGraph, detect_format, leader_flag, read_text_file
+from ._common import EdgeData, InputLimit, LoadedGraph, detect_format, leader_flag, read_text_file
 from .adjlist import read_adjlist
 from .csvfile import read_csv
-from .edgelist import read_edgelist
+from .edgelist import read_edgelist, read_tsv
 from .gml import read_gml
 from .graphml import read_graphml
 from .nodelink import read_nodelink
 
-__all__ = ["READERS", "DELIMITED", "load_graph", "read_graph", "direction_hint", "DIRECTION_HINT"]
+__all__ = ["READERS", "DELIMITED", "HEADED", "load_graph", "read_graph", "direction_hint", "DIRECTION_HINT"]
 
 #: Format name -> reader(path, text, undirected) -> Parsed.
 READERS = {
     "edgelist": read_edgelist,
+    "tsv": read_tsv,
     "adjlist": read_adjlist,
     "csv": read_csv,
     "json": read_nodelink,
@@ -29,20 +30,23 @@ READERS = {
 }
 
 #: The formats whose readers take ``delimiter=`` (and whose direction is the reader's choice).
-DELIMITED = ("edgelist", "adjlist", "csv")
+DELIMITED = ("edgelist", "tsv", "adjlist", "csv")
+
+#: The formats whose readers take ``header=`` (a header line is detected, or forced with --header/--no-header).
+HEADED = ("edgelist", "tsv")
 
 #: The hint for an edge list read as directed (printed by the command line, in text mode).
 DIRECTION_HINT = "u v means u → v; pass --undirected if each line is an undirected edge"
 
 
 def read_graph(path: str | os.PathLike, format: str | None = None, *, undirected: bool = False,
-               delimiter: str | None = None) -> Digraph:
+               delimiter: str | None = None, header: bool | None = None) -> Digraph:
     """The :class:`Digraph` in ``path`` (see :func:`load_graph`)."""
-    return load_graph(path, format, undirected=undirected, delimiter=delimiter).digraph
+    return load_graph(path, format, undirected=undirected, delimiter=delimiter, header=header).digraph
 
 
 def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected: bool = False,
-               delimiter: str | None = None) -> LoadedGraph:
+               delimiter: str | None = None, header: bool | None = None) -> LoadedGraph:
     """Read a graph file.
 
     Parameters
@@ -58,13 +62,20 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
         For edge lists, adjacency lists and CSV files: the character that
         separates labels (default: runs of whitespace; ``,`` for CSV), so
         that labels may contain spaces. A space means the default.
+    header
+        For edge lists (and ``.tsv``): True skips the first non-comment line
+        (``--header``), False reads it as an edge (``--no-header``), None
+        skips it only when it is a header by the rule of docs/definitions.md,
+        *Files*, with a warning (and warns when it may be one).
 
     Returns
     -------
     LoadedGraph
         The digraph, leaders and attributes, and warnings for the caller to
-        show: a dropped self-loop, merged duplicate edges, an unstated
-        direction, an adjacency list that looks misread.
+        show: a dropped self-loop, merged duplicate
+        edges, an unstated direction, an adjacency list that looks misread.
+        An edge list's data columns are in ``edge_data``, and what it said
+        about a header line in ``notes``.
 
     Raises
     ------
@@ -92,11 +103,16 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
     fmt = detect_format(path, format)
     if delimiter is not None and fmt not in DELIMITED:
         raise GraphInputError(path, f"--delimiter applies to edge lists, adjacency lists and CSV files, not to {fmt}")
+    if header is not None and fmt not in HEADED:
+        raise GraphInputError(path, f"--header and --no-header apply to edge lists, not to {fmt} (a CSV file always "
+                                    "starts with its header)")
     if delimiter is not None and delimiter.isspace() and delimiter != "\t":
         delimiter = None  # a space: the default, runs of whitespace
     text = read_text_file(path)
     try:
-        if fmt in DELIMITED:
+        if fmt in HEADED:
+            parsed = READERS[fmt](path, text, undirected, delimiter, header)  # type: ignore[call-arg]
+        elif fmt in DELIMITED:
             parsed = READERS[fmt](path, text, undirected, delimiter)  # type: ignore[call-arg]
         else:
             parsed = READERS[fmt](path, text, undirected)
@@ -126,7 +142,10 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
     if any("leader" in attrs for attrs in parsed.node_attributes.values()):
         leaders = tuple(v for v in parsed.labels
                         if leader_flag(path, v, parsed.node_attributes.get(v, {}).get("leader", False)))
-    return LoadedGraph(D, path, fmt, leaders, parsed.graph_attributes, parsed.node_attributes, tuple(warnings))
+    labels = parsed.labels
+    edge_data = tuple(EdgeData(line, labels[j], labels[i], attributes) for line, j, i, attributes in parsed.edge_data)
+    return LoadedGraph(D, path, fmt, leaders, parsed.graph_attributes, parsed.node_attributes, tuple(warnings),
+                       edge_data, tuple(parsed.notes))
 
 
 def _merged_duplicates(parsed, D: Digraph) -> int:

@@ -31,9 +31,12 @@ among the small ones (the values are sorted stably, own value first, then
 in-neighbours in node order); with unequal weights this choice matters,
 and it is fixed so that runs are reproducible.
 
-Formats: GraphML, node-link JSON and GML edge attributes ``weight``, and
-the ``weight`` column of a CSV edge list. Edge lists and adjacency lists
-carry no weights.
+Formats: GraphML, node-link JSON and GML edge attributes ``weight``, the
+``weight`` column of a CSV edge list, and an edge list's data column (a
+dict ``{'weight': 0.25}`` as ``nx.write_edgelist`` writes it, or a third
+column ``0.25`` as ``nx.write_weighted_edgelist`` does), read by the
+project's own reader (:func:`robustcheck.io.load_graph`, with its limits).
+Adjacency lists carry no weights.
 """
 
 from __future__ import annotations
@@ -229,12 +232,24 @@ def _csv_records(path: str, D: Digraph, delimiter: str | None, undirected: bool)
         yield u, v, value or None, undirected, f"line {line}"
 
 
+def _edgelist_records(path: str, format: str, undirected: bool, delimiter: str | None, header: bool | None):
+    from ..io import load_graph
+
+    loaded = load_graph(path, format, undirected=undirected, delimiter=delimiter, header=header)
+    if not loaded.edge_data:
+        raise GraphInputError(path, "--weights file: the edge list has no data column; write it with "
+                                    "nx.write_edgelist(G, path) (a dict such as {'weight': 0.25} after each edge) "
+                                    "or nx.write_weighted_edgelist(G, path) (u v weight)")
+    for edge in loaded.edge_data:
+        yield edge.source, edge.target, edge.attributes.get("weight"), undirected, f"line {edge.line}"
+
+
 def read_weights(D: Digraph, path: str, format: str, *, undirected: bool = False, delimiter: str | None = None,
-                 alpha: float | None = None) -> ArcWeights:
+                 alpha: float | None = None, header: bool | None = None) -> ArcWeights:
     """The checked W-MSR weights of ``path``, the file ``D`` was read from (see the module notes).
 
-    ``format`` is the format it was read as; ``undirected`` and
-    ``delimiter`` as when it was loaded. ``alpha``, if given, is a lower
+    ``format`` is the format it was read as; ``undirected``,
+    ``delimiter`` and ``header`` as when it was loaded. ``alpha``, if given, is a lower
     bound every weight must meet.
 
     Raises
@@ -253,9 +268,11 @@ def read_weights(D: Digraph, path: str, format: str, *, undirected: bool = False
         records = _gml_records(path, D)
     elif format == "csv":
         records = _csv_records(path, D, delimiter, undirected or not D.directed)
+    elif format in ("edgelist", "tsv"):
+        records = _edgelist_records(path, format, undirected or not D.directed, delimiter, header)
     else:
-        raise GraphInputError(path, f"--weights file: {format} files carry no edge weights; use a CSV edge list "
-                                    "with a weight column, or GraphML, node-link JSON or GML with a 'weight' "
-                                    "edge attribute")
+        raise GraphInputError(path, f"--weights file: {format} files carry no edge weights; use an edge list with "
+                                    "a data column (nx.write_edgelist), a CSV edge list with a weight column, or "
+                                    "GraphML, node-link JSON or GML with a 'weight' edge attribute")
     weights = _collect(D, path, records)
     return weights_from_arcs(D, weights, f"the 'weight' attribute of {path}", alpha=alpha, where=path)
