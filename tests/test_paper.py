@@ -47,11 +47,11 @@ def test_fig1_consensus_inside_the_hull_of_initial_values(runs):
     """Fig. 1 (Section 6): with no leaders and malicious {1, 6, 15}, the normal agents reach consensus on a
     value inside the convex hull of their initial states."""
     sim = runs["fig1"]
-    normal = sim.values[:, sim.normal]
+    normal = sim.values[:, sim.normal_indices]
     assert sim.measurements.final_spread <= TOL and sim.measurements.converged_step is not None
     assert sim.measurements.in_hull
     assert normal[0].min() <= normal[-1].min() and normal[-1].max() <= normal[0].max()
-    adversarial = sim.values[:, sorted(sim.adversaries)]
+    adversarial = sim.values[:, sorted(sim.adversary_indices)]
     assert adversarial.max() > normal[0].max()  # the malicious agents did leave the hull
 
 
@@ -60,7 +60,7 @@ def test_fig2_tracking_outside_the_initial_interval(runs):
     while leaders {22, 26, 28} misbehave."""
     sim = runs["fig2"]
     assert not -25 <= sim.reference[-1] <= 25
-    assert np.abs(sim.values[0, sim.normal]).max() <= 25
+    assert np.abs(sim.values[0, sim.normal_indices]).max() <= 25
     assert sim.measurements.max_error <= TOL and sim.measurements.converged_step is not None
     assert sim.measurements.in_hull
 
@@ -80,7 +80,7 @@ def test_fig3_fig4_tracking_on_every_constant_interval(name, runs):
 def test_fig4_ramps_are_unbounded(runs):
     """Fig. 4 (Section 6): the misbehaving agents follow unbounded ramps, yet the normal agents track x_r."""
     sim = runs["fig4"]
-    adversarial = np.abs(sim.values[:, sorted(sim.adversaries)])
+    adversarial = np.abs(sim.values[:, sorted(sim.adversary_indices)])
     assert adversarial[-1].min() >= sim.steps * 0.99 and (np.diff(adversarial, axis=0) > 0).all()
     assert sim.measurements.max_error <= TOL
 

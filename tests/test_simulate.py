@@ -45,7 +45,7 @@ def reference_run(sim) -> np.ndarray:
     out = [x.copy()]
     for t in range(sim.steps):
         new = values[t + 1].copy()  # leaders and adversaries as recorded
-        for i in sim.normal:
+        for i in sim.normal_indices:
             received = [sent[(j, i)][t] if (j, i) in sent else x[j] for j in D.in_neighbors[i]]
             remaining = reference_remaining(x[i], received, F)
             new[i] = sum(remaining) / len(remaining)
@@ -112,7 +112,7 @@ def test_random_weights_stay_in_the_hull_of_the_remaining_set(n, p, seed):
                    reference=Reference.constant(3.0), steps=10, seed=seed, alpha=1.0 / width / 2)
     for t in range(sim.steps):
         x = sim.values[t]
-        for i in sim.normal:
+        for i in sim.normal_indices:
             remaining = reference_remaining(x[i], [x[j] for j in D.in_neighbors[i]], F)
             assert min(remaining) - 1e-9 <= sim.values[t + 1, i] <= max(remaining) + 1e-9
 

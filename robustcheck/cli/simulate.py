@@ -128,8 +128,8 @@ def simulation_dict(sim) -> dict[str, Any]:
     return {
         "graph": D.summary(),
         "F": sim.F,
-        "leaders": D.label_list(sim.leaders),
-        "adversaries": D.label_list(sim.adversaries),
+        "leaders": D.label_list(sim.leader_indices),
+        "adversaries": D.label_list(sim.adversary_indices),
         "behavior": sim.behavior.describe() if sim.adversaries else "none",
         "reference": sim.reference_pieces.to_list() if sim.reference_pieces is not None else [],
         "steps": sim.steps,
@@ -157,7 +157,7 @@ def format_simulation(sim) -> str:
     m, model = sim.measurements, sim.model
     lines = [
         f"W-MSR with F = {sim.F}, {sim.steps} steps, {sim.weights} weights, seed {sim.seed}",
-        f"  agents: {len(sim.normal)} normal, {len(sim.leaders - sim.adversaries)} leaders following x_r, "
+        f"  agents: {len(sim.normal)} normal, {len(sim.leader_indices - sim.adversary_indices)} leaders following x_r, "
         f"{len(sim.adversaries)} misbehaving ({printable(sim.behavior.describe()) if sim.adversaries else 'none'})",
         f"  adversary set: F-total {'yes' if model['f_total'] else 'no'} (|A| = {model['size']}), "
         f"F-local {'yes' if model['f_local'] else 'no'} (max |V_i ∩ A| = {model['most_adversarial_in_neighbours']})",

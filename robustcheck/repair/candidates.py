@@ -4,10 +4,13 @@ A candidates file lists the arcs that may be added (for instance the links
 the radios can physically make), one arc ``u -> v`` per entry, in one of
 three formats chosen by the extension:
 
-* **edge list** (any extension but ``.csv`` and ``.json``): a line ``u v``
-  or ``u v cost``; ``#`` starts a comment. The third column is read as the
-  cost when a cost attribute is asked for (``--cost ATTR``, whatever its
-  name), and ignored otherwise.
+* **edge list** (any extension but ``.csv`` and ``.json``): a line ``u v``,
+  ``u v cost`` or ``u v {'cost': 2, ...}`` (a data column as
+  ``nx.write_edgelist`` writes it, read by the graph reader's
+  :func:`~robustcheck.io.edgelist.data_column`: a literal, never evaluated);
+  ``#`` starts a comment and so does a line starting with ``%``. With
+  ``--cost ATTR`` a third column that is a number is the cost whatever
+  ATTR's name, and a dict's ATTR is; without it they are ignored.
 * **CSV** (``.csv``): a header row naming the columns ``source`` and
   ``target`` (or ``u``/``v``, ``from``/``to``) and, with ``--cost ATTR``, the
   column ``ATTR``.
@@ -71,13 +74,24 @@ def _number(path: str, where: str, value: Any, attribute: str) -> float:
     return cost
 
 
-def _rows_edgelist(path: str, text: str, weighted: bool) -> Iterable[tuple[str, Any, Any, Any]]:
+def _rows_edgelist(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
+    from ..io.edgelist import data_column
+
+    weighted = attribute is not None
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
-        if not line:
+        if not line or line.startswith("%"):
+            continue
+        where = f"line {number}"
+        fields = line.split(None, 2)
+        if len(fields) == 3 and fields[2].startswith("{"):
+            data = data_column(path, number, fields[2])
+            if weighted and attribute not in data:
+                raise GraphInputError(path, f"{where}: a cost is asked for (--cost {attribute}), but the data "
+                                            f"column {fields[2]!r} has no {attribute!r}")
+            yield where, fields[0], fields[1], data[attribute] if attribute is not None else None
             continue
         tokens = line.split()
-        where = f"line {number}"
         if len(tokens) not in (2, 3):
             raise GraphInputError(path, f"{where}: expected 'u v' or 'u v cost', got {len(tokens)} tokens: {line!r}")
         if weighted and len(tokens) != 3:
@@ -172,7 +186,7 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
     elif suffix == ".json":
         rows = _rows_json(path, text, cost)
     else:
-        rows = _rows_edgelist(path, text, cost is not None)
+        rows = _rows_edgelist(path, text, cost)
     costs: dict[tuple[Hashable, Hashable], float] = {}
     present = 0
     for where, u, v, value in rows:

@@ -41,7 +41,7 @@ def plot_simulation(sim: Simulation, title: str | None = None,
     cycle = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     shown = set()
     for i in range(sim.D.n):
-        role = sim.role(i)
+        role = sim.role_at(i)
         if role == "adversary":
             label = "misbehaving" if "misbehaving" not in shown else None
             axes.plot(steps, sim.values[:, i], linestyle=":", color="red", linewidth=1.6, label=label)
@@ -60,11 +60,11 @@ def plot_simulation(sim: Simulation, title: str | None = None,
     axes.set_ylabel("state x_i[t]")
     if title:
         axes.set_title(title, fontsize=10)
-    normal = sim.values[:, sim.normal]
+    normal = sim.values[:, sim.normal_indices]
     low, high = normal.min(), normal.max()
     if sim.reference is not None:
         low, high = min(low, sim.reference.min()), max(high, sim.reference.max())
-    adversarial = sim.values[:, sorted(sim.adversaries)]
+    adversarial = sim.values[:, sorted(sim.adversary_indices)]
     if adversarial.size and adversarial.max() - adversarial.min() <= 4 * max(high - low, 1.0):
         low, high = min(low, adversarial.min()), max(high, adversarial.max())
     margin = 0.08 * max(high - low, 1.0)

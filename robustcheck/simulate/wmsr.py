@@ -138,14 +138,20 @@ class Measurements:
 class Simulation:
     """A finished run: the trajectory of every agent and the measurements.
 
-    ``values[t, i]`` is x_i[t] (for a Byzantine adversary, its phase-0 value).
-    ``reference`` is x_r[t] (None without leaders). Sets are node indices.
+    Everything a user reads is keyed by node label: :attr:`leaders`,
+    :attr:`adversaries` and :attr:`normal` (labels), :attr:`trajectories`
+    (label -> x[t] for t = 0..T), :attr:`final_values` (label -> x[T]) and
+    :meth:`role`. The index-level record stays for the simulator's own
+    code: ``values[t, i]`` is x_i[t] for the node of index i (columns in
+    node order, ``D.labels``; for a Byzantine adversary, its phase-0 value),
+    and ``leader_indices``, ``adversary_indices``, :attr:`normal_indices`.
+    ``reference`` is x_r[t] (None without leaders).
     """
 
     D: Digraph
     F: int
-    leaders: frozenset[int]
-    adversaries: frozenset[int]
+    leader_indices: frozenset[int]
+    adversary_indices: frozenset[int]
     behavior: Behavior
     steps: int
     values: np.ndarray
@@ -157,15 +163,47 @@ class Simulation:
     weights: str = "uniform"
     sent: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
-    # ``sent`` (Byzantine runs only): (sources, receivers, values) with
-    # values[t, e] the value that sources[e] sent to receivers[e] at step t.
+    # ``sent`` (Byzantine runs only): (sources, receivers, values) by node
+    # index, with values[t, e] the value that sources[e] sent to receivers[e] at step t.
 
     @property
-    def normal(self) -> list[int]:
-        return [i for i in range(self.D.n) if i not in self.leaders and i not in self.adversaries]
+    def leaders(self) -> frozenset[Hashable]:
+        """The leaders' labels (those in :attr:`adversaries` misbehave; the others follow x_r)."""
+        return frozenset(self.D.labels[i] for i in self.leader_indices)
 
-    def role(self, i: int) -> str:
-        return "adversary" if i in self.adversaries else "leader" if i in self.leaders else "normal"
+    @property
+    def adversaries(self) -> frozenset[Hashable]:
+        """The misbehaving agents' labels."""
+        return frozenset(self.D.labels[i] for i in self.adversary_indices)
+
+    @property
+    def normal_indices(self) -> list[int]:
+        return [i for i in range(self.D.n) if i not in self.leader_indices and i not in self.adversary_indices]
+
+    @property
+    def normal(self) -> list[Hashable]:
+        """The normal agents' labels, in node order."""
+        return [self.D.labels[i] for i in self.normal_indices]
+
+    @property
+    def trajectories(self) -> dict[Hashable, np.ndarray]:
+        """Label -> the agent's values x[0..T] (a read-only view of a column of ``values``)."""
+        view = self.values.view()
+        view.flags.writeable = False
+        return {label: view[:, i] for i, label in enumerate(self.D.labels)}
+
+    @property
+    def final_values(self) -> dict[Hashable, float]:
+        """Label -> the agent's value x[T] at the last step."""
+        return {label: float(value) for label, value in zip(self.D.labels, self.values[-1])}
+
+    def role(self, label: Hashable) -> str:
+        """``"adversary"``, ``"leader"`` or ``"normal"`` for the agent ``label``."""
+        return self.role_at(self.D.resolve_each([label], "the agent")[0])
+
+    def role_at(self, i: int) -> str:
+        """:meth:`role` of the node of index ``i``."""
+        return "adversary" if i in self.adversary_indices else "leader" if i in self.leader_indices else "normal"
 
 
 def uniform_initial(n: int, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
@@ -415,7 +453,7 @@ def simulate(
     intervals = reference.intervals(steps) if xr is not None and reference is not None else []
     measurements = measure_run(values, normal, xr, intervals, tol)
     model = adversary_model(D.in_neighbors, F, A, normal)
-    return Simulation(D=D, F=F, leaders=L, adversaries=A, behavior=behavior, steps=steps, values=values,
+    return Simulation(D=D, F=F, leader_indices=L, adversary_indices=A, behavior=behavior, steps=steps, values=values,
                       reference=xr, reference_pieces=reference if xr is not None else None,
                       measurements=measurements, model=model, seed=seed,
                       weights=(weights.describe() if weights is not None else
@@ -437,5 +475,5 @@ def trajectory_dict(sim: Simulation, limit: int = 200) -> dict[str, Any]:
         "steps": [int(t) for t in chosen],
         "agents": labels,
         "values": [[float(v) for v in sim.values[t]] for t in chosen],
-        "roles": {str(label): sim.role(i) for i, label in enumerate(labels)},
+        "roles": {str(label): sim.role_at(i) for i, label in enumerate(labels)},
     }
