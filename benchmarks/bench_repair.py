@@ -68,7 +68,7 @@ LARGE_RESULTS: list[tuple[str, object, float]] = []
 
 def pair_row(tag: str, D, r0: int, r: int, limit: float, section: str = "") -> str:
     started = time.perf_counter()
-    fix = repair(D, "r-robust", r=r, time_limit=limit)
+    fix = repair(D, "r-robust", r=r, time_limit=limit, undirected=False)  # arcs, also on C_n(±1..±k)
     seconds = time.perf_counter() - started
     st = fix.stats
     gap = "—" if fix.upper is None else f"{_n(fix.lower)}..{_n(fix.upper)} ({_n(fix.upper - fix.lower)})"

@@ -375,6 +375,8 @@ def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
     if data.get("stats") is not None:
         c.obj(data["stats"], "stats")
     arcs = None if data["arcs"] is None else _check_arcs(c, data["arcs"], "arcs", n)
+    if "undirected" in data:
+        c.boolean(data["undirected"], "undirected")
     if data.get("size") is not None or "size" in data:
         size = data.get("size")
         if (arcs is None and size is not None) or (arcs is not None and (
@@ -895,7 +897,8 @@ def _bound_claims(data: Mapping[str, Any], D: Digraph, key: str, unproved: str) 
 
 
 def repaired_graph(data: Mapping[str, Any], D: Digraph) -> Digraph:
-    """``D`` with the arcs of a validated repair result added (labels as in the file).
+    """``D`` with the arcs of a validated repair result added (labels as in the file); an undirected
+    repair (``undirected`` true) adds each listed edge's two arcs.
 
     Raises
     ------
@@ -914,7 +917,7 @@ def repaired_graph(data: Mapping[str, Any], D: Digraph) -> Digraph:
                                    f"is {'a self-loop' if i == j else 'already an arc of the graph'}: a repair adds "
                                    "only new arcs (the result was edited, or is of another graph)")
         added.append((j, i))
-    return with_arcs(D, added)
+    return with_arcs(D, added, undirected=data.get("undirected") is True)  # an undirected repair adds edges
 
 
 #: Above this many nodes an impossible repair's surviving counterexample is not re-checked on the complete graph.

@@ -87,6 +87,23 @@ def valid_subsets(n, base_masks, cands, name, r=None, s=None, F=None, leaders=()
     return ok
 
 
+def brute_edge_minimum(n, base_masks, cands, name, **params):
+    """The fewest edges {u, v} (each adding both arcs) whose addition gives the property: brute force over the
+    subsets of ``cands`` (closed under reversal) that hold each arc with its reverse, each edge counted once."""
+    ok = valid_subsets(n, base_masks, cands, name, **params)
+    subs = np.arange(1 << len(cands), dtype=np.uint32)
+    position = {a: bit for bit, a in enumerate(cands)}
+    closed = np.ones(subs.size, dtype=bool)
+    edges = np.zeros(subs.size)
+    for (j, i), bit in position.items():
+        mine = (subs >> np.uint32(bit)) & np.uint32(1)
+        closed &= mine == ((subs >> np.uint32(position[(i, j)])) & np.uint32(1))
+        if j < i:
+            edges += mine
+    ok &= closed
+    return float(np.min(np.where(ok, edges, np.inf))) if ok.any() else None
+
+
 def brute_minimum(n, base_masks, cands, costs, name, **params):
     """The cheapest valid subset's cost (None when no subset is valid)."""
     ok = valid_subsets(n, base_masks, cands, name, **params)
@@ -354,7 +371,7 @@ def test_time_limit_gives_unknown_with_valid_bounds():
     reports/repair.md); a short limit stops the search: status unknown, a verified repair, and a lower
     bound <= 10 <= its cost."""
     D = circulant(16, 3, undirected=True)
-    fix = repair(D, "r-robust", r=4, time_limit=0.5)
+    fix = repair(D, "r-robust", r=4, time_limit=0.5, undirected=False)  # arcs, as the benchmark counts them
     assert fix.status == "unknown"
     assert fix.after is not None and fix.after["verdict"] == "holds"
     assert fix.lower <= 10 <= fix.cost == fix.upper
@@ -377,12 +394,20 @@ def test_symmetry_breaking_on_circulants_matches_brute_force(n):
             for r in range(1, (n + 1) // 2 + 1):
                 for name, params in (("r-robust", {"r": r}), ("rs-robust", {"r": r, "s": 2})):
                     best = brute_minimum(n, list(D.in_masks), missing, [1] * len(missing), name, **params)
-                    fix = repair(D, name, **params)
+                    fix = repair(D, name, **params, undirected=False)
                     if best is None:
                         assert fix.status == "impossible"
                     else:
                         assert fix.status == "optimal" and fix.cost == best, (n, k, undirected, name, params)
                     checked += 1
+                    if undirected:  # the edge repair (docs/definitions.md, *Repair*), with the same symmetries
+                        edges = brute_edge_minimum(n, list(D.in_masks), missing, name, **params)
+                        fix = repair(D, name, **params)
+                        assert fix.undirected
+                        if edges is None:
+                            assert fix.status == "impossible"
+                        else:
+                            assert fix.status == "optimal" and fix.cost == edges, (n, k, name, params)
     assert checked
 
 

@@ -15,6 +15,7 @@ from ._common import (
     emit_json,
     load_from_args,
     parse_labels,
+    printable,
     printable_set,
     stamp,
     time_limit,
@@ -43,8 +44,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-s", type=int, help="s (rs-robust)")
     p.add_argument("-F", type=int, help="F (tlf)")
     p.add_argument("--candidates", metavar="FILE",
-                   help="the arcs that may be added: an edge list 'u v [cost]', a CSV with source,target columns, "
-                        "or JSON (default: every arc not in the graph)")
+                   help="the arcs that may be added: an edge list 'u v [cost]' or 'u v {...}', a CSV with "
+                        "source,target columns, or JSON (default: every arc not in the graph). For an undirected "
+                        "graph (or --undirected) with r-robust or rs-robust the repair adds edges: each line names "
+                        "an edge {u, v}, which adds both arcs and costs once")
     p.add_argument("--cost", metavar="ATTR",
                    help="weight the candidate arcs by this attribute of the candidates file (the third column of "
                         "an edge list); the goal is then the least total cost")
@@ -81,10 +84,13 @@ def format_repair(data: dict[str, Any]) -> str:
     """The text report of a repair (the JSON object of ``repair --json``)."""
     g = data["graph"]
     weighted = data["candidates"].get("weighted") or "leader costs" in data["candidates"]
+    undirected = bool(data.get("undirected"))
+    kind = "edges" if undirected else "arcs"
     lines = [
         f"graph: {g.get('file', '<memory>')} ({g['nodes']} nodes, {g['edges']} edges, "
         f"{'directed' if g['directed'] else 'undirected'})",
-        f"goal: {'cheapest' if weighted else 'fewest'} arcs making the graph {data['description']}",
+        f"goal: {'cheapest' if weighted else 'fewest'} {kind} making the graph {data['description']}"
+        + (" (each edge adds both arcs and costs once)" if undirected else ""),
         f"candidates: {data['candidates'].get('given')}"
         + (f" from {data['candidates']['file']}" if data["candidates"].get("file") else ""),
     ]
@@ -96,13 +102,13 @@ def format_repair(data: dict[str, Any]) -> str:
     status = data["status"]
     seconds = f"{data['seconds']:.3f} s"
     if status == "impossible":
-        lines.append(f"status: IMPOSSIBLE  no allowed set of arcs works ({seconds})")
+        lines.append(f"status: IMPOSSIBLE  no allowed set of {kind} works ({seconds})")
         lines.append(f"reason: {data['reason']}")
         if data.get("counterexample"):
             lines.append(f"surviving counterexample: {_certificate(data['counterexample'])}")
         return "\n".join(lines) + "\n"
     if status == "optimal":
-        lines.append(f"status: OPTIMAL  minimum {'cost' if weighted else 'number of arcs'} {_cost(data['cost'])}  "
+        lines.append(f"status: OPTIMAL  minimum {'cost' if weighted else 'number of ' + kind} {_cost(data['cost'])}  "
                      f"({data['method']}, {seconds})")
     elif status == "upper-bound":
         lines.append(f"status: UPPER BOUND ONLY  a repair of cost {_cost(data['cost'])}; the minimum is at least "
@@ -112,10 +118,11 @@ def format_repair(data: dict[str, Any]) -> str:
         lines.append(f"status: UNKNOWN  the minimum is between {_cost(data['lower'])}{shown}  (limit reached: "
                      f"optimality unknown; {data['method']}, {seconds})")
     if data["arcs"] is not None:
-        lines.append(f"arcs added ({len(data['arcs'])}):")
+        lines.append(f"{kind} added ({len(data['arcs'])}):")
+        joint = "--" if undirected else "->"
         for arc in data["arcs"]:
             cost = f"  (cost {_cost(arc['cost'])})" if weighted else ""
-            lines.append(f"  {arc['source']} -> {arc['target']}{cost}")
+            lines.append(f"  {printable(arc['source'])} {joint} {printable(arc['target'])}{cost}")
     if data.get("leaders_added"):
         lines.append(f"leaders added: {printable_set(data['leaders_added'])}")
     proof = data["proof"]

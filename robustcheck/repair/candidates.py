@@ -212,8 +212,13 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
     return CandidateArcs(costs, weighted=cost is not None, path=path, already_present=present, notes=notes)
 
 
-def resolve_candidates(D: Digraph, candidates: Any) -> tuple[list[Arc] | None, dict[Arc, float]]:
+def resolve_candidates(D: Digraph, candidates: Any, *, undirected: bool = False
+                       ) -> tuple[list[Arc] | None, dict[Arc, float]]:
     """Candidate arcs given by label (the API's ``candidates``), by index with their costs.
+
+    With ``undirected`` each candidate names an edge {u, v} (either
+    orientation); the same edge listed twice with different costs is an
+    error.
 
     ``candidates`` is None (every arc not in D, cost 1), a
     :class:`CandidateArcs`, a mapping ``{(u, v): cost}``, or an iterable of
@@ -251,6 +256,11 @@ def resolve_candidates(D: Digraph, candidates: Any) -> tuple[list[Arc] | None, d
         if not math.isfinite(c) or c < 0:
             raise InvalidParameter(f"candidate {item!r} has cost {c}; costs must be finite and >= 0")
         if j in D.in_neighbors[i]:
+            continue
+        if undirected and (i, j) in costs:
+            if costs[(i, j)] != c:
+                raise InvalidParameter(f"candidate {item!r}: the edge is listed twice with different costs "
+                                       f"({costs[(i, j)]:g} and {c:g})")
             continue
         arcs.append((j, i))
         costs[(j, i)] = c

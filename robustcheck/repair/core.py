@@ -93,6 +93,11 @@ def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidate
     return out
 
 
+def _symmetric(D: Digraph) -> bool:
+    """Every arc j -> i of D has its reverse i -> j."""
+    return not D.directed or all(i in D.in_neighbors[j] for i in range(D.n) for j in D.in_neighbors[i])
+
+
 def _result_dict(result: Result) -> dict[str, Any]:
     """``result.to_dict()`` (the ``verify --json`` object) without deep-copying the certificate, which on
     a large graph holds hundreds of thousands of labels (dataclasses.asdict would copy it)."""
@@ -129,6 +134,7 @@ def repair(
     master: str = "auto",
     leader_cost: float | Mapping[Hashable, float] | None = None,
     leader_candidates: Iterable[Hashable] | None = None,
+    undirected: bool | None = None,
 ) -> Repair:
     """The fewest (or cheapest) arcs whose addition gives ``G`` a property, with proofs.
 
@@ -199,15 +205,24 @@ def repair(
     lc = _leader_costs(D, prop, leader_cost, leader_candidates)
     if lc is not None and method == "greedy":
         raise InvalidParameter("new leaders (leader_cost) need an exact method, not greedy")
-    arcs, costs = resolve_candidates(D, candidates)
-    problem = Problem(D, arcs, costs)
+    if undirected is None:
+        undirected = not D.directed and isinstance(prop, PairProperty)
+    if undirected and not isinstance(prop, PairProperty):
+        raise InvalidParameter(f"an undirected repair (adding edges) supports r-robust and rs-robust; {property} "
+                               "repairs add arcs (undirected=False)")
+    if undirected and not _symmetric(D):
+        raise InvalidParameter("an undirected repair needs an undirected graph (every arc u -> v with its v -> u)")
+    arcs, costs = resolve_candidates(D, candidates, undirected=undirected)
+    problem = Problem(D, arcs, costs, undirected=undirected)
     deadline = Deadline(time_limit)
+    kind = "edge" if undirected else "arc"
+    listed = None if arcs is None else (len([a for a in problem.arcs if a[0] < a[1]]) if undirected else len(arcs))
     candidate_info: dict[str, Any] = {
-        "given": "every arc not in the graph" if arcs is None else f"{len(arcs)} arcs not in the graph",
+        "given": f"every {kind} not in the graph" if arcs is None else f"{listed} {kind}s not in the graph",
         "weighted": not problem.uniform,
     }
-    if arcs is not None:
-        candidate_info["count"] = len(arcs)
+    if listed is not None:
+        candidate_info["count"] = listed
     if lc is not None:
         candidate_info["leader costs"] = {str(D.labels[i]): number(c) for i, c in sorted(lc.items())}
     path = getattr(candidates, "path", None)
@@ -225,8 +240,9 @@ def repair(
         arc_rows: list[Mapping[str, Any]] | None = None
         cost = None
         if outcome.arcs is not None:
-            arc_rows = [{"source": D.labels[j], "target": D.labels[i], "cost": number(problem.arc_cost((j, i)))}
-                        for j, i in outcome.arcs]
+            shown = sorted({(min(a), max(a)) for a in outcome.arcs}) if undirected else outcome.arcs
+            arc_rows = [{"source": D.labels[j], "target": D.labels[i], "cost": number(problem.edge_cost((j, i)))}
+                        for j, i in shown]
             cost = problem.total(outcome.arcs) + sum((lc or {}).get(i, 0.0) for i in outcome.leaders_added or ())
         upper = cost if after is not None and after.holds else None
         cuts, count = _cuts_by_label(D, outcome.cuts)
@@ -252,7 +268,7 @@ def repair(
                       before=_result_dict(before), after=None if after is None else _result_dict(after),
                       counterexample=counterexample, reason=outcome.reason, candidates=candidate_info,
                       master=outcome.master, engine=outcome.engine, seconds=time.monotonic() - started,
-                      stats=stats, graph=D.summary())
+                      stats=stats, graph=D.summary(), undirected=bool(undirected))
 
     if before.holds:
         return finish(Outcome("optimal", [], 0.0, "D already has the property: no arc is needed",
@@ -298,7 +314,7 @@ def repair(
     if outcome.leaders_added:
         assert isinstance(prop, LeaderProperty)
         final_prop = replace(prop, leaders=prop.leaders | frozenset(outcome.leaders_added))
-    repaired = with_arcs(D, outcome.arcs)
+    repaired = with_arcs(D, outcome.arcs, undirected=problem.undirected)
     if outcome.order is not None and final_prop is prop:
         after = _order_result(repaired, prop, outcome.order)
     else:

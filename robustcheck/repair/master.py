@@ -86,6 +86,12 @@ class Master(ABC):
             self.sources[i].append(j)
         self.cuts = 0
 
+    def _shared(self, arc: Arc, make: Any) -> Handle:
+        """The decision of ``arc``: its twin's in an undirected repair (one edge, one variable; the twin's
+        cost is 0, so the objective counts the edge once: :mod:`.problem`), else a new one from ``make``."""
+        twin = self.problem.twin(arc)
+        return self.x[twin] if twin is not None and twin in self.x else make()
+
     # -- primitives --------------------------------------------------------------
     @abstractmethod
     def _at_least(self, handles: list[Handle], d: int) -> Handle:
@@ -228,7 +234,7 @@ class SatMaster(Master):
         self.solver = sat_solver(solver_name)
         self.top = 0
         for a in self.arcs:
-            self.x[a] = self._fresh()
+            self.x[a] = self._shared(a, self._fresh)
         self.objective = [self.x[a] for a in self.arcs for _ in range(int(problem.arc_cost(a)))]
         self.totalizer: Any = None
         self.cap = 0
@@ -362,7 +368,7 @@ class MilpMaster(Master):
         self.model = pulp.LpProblem("repair_master", pulp.LpMinimize)
         self.names = 0
         for a in self.arcs:
-            self.x[a] = self._var("x", "Binary")
+            self.x[a] = self._shared(a, lambda: self._var("x", "Binary"))
         self.cost_expression = pulp.lpSum(problem.arc_cost(a) * v for a, v in self.x.items())
         self.model += self.cost_expression
         self.cutoff: str | None = None

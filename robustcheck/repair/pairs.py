@@ -346,16 +346,18 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
                 fix = _fix(problem, in_sets, prop, pair, chosen)
                 if fix is None:
                     break
-                chosen.update(fix)
+                chosen.update(problem.close(fix))  # an undirected repair adds each edge's two arcs
                 pair = oracle(chosen, deadline)
                 if isinstance(pair, tuple):
                     cut(pair, chosen)
             if pair is not None:
                 continue
-            for a in sorted(chosen, key=lambda a: (-problem.arc_cost(a), a)):
+            for a in sorted(chosen, key=lambda a: (-problem.edge_cost(a), a)):
                 if deadline.expired():
                     break
-                trial = chosen - {a}
+                if a not in chosen:
+                    continue  # dropped with its twin
+                trial = problem.without(chosen, a)
                 found = oracle(trial, deadline)
                 if found is None:
                     chosen = trial
@@ -383,10 +385,12 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
 
 
 def _drop_free_arcs(problem: Problem, oracle: PairOracle, arcs: list[Arc], deadline: Deadline) -> list[Arc]:
-    """Drop zero-cost arcs the repair does not need (a master may switch free arcs on at will)."""
+    """Drop zero-cost arcs (edges) the repair does not need (a master may switch free arcs on at will)."""
     kept = list(arcs)
-    for a in [a for a in arcs if problem.arc_cost(a) == 0]:
-        trial = [b for b in kept if b != a]
+    for a in [a for a in arcs if problem.edge_cost(a) == 0]:
+        if a not in kept:
+            continue  # dropped with its twin
+        trial = sorted(problem.without(kept, a))
         if oracle(trial, Deadline(None)) is None:
             kept = trial
     return kept

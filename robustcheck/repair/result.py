@@ -40,7 +40,9 @@ class Repair:
         ``optimal``, ``upper-bound``, ``unknown`` or ``impossible`` (:data:`STATUSES`).
     arcs
         The arcs added, ``{"source": u, "target": v, "cost": c}`` (u -> v),
-        or None when no repair is known.
+        or None when no repair is known. In an undirected repair
+        (``undirected``), one entry per edge {u, v} added (both arcs), with
+        the edge's cost.
     leaders_added
         New leaders (the leader/arc mix), else None.
     cost
@@ -87,6 +89,7 @@ class Repair:
     stats: Mapping[str, Any] = field(default_factory=dict)
     graph: Mapping[str, Any] = field(default_factory=dict)
     command: str | None = None
+    undirected: bool = False
 
     def __bool__(self) -> bool:
         raise TypeError("Repair has no truth value; look at its status")
@@ -97,12 +100,16 @@ class Repair:
         return self.status == "optimal"
 
     def arc_list(self) -> list[tuple[Hashable, Hashable]]:
-        """The arcs added as ``(u, v)`` label pairs."""
+        """The arcs added as ``(u, v)`` label pairs (an undirected repair: one pair per edge)."""
         return [(a["source"], a["target"]) for a in self.arcs or []]
 
     def apply(self, G: Any) -> Any:
-        """``G`` with the repair: a networkx graph becomes a DiGraph copy with the arcs (and ``leader``
-        attributes for new leaders); a Digraph becomes a Digraph."""
+        """``G`` with the repair (and ``leader`` attributes for new leaders), as a copy.
+
+        A directed repair makes a networkx graph a DiGraph with the arcs. An
+        undirected repair adds edges: an ``nx.Graph`` stays an ``nx.Graph``,
+        a DiGraph gets both arcs of each edge. A Digraph becomes a Digraph
+        (undirected when it was and the repair is)."""
         import networkx as nx
 
         from ..graph import Digraph
@@ -110,9 +117,15 @@ class Repair:
         if isinstance(G, Digraph):
             from .problem import with_arcs
 
-            return with_arcs(G, [(G.index[u], G.index[v]) for u, v in self.arc_list()])
-        H = nx.DiGraph(G)
-        H.add_edges_from(self.arc_list())
+            return with_arcs(G, [(G.index[u], G.index[v]) for u, v in self.arc_list()], undirected=self.undirected)
+        if self.undirected and not G.is_directed():
+            H = G.copy()
+            H.add_edges_from(self.arc_list())
+        else:
+            H = nx.DiGraph(G)
+            H.add_edges_from(self.arc_list())
+            if self.undirected:
+                H.add_edges_from((v, u) for u, v in self.arc_list())
         for label in self.leaders_added or ():
             H.nodes[label]["leader"] = True
         return H
@@ -122,7 +135,9 @@ class Repair:
 
         rows: list[tuple[str, Any]] = [("status", self.status.upper()), ("parameters", dict(self.params))]
         if self.arcs is not None:
-            rows.append(("arcs added", [f"{a['source']} -> {a['target']}" for a in self.arcs] or "none"))
+            joint = " -- " if self.undirected else " -> "
+            rows.append((f"{'edges' if self.undirected else 'arcs'} added",
+                         [f"{a['source']}{joint}{a['target']}" for a in self.arcs] or "none"))
         if self.leaders_added:
             rows.append(("leaders added", self.leaders_added))
         if self.cost is not None:
@@ -164,6 +179,7 @@ class Repair:
             "seconds": round(self.seconds, 6),
             "stats": dict(self.stats),
             "graph": dict(self.graph),
+            "undirected": self.undirected,
         }
         if self.command is not None:
             out["command"] = self.command

@@ -84,14 +84,15 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     new_leaders = resolve_labels(D, data.get("leaders_added") or [], "the new leaders")
     candidates = data.get("candidates") or {}
     weighted = bool(candidates.get("weighted")) or "leader costs" in candidates
+    kind = "edges" if data.get("undirected") is True else "arcs"  # an undirected repair adds edges (both arcs)
     question = [("property", f"{data['property']} ({description})"),
                 ("parameters", ", ".join(f"{k} = {value_text(v)}" for k, v in params.items()) or "none"),
-                ("arcs that may be added", str(candidates.get("given", "")) +
+                (f"{kind} that may be added", str(candidates.get("given", "")) +
                  (f" (from {candidates['file']})" if candidates.get("file") else "")),
-                ("goal", "least total cost" if weighted else "fewest arcs")]
+                ("goal", "least total cost" if weighted else f"fewest {kind}")]
     bounds = (_number(data.get("lower")) if status == "optimal"
               else f"between {_number(data.get('lower'))} and {_number(data.get('upper'))}")
-    answer = [("status", status.upper()), ("arcs added", _number(data.get("size"))),
+    answer = [("status", status.upper()), (f"{kind} added", _number(data.get("size"))),
               ("cost of the repair", _number(data.get("cost"))), ("cheapest possible cost", bounds),
               ("method", str(data.get("method", ""))), ("time", f"{float(data.get('seconds', 0.0)):.3f} s")]
     if data.get("leaders_added"):
