@@ -86,6 +86,7 @@ def test_a_delimited_or_tab_separated_edge_list_with_dicts(tmp_path):
     ("{'w': __import__('os').getcwd()}", "not a literal dict"),  # never evaluated
     ("{'weight': float('nan')}", "not a literal dict"),
     ("{'weight': 1e999}", "NaN and infinite"),
+    ("{'weight': " + "9" * 400 + "}", "beyond any floating-point number"),
     ("{" * 300 + "}" * 300, "not a literal dict"),
     ("{'w': '" + "x" * MAX_DATA + "'}", f"more than the {MAX_DATA}"),
 ])
@@ -168,6 +169,22 @@ def test_a_possible_header_of_a_file_of_words_is_read_but_named(tmp_path):
     assert load_graph(path, header=False).notes == ()
     path.write_text("ann bob\nbob cy\n")  # an ordinary first edge: nothing to say
     assert load_graph(path).notes == ()
+
+
+def test_a_pandas_tsv_with_a_named_weight_column(tmp_path):
+    """A tab-separated edge list with the header df.to_csv(path, sep='\t', index=False) writes, of a
+    word-labelled graph: 'source target weight' cannot be an edge (its third field is no number) and its
+    labels appear nowhere else: a header."""
+    G = nx.les_miserables_graph()
+    path = tmp_path / "lesmis.tsv"
+    with open(path, "wb") as handle:
+        handle.write(b"source\ttarget\tweight\n")
+        nx.write_weighted_edgelist(G, handle, delimiter="\t")
+    loaded = load_graph(path, undirected=True)
+    assert set(loaded.digraph.labels) == set(G) and arcs(loaded.digraph) == edges_of(G)
+    assert "line 1 'source\\ttarget\\tweight' looks like a header" in loaded.notes[0]
+    assert {(e.source, e.target): e.attributes["weight"] for e in loaded.edge_data} == {
+        (u, v): d["weight"] for u, v, d in G.edges(data=True)}
 
 
 def test_header_flags_apply_only_to_edge_lists(tmp_path):

@@ -147,6 +147,7 @@ def test_cli_prints_edges_and_reads_a_dict_cost_column(cli, tmp_path):
     assert bad.code == 2 and "has no 'price'" in bad.err and len(bad.err.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_a_saved_undirected_repair_reports_on_the_graph_with_both_arcs(cli, tmp_path):
     from robustcheck.io import load_graph
     from robustcheck.resultfile import check_result, load_result, repaired_graph

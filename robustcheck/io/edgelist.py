@@ -41,6 +41,9 @@ __all__ = ["read_edgelist", "read_tsv", "parse_fast", "parse_general", "edge_lin
 #: The longest data column read, in characters; a longer one is refused before it is parsed.
 MAX_DATA = 4096
 
+#: An integer attribute beyond this has no floating-point value (a weight or a cost must have one).
+_LARGEST = int(1.7976931348623157e308)
+
 
 def read_edgelist(path: str, text: str, undirected: bool, delimiter: str | None = None,
                   header: bool | None = None) -> Parsed:
@@ -58,8 +61,8 @@ def read_edgelist(path: str, text: str, undirected: bool, delimiter: str | None 
             kind, number, shown = verdict
             if kind == "header":
                 skip = number, shown
-                notes.append(f"{path}: line {number} {shown!r} looks like a header (its two labels are not "
-                             "integers and every other line's are); skipped (--no-header reads it as an edge)")
+                notes.append(f"{path}: line {number} {shown!r} looks like a header (its labels are not integers "
+                             "and appear on no other line); skipped (--no-header reads it as an edge)")
             else:
                 notes.append(f"{path}: line {number} {shown!r} may be a header (its two labels appear on no other "
                              "line); read as an edge (--header skips it, --no-header silences this warning)")
@@ -100,7 +103,7 @@ def _is_comment(line: str) -> bool:
 
 def _number(text: str) -> int | float | None:
     """The number a weight column holds (an int when canonical), or None."""
-    if INTEGER.match(text) and len(text) <= 400:
+    if INTEGER.match(text) and len(text) <= 300:  # (longer ones are beyond any float as well)
         return int(text)
     try:
         value = float(text)
@@ -142,6 +145,9 @@ def data_column(path: str, number: int, text: str) -> dict[str, Any]:
         if not isinstance(item, (bool, int, float, str)):
             raise GraphInputError(path, f"line {number}: the attribute {key!r} is a {type(item).__name__}; "
                                         "robustcheck reads numbers, strings and booleans")
+        if isinstance(item, int) and not isinstance(item, bool) and abs(item) > _LARGEST:
+            raise GraphInputError(path, f"line {number}: the attribute {key!r} is an integer of "
+                                        f"{len(str(abs(item)))} digits, beyond any floating-point number")
         if isinstance(item, float) and not math.isfinite(item):
             raise GraphInputError(path, f"line {number}: the attribute {key!r} is {item!r}; NaN and infinite "
                                         "numbers are not read")
@@ -260,9 +266,12 @@ def _header_verdict(text: str, delimiter: str | None) -> tuple[str, int, str] | 
     first two fields are labels that are not integers and every label of
     every other line is a (canonical) integer, so the two appear nowhere
     else (reading it as an edge would add two string nodes to a graph of
-    integers). It *may* be one when its two non-integer labels appear on
-    no other line of a file of other labels. Files whose first line starts
-    with an integer (every large integer file) are not scanned.
+    integers); and when its two labels appear on no other line and its
+    third field is neither a number nor a dict (``source target weight``:
+    the line cannot be an edge). It *may* be one when its two non-integer
+    labels appear on no other line of a file of other labels. Files whose
+    first line starts with an integer (every large integer file) are not
+    scanned.
     """
     first = _first_line(text)
     if first is None:
@@ -272,6 +281,8 @@ def _header_verdict(text: str, delimiter: str | None) -> tuple[str, int, str] | 
     if len(ends) < 2 or any(INTEGER.match(end) for end in ends):
         return None
     names = set(ends)
+    fields = _split(shown, delimiter)
+    named = len(fields) == 3 and not fields[2].startswith("{") and _number(fields[2]) is None  # "weight"
     integers, elsewhere, others = True, False, False
     for at, raw in enumerate(text.splitlines(), start=1):
         if at <= number:
@@ -287,7 +298,7 @@ def _header_verdict(text: str, delimiter: str | None) -> tuple[str, int, str] | 
             return None
     if not others or elsewhere:
         return None
-    return ("header" if integers else "maybe"), number, shown
+    return ("header" if integers or named else "maybe"), number, shown
 
 
 def header_line(text: str, delimiter: str | None = None) -> tuple[int, str] | None:
