@@ -36,7 +36,10 @@ def simulate_wmsr(
     ``reference`` is a number, a piecewise-constant ``"0:30,100:-20"`` or a
     :class:`Reference` (default 40 when some leader follows it). The other
     parameters are those of :func:`robustcheck.simulate.wmsr.simulate`, which
-    this calls.
+    this calls. The :class:`~robustcheck.simulate.wmsr.Simulation` it returns
+    is read by label: ``sim.leaders``, ``sim.adversaries``, ``sim.normal``,
+    ``sim.trajectories[label]``, ``sim.final_values[label]``,
+    ``sim.role(label)``.
 
     Examples
     --------
@@ -44,6 +47,8 @@ def simulate_wmsr(
     >>> sim = simulate_wmsr(nx.complete_graph(7), 1, adversaries=[0], behavior="constant:100", steps=50)
     >>> round(sim.measurements.final_spread, 6)
     0.0
+    >>> sorted(sim.adversaries), sim.final_values[0]
+    ([0], 100.0)
     """
     D = as_digraph(G)
     if isinstance(reference, str):
