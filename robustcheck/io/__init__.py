@@ -9,9 +9,20 @@ json       .json                  networkx node-link; edges under ``edges`` or `
 graphml    .graphml, .xml         direction from ``edgedefault`` and per-edge ``directed``
 gml        .gml                   ``directed 1``; absent or 0 is undirected (GML's default)
 edgelist   .edgelist .edges .txt  ``u v`` is the edge u -> v; one token declares a node
+tsv        .tsv                   an edge list whose fields are separated by tabs
 adjlist    .adjlist .adj          ``u v1 v2 ...`` gives the edges u -> v1, u -> v2, ...
 csv        .csv                   header naming ``source`` and ``target`` (pandas, networkx)
 ========== ====================== =====================================================
+
+Data columns, headers, comments
+    After ``u v`` an edge list may have a data column, as networkx writes
+    it: a literal dict ``{'weight': 4}`` (parsed safely, never evaluated)
+    or one number, the ``weight``; the attributes are kept in
+    :attr:`LoadedGraph.edge_data`. A first line that is a header by the
+    rule of docs/definitions.md, *Files* is skipped (``header=True`` always
+    skips it, ``header=False`` never), with a note in
+    :attr:`LoadedGraph.notes`. ``#`` starts a comment; a line starting with
+    ``%`` is one (KONECT files).
 
 Delimiters
     Edge lists and adjacency lists split lines at runs of whitespace; with
