@@ -151,7 +151,8 @@ def reference_read(path: str, text: str, fmt: str, undirected: bool, headers: bo
 
     Since then, a third column that is a number is an edge list's weight, and (``headers``, as
     load_graph reads edge lists) a first line of two non-integer labels is skipped when every
-    other line's labels are integers."""
+    other line's labels are integers, or when they appear nowhere else and a third token is no
+    number."""
     import re
 
     integer, bad_token = re.compile(r"(0|-?[1-9][0-9]*)\Z"), re.compile(r'[,{}\[\]"]')
@@ -160,9 +161,12 @@ def reference_read(path: str, text: str, fmt: str, undirected: bool, headers: bo
     data = [(number, raw.split("#", 1)[0].strip()) for number, raw in enumerate(text.splitlines(), start=1)]
     data = [(number, line) for number, line in data if line]
     if headers and fmt == "edgelist" and len(data) > 1:
-        first = data[0][1].split()[:2]
+        tokens = data[0][1].split()
+        first = tokens[:2]
         rest = [end for _, line in data[1:] for end in line.split()[:2]]
-        if len(first) == 2 and not any(integer.match(t) for t in first) and all(integer.match(t) for t in rest):
+        named = len(tokens) == 3 and not _weight(tokens[2]) and not set(first) & set(rest)  # source target weight
+        if len(first) == 2 and not any(integer.match(t) for t in first) and (
+                all(integer.match(t) for t in rest) or named):
             data = data[1:]
     for number, line in data:
         tokens = line.split()
