@@ -21,13 +21,14 @@ INSTANCES = ROOT / "instances"
 
 
 @pytest.fixture(autouse=True)
-def own_temp_root(tmp_path, monkeypatch) -> Path:
+def own_temp_root(tmp_path_factory, monkeypatch) -> Path:
     """Each test gets a temporary root of its own: TMPDIR (inherited by the processes it starts) and
-    ``tempfile.gettempdir()`` point into its ``tmp_path``. A test that looks for leftovers (race folders,
-    temporary files) then sees only what it, and the code it ran, made there; another pytest worker or a
-    user's robustcheck run elsewhere on the machine cannot change what it finds."""
-    root = tmp_path / "tmp-root"
-    root.mkdir()
+    ``tempfile.gettempdir()`` point to a fresh folder under pytest's base temporary directory (beside
+    the test's ``tmp_path``, not in it, so a test that lists its tmp_path sees only its own files). A test
+    that looks for leftovers (race folders, temporary files) then sees only what it, and the code it ran,
+    made there; another pytest worker or a user's robustcheck run elsewhere on the machine cannot change
+    what it finds."""
+    root = tmp_path_factory.mktemp("tmp-root")
     monkeypatch.setenv("TMPDIR", str(root))
     monkeypatch.setattr(tempfile, "tempdir", str(root))
     return root
