@@ -15,7 +15,27 @@ __all__ = [
     "EngineUnavailable",
     "InternalError",
     "OutputError",
+    "brief",
 ]
+
+
+def brief(value: object, limit: int = 60) -> str:
+    """``repr(value)`` for an error message: at most ``limit`` characters, and never an error itself.
+
+    An int beyond CPython's digit limit for ``str()`` (``10**5000``) is
+    described by its size instead, so that the message about a bad value can
+    always be built.
+
+    >>> brief(10**5000)
+    '<an integer of 16610 bits>'
+    >>> brief("x" * 100)[-5:]
+    'xx...'
+    """
+    try:
+        text = repr(value)
+    except ValueError:
+        return f"<an integer of {value.bit_length()} bits>" if isinstance(value, int) else "<unprintable value>"
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 class RobustcheckError(Exception):

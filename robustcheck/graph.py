@@ -24,9 +24,13 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from .errors import InvalidParameter
+from .errors import InvalidParameter, brief
 
-__all__ = ["Digraph", "as_digraph"]
+__all__ = ["Digraph", "as_digraph", "EMPTY_GRAPH"]
+
+#: The one message for a graph with no nodes (docs/definitions.md, *Graphs*: n >= 1), file or networkx graph.
+EMPTY_GRAPH = "the graph is empty: it has no nodes"
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,8 +183,16 @@ class Digraph:
 
     @classmethod
     def from_networkx(cls, G: nx.Graph) -> Digraph:
-        """Convert a networkx graph; undirected graphs become symmetric digraphs."""
-        return cls.from_edges(G.nodes, G.edges, directed=G.is_directed())
+        """Convert a networkx graph; undirected graphs become symmetric digraphs.
+
+        A ``MultiGraph`` or ``MultiDiGraph`` is read the same way: its
+        parallel edges collapse to one arc, as in a file that repeats a line
+        (docs/definitions.md, *Graphs*), since every property depends only on
+        the in-neighbour sets.
+        """
+        # G.edges() yields (u, v) for every graph class; iterating a multigraph's
+        # edge view itself would yield (u, v, key).
+        return cls.from_edges(G.nodes, ((u, v) for u, v in G.edges()), directed=G.is_directed())
 
     @classmethod
     def from_in_neighbors(
@@ -299,6 +311,9 @@ class Digraph:
         """
         if isinstance(labels, (str, bytes)):
             raise InvalidParameter(f"{what} must be a collection of node labels, not the string {labels!r}")
+        if not isinstance(labels, Iterable):
+            raise InvalidParameter(f"{what} must be a collection of node labels, not the {type(labels).__name__} "
+                                   f"{brief(labels)}")
         out = []
         for label in labels:
             try:
@@ -312,7 +327,7 @@ class Digraph:
                 if match is not None:
                     out.append(match)
                     continue
-            raise InvalidParameter(f"{what} names {label!r}, which is not a node of the graph")
+            raise InvalidParameter(f"{what} names {brief(label, 200)}, which is not a node of the graph")
         return out
 
     def label_list(self, nodes: Iterable[int]) -> list[Hashable]:
@@ -413,6 +428,9 @@ def as_digraph(G: Any) -> Digraph:
 
     Raises
     ------
+    InvalidParameter
+        For a graph with no nodes (docs/definitions.md, *Graphs*: n >= 1), with
+        the message a graph file with no nodes gets.
     TypeError
         For anything else.
 
@@ -422,8 +440,10 @@ def as_digraph(G: Any) -> Digraph:
     >>> as_digraph(nx.path_graph(3))
     <Digraph n=3 edges=2 undirected>
     """
-    if isinstance(G, Digraph):
-        return G
     if isinstance(G, nx.Graph):
-        return Digraph.from_networkx(G)
+        G = Digraph.from_networkx(G)
+    if isinstance(G, Digraph):
+        if G.n == 0:
+            raise InvalidParameter(EMPTY_GRAPH)
+        return G
     raise TypeError(f"expected a robustcheck Digraph or a networkx graph, got {type(G).__name__}")

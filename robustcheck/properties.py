@@ -36,7 +36,7 @@ from dataclasses import dataclass, fields, replace
 from typing import Any, ClassVar
 
 from . import definitions as defs
-from .errors import InternalError, InvalidParameter
+from .errors import InternalError, InvalidParameter, brief
 from .graph import Digraph
 from .result import set_text
 
@@ -51,15 +51,18 @@ __all__ = [
 #: ``{"S": set}``, ``{"order": tuple}`` or ``{"node": int}``.
 Witness = Mapping[str, Any]
 
-#: The command-line flag of each parameter, for messages.
-FLAGS = {"r": "-r", "s": "-s", "F": "-F", "S": "--set", "leaders": "--leaders"}
+#: The parameters a property may take. Messages name them so, as the Python API spells them (``r``,
+#: ``leaders``); the command line, which spells them ``-r``, ``--leaders``, checks its own flags first
+#: (robustcheck.cli.verify), so a library error never names a command-line flag.
+PARAMETERS = ("r", "s", "F", "S", "leaders")
 
 
 def _check_int(name: str, value: Any, low: int, high: int, n: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise InvalidParameter(f"{name} must be an integer, got {value!r}")
+        raise InvalidParameter(f"{name} must be an integer, got {brief(value)}")
     if not low <= value <= high:
-        raise InvalidParameter(f"{name} = {value} is out of range: it must be between {low} and {high} (n = {n})")
+        raise InvalidParameter(f"{name} = {brief(value)} is out of range: it must be between {low} and {high} "
+                               f"(n = {n})")
     return value
 
 
@@ -101,13 +104,12 @@ class Property(ABC):
             A missing or superfluous parameter, a value out of range, or a
             label that is not a node.
         """
-        for key in FLAGS:
+        for key in PARAMETERS:
             if key in cls.parameters and given.get(key) is None:
-                raise InvalidParameter(f"property {cls.name} needs {FLAGS[key]} ({key})")
+                raise InvalidParameter(f"property {cls.name} needs {key}")
             if key not in cls.parameters and given.get(key) is not None:
-                takes = ", ".join(FLAGS[k] for k in cls.parameters)
-                raise InvalidParameter(f"property {cls.name} does not take {FLAGS[key]}; it takes {takes}")
-        unknown = set(given) - set(FLAGS)
+                raise InvalidParameter(f"property {cls.name} does not take {key}; it takes {', '.join(cls.parameters)}")
+        unknown = set(given) - set(PARAMETERS)
         if unknown:
             raise InvalidParameter(f"property {cls.name} has no parameter {', '.join(sorted(unknown))}")
         n = D.n
@@ -120,11 +122,11 @@ class Property(ABC):
         if "F" in cls.parameters:
             values["F"] = _check_int("F", given["F"], 0, top, n)
         if "S" in cls.parameters:
-            values["S"] = D.resolve(given["S"], "--set")
+            values["S"] = D.resolve(given["S"], "S")
             if not values["S"]:
-                raise InvalidParameter("--set must name at least one node")
+                raise InvalidParameter("S must name at least one node")
         if "leaders" in cls.parameters:
-            values["leaders"] = D.resolve(given["leaders"], "--leaders")
+            values["leaders"] = D.resolve(given["leaders"], "leaders")
         return cls(**values)
 
     def __post_init__(self) -> None:

@@ -26,7 +26,7 @@ from typing import Any
 
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
-from ..errors import InternalError, InvalidParameter
+from ..errors import InternalError, InvalidParameter, brief
 from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, make_property, quantity
 from ..result import Bound, Result, Verdict
@@ -141,9 +141,9 @@ def verify(
 
 
 def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
-    """The :class:`~robustcheck.engines.base.Parallel` of ``--workers``/``--dask``, or None for neither."""
-    if workers is not None and workers < 1:
-        raise InvalidParameter(f"--workers must be at least 1 (got {workers})")
+    """The :class:`~robustcheck.engines.base.Parallel` of ``workers``/``dask``, or None for neither."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InvalidParameter(f"workers must be an integer of at least 1 (got {brief(workers)})")
     if dask is None and (workers is None or workers == 1):
         return None
     return Parallel(workers or 1, dask)

@@ -112,7 +112,7 @@ import networkx as nx
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import PairCounts, robust_core, rs_pairs, shrink_pair
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
-from ..errors import InternalError, InvalidParameter
+from ..errors import InternalError, InvalidParameter, brief
 from ..graph import Digraph, as_digraph
 from ..properties import Property, RRobust, RSRobust, StrongRobust, TLFRobust
 from ..result import Bound, Measurement, Verdict
@@ -398,7 +398,10 @@ class _Search:
         """The engine that searched ``name``, or the one that would have (no search was needed)."""
         if name in self.engines:
             return self.engines[name]
-        return resolve_engine(self.engine, self.D, RSRobust if name in ("s", "F_total") else RRobust).name
+        kinds: dict[str, type[Property]] = {"s": RSRobust, "F_total": RSRobust, "strong_r": StrongRobust,
+                                            "tlf_F": TLFRobust}
+        kind = kinds.get(name, RRobust)
+        return resolve_engine(self.engine, self.D, kind).name
 
     def charge(self, name: str, seconds: float) -> None:
         self.seconds[name] = self.seconds.get(name, 0.0) + seconds
@@ -642,15 +645,22 @@ def _record_optimum(s: _Search, bound: Bound, level: Callable[[int], tuple[int, 
 # -- leader quantities ------------------------------------------------------------------------
 
 class _LeaderQuantity:
+    """strong_r or tlf_F: one optimizer call at its turn; until then the bounds true of every digraph.
+
+    ``bound`` is never None, so a measurement whose time ran out before this
+    quantity's turn still reports it (as its widest proved bounds).
+    """
+
     def __init__(self, search: _Search, name: str, leaders: frozenset[int]) -> None:
         self.search, self.name, self.leaders = search, name, leaders
-        self.bound: Bound | None = None
+        self.bound: Bound = _leader_start(search.D, name, leaders, search.engine_of(name))
+        self.ran = False
 
     def ready(self) -> bool:
         return True
 
     def exact(self) -> bool:
-        return self.bound is not None and self.bound.exact
+        return self.ran and self.bound.exact
 
     def run(self, share: float | None) -> int:
         s = self.search
@@ -659,10 +669,20 @@ class _LeaderQuantity:
         bound = optimize_indices(s.D, self.name, engine=s.engine, deadline=s.budget.call(share),
                                  leaders=self.leaders)
         self.bound = replace(bound, proofs=_leader_proofs(s.D, self.name, bound, self.leaders))
+        self.ran = True
         s.charge(self.name, s.budget.now() - start)
         s.calls += 1
         s.report()
         return 1
+
+
+def _leader_start(D: Digraph, name: str, leaders: frozenset[int], engine: str) -> Bound:
+    """The bounds of ``name`` before any search: floor..n (n..n when L = V, by convention)."""
+    floor = 0 if name == "strong_r" else -1
+    lower = D.n if len(leaders) == D.n else floor
+    bound = Bound(name, lower, D.n, None, None, engine, 0.0,
+                  None if lower == D.n else "limit reached: proved bounds only")
+    return replace(bound, proofs=_leader_proofs(D, name, bound, leaders))
 
 
 def _leader_proofs(D: Digraph, name: str, bound: Bound, leaders: frozenset[int]) -> dict[str, str]:
@@ -694,12 +714,12 @@ def _wanted(only: Iterable[str] | None, leaders: bool) -> tuple[str, ...]:
     asked = [name.strip() for name in only if name.strip()]
     unknown = [name for name in asked if name not in MEASURED]
     if unknown:
-        raise InvalidParameter(f"unknown quantity {unknown[0]!r} in --only; choose from {', '.join(MEASURED)}")
+        raise InvalidParameter(f"only: unknown quantity {brief(unknown[0])}; choose from {', '.join(MEASURED)}")
     needs_leaders = [name for name in asked if name not in names]
     if needs_leaders:
-        raise InvalidParameter(f"{needs_leaders[0]} needs leaders (--leaders)")
+        raise InvalidParameter(f"{needs_leaders[0]} needs leaders")
     if not asked:
-        raise InvalidParameter("--only needs at least one quantity")
+        raise InvalidParameter("only needs at least one quantity")
     return tuple(name for name in MEASURED if name in asked)
 
 
@@ -835,7 +855,7 @@ def _snapshot(search: _Search, workers: dict[str, Any], wanted: Sequence[str]) -
             out[name] = ((r.lower - 1) // 2, (r.upper - 1) // 2)
         else:
             bound = workers[name].bound
-            out[name] = (bound.lower, bound.upper) if bound is not None else (-1 if name == "tlf_F" else 0, search.D.n)
+            out[name] = (bound.lower, bound.upper)
     return out
 
 
@@ -858,9 +878,7 @@ def _witness(D: Digraph, b: _Bounds, above: Property | None = None) -> tuple[Any
 def _final(search: _Search, workers: dict[str, Any], name: str) -> Bound:
     D, L = search.D, search.ledger
     if name in ("strong_r", "tlf_F"):
-        bound = workers[name].bound
-        assert bound is not None
-        return bound
+        return workers[name].bound
     if name == "F_local":
         r = _r_bounds(L)
         low, high = (r.lower - 1) // 2, (r.upper - 1) // 2

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Hashable
 
-from ..errors import InvalidParameter
+from ..errors import InvalidParameter, brief
 from ..graph import Digraph
 from ..io._common import INTEGER, read_text_file
 
@@ -111,7 +111,7 @@ class _Labels:
 
     def get(self, member: str, what: str, hint: bool = True) -> Hashable:
         if member not in self.by_text:
-            raise InvalidParameter(f"{what} names {member!r}, which is not a node of the graph"
+            raise InvalidParameter(f"{what} names {brief(member, 200)}, which is not a node of the graph"
                                    + (self._hint(member) if hint else ""))
         if member in self.ambiguous:
             raise InvalidParameter(f"{what}: {member!r} matches more than one node label "
@@ -133,10 +133,23 @@ def _range(labels: _Labels, token: str, what: str) -> list[Hashable]:
     """The members of ``a..b``, each checked; never more than n + 1 look-ups."""
     low, _, high = token.partition("..")
     if not (INTEGER.match(low.strip()) and INTEGER.match(high.strip())):
-        raise InvalidParameter(f"{what}: {token!r} is not an integer range such as 22..28")
-    a, b = int(low), int(high)
+        raise InvalidParameter(f"{what}: {brief(token)} is not an integer range such as 22..28")
+    # An end with more digits than any label's text is no node's text; the loop below stops at the
+    # first non-node anyway, so such an end is capped instead of being converted (int() of more than
+    # 4300 digits is a ValueError, and a long int is slow to build).
+    longest = max(map(len, labels.by_text), default=0) + 1
+    if len(low.strip().lstrip("+-")) > longest:
+        raise InvalidParameter(f"{what}: the range {brief(token)} starts at a number with "
+                               f"{len(low.strip())} characters, which is not a node of the graph")
+    a = int(low)
+    if len(high.strip().lstrip("+-")) > longest:
+        if high.strip().startswith("-"):
+            raise InvalidParameter(f"{what}: the range {brief(token)} is empty")
+        b = a + len(labels.by_text) + 1  # past every node: the loop stops at the first non-node
+    else:
+        b = int(high)
     if a > b:
-        raise InvalidParameter(f"{what}: the range {token!r} is empty")
+        raise InvalidParameter(f"{what}: the range {brief(token)} is empty")
     members: list[Hashable] = []
     # The labels are distinct, so at most n members can be nodes: the loop stops
     # at the first one that is not (by n + 1 steps at the latest), before any

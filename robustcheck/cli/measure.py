@@ -48,6 +48,11 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     only = args.only.split(",") if args.only is not None else None
     if only is not None and args.report is not None and "r" not in [name.strip() for name in only]:
         raise InvalidParameter("--report needs r among the --only quantities")
+    if only is not None and leaders is None:  # the library's message names no flag; this one does
+        needs = [name.strip() for name in only if name.strip() in ("strong_r", "tlf_F")]
+        if needs:
+            raise InvalidParameter(f"--only {needs[0]} needs leaders: give --leaders, or mark nodes with the "
+                                   "boolean attribute 'leader' in the file")
     D = loaded.digraph
     with progress_for(args, "measure", unit="step") as bar:
         last = {"activity": None}

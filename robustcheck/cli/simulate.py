@@ -8,7 +8,7 @@ import os
 import sys
 from typing import Any
 
-from ..errors import InvalidParameter
+from ..errors import InvalidParameter, brief
 from ..files import check_file_target, write_file
 from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, printable, stamp, warn
 
@@ -72,15 +72,15 @@ def parse_initial(D, text: str) -> Any:
     """``uniform:LOW,HIGH`` -> (low, high); a JSON file -> an array of n values."""
     import numpy as np
 
+    from ..simulate.wmsr import check_range
+
     if text.startswith("uniform"):
         _, _, rest = text.partition(":")
         try:
             low, high = (float(x) for x in (rest or "-25,25").split(","))
         except ValueError:
-            raise InvalidParameter(f"--init {text!r}: expected uniform:LOW,HIGH") from None
-        if not low <= high:
-            raise InvalidParameter(f"--init {text!r}: LOW must not exceed HIGH")
-        return (low, high)
+            raise InvalidParameter(f"--init {brief(text)}: expected uniform:LOW,HIGH") from None
+        return check_range(low, high, f"--init {brief(text)}")
     try:
         with open(text, encoding="utf-8") as handle:
             data = json.load(handle)
@@ -178,6 +178,7 @@ def format_simulation(sim) -> str:
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     from ..simulate import Reference, adversary_model, parse_behavior, simulate
+    from ..simulate.wmsr import check_seed, check_steps, check_tol
 
     loaded, leaders = load_from_args(args)
     D = loaded.digraph
@@ -186,10 +187,10 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         check_file_target(args.plot, args.force)
     if args.F < 0:
         raise InvalidParameter(f"-F must be >= 0, got {args.F}")
-    if args.steps < 0:
-        raise InvalidParameter(f"--steps must be >= 0, got {args.steps}")
-    if args.tol <= 0:
-        raise InvalidParameter(f"--tol must be positive, got {args.tol}")
+    # The library's own checks (robustcheck.simulate.wmsr), here naming the flags, before any work.
+    check_steps(D.n, args.steps, "--steps")
+    check_seed(args.seed, "--seed")
+    check_tol(args.tol, "--tol")
     behavior = parse_behavior(args.behavior)
     reference = Reference.parse(args.reference or "0:40")
     leader_idx = sorted(D.index[label] for label in (leaders or []))

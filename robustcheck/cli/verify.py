@@ -38,12 +38,31 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_report_arguments(p)
 
 
+#: The flag of each property parameter; the library's messages name the parameters as the API does.
+FLAGS = {"r": "-r", "s": "-s", "F": "-F", "S": "--set"}
+
+
+def check_flags(args: argparse.Namespace) -> None:
+    """Refuse a missing or superfluous -r, -s, -F or --set, naming the flag (leaders are handled in :func:`run`)."""
+    parameters = PROPERTIES[args.property].parameters
+    given = {"r": args.r, "s": args.s, "F": args.F, "S": args.set}
+    takes = ", ".join(FLAGS.get(k, "--leaders") for k in parameters)
+    for key, flag in FLAGS.items():
+        if key in parameters and given[key] is None:
+            raise InvalidParameter(f"property {args.property} needs {flag} ({key})")
+        if key not in parameters and given[key] is not None:
+            raise InvalidParameter(f"property {args.property} does not take {flag}; it takes {takes}")
+    if args.workers is not None and args.workers < 1:
+        raise InvalidParameter(f"--workers must be at least 1 (got {args.workers})")
+
+
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     check_report_target(args)  # refuse an occupied --report directory before the search, not after
     D = loaded.digraph
     check_replay_arguments(args)
     with about_file(loaded.path):
+        check_flags(args)
         S = parse_labels(D, args.set, "--set") if args.set is not None else None
         if "leaders" not in PROPERTIES[args.property].parameters:
             given = "--leaders" if args.leaders is not None else "--leaders-file" if args.leaders_file else None

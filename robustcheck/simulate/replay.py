@@ -54,7 +54,8 @@ from ..properties import LeaderProperty, PairProperty, RReachable, RSRobust, TLF
 from ..result import Result, Verdict
 from .adversaries import Behavior
 from .weights import ArcWeights
-from .wmsr import Reference, Simulation, simulate, trajectory_dict
+from .wmsr import MAX_VALUES, Reference, Simulation, simulate, trajectory_dict
+from .wmsr import check_steps as wmsr_check_steps
 
 __all__ = ["Attack", "Replay", "plan_attack", "replay", "synthesise_adversaries", "check_steps", "LOW", "HIGH",
            "REFERENCE", "NO_ATTACK", "MAX_VALUES"]
@@ -64,24 +65,15 @@ LOW, HIGH, REFERENCE = -10.0, 10.0, 20.0
 NO_ATTACK = "the sufficient condition fails, but no constant F-local attack exists"
 _RELATIVE = 1e-9
 
-#: The most values a replay records: (steps + 1) x n, 8 bytes each (160 MB).
-MAX_VALUES = 20_000_000
-
-
 def check_steps(D: Digraph | None, steps: int) -> None:
     """Refuse a number of replay steps below 1, or one whose trajectory would not fit :data:`MAX_VALUES`.
 
     The simulation keeps every agent's value at every step, so the limit is
     checked against the graph's n (against n = 1 when ``D`` is None) before
-    anything is allocated.
+    anything is allocated; the rule is :func:`robustcheck.simulate.wmsr.check_steps`,
+    the one :func:`~robustcheck.simulate.wmsr.simulate` applies.
     """
-    if steps < 1:
-        raise InvalidParameter(f"--steps must be >= 1, got {steps}")
-    n = D.n if D is not None else 1
-    if (steps + 1) * n > MAX_VALUES:
-        raise InvalidParameter(f"--steps {steps} is too many for {n} agent{'s' if n != 1 else ''}: a replay keeps "
-                               f"(steps + 1) x n values, at most {MAX_VALUES:,} (so at most "
-                               f"{MAX_VALUES // n - 1:,} steps here)")
+    wmsr_check_steps(D.n if D is not None else 1, steps, "--steps", least=1)
 
 
 @dataclass(frozen=True)

@@ -49,12 +49,13 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidParameter
+from ..errors import InvalidParameter, brief
 from ..graph import Digraph
 from .adversaries import Behavior, adversary_model
 from .weights import ArcWeights
 
-__all__ = ["Reference", "Simulation", "Measurements", "simulate", "wmsr_step", "random_weights",
+__all__ = ["MAX_VALUES", "check_steps", "check_seed", "check_tol", "check_range",
+           "Reference", "Simulation", "Measurements", "simulate", "wmsr_step", "random_weights",
            "uniform_initial", "HULL_SLACK"]
 
 #: Relative slack of the hull check, for floating-point rounding.
@@ -166,6 +167,63 @@ class Simulation:
 
     def role(self, i: int) -> str:
         return "adversary" if i in self.adversaries else "leader" if i in self.leaders else "normal"
+
+
+#: The most values one run records: (steps + 1) x n, 8 bytes each (160 MB). simulate and replay both
+#: keep every agent's value at every step, so both refuse a longer run before allocating it.
+MAX_VALUES = 20_000_000
+
+
+def check_steps(n: int, steps: Any, name: str = "steps", least: int = 0) -> int:
+    """``steps`` if it is an integer >= ``least`` whose (steps + 1) x n values fit :data:`MAX_VALUES`.
+
+    The one bound on the length of a run, for :func:`simulate` and the
+    replay; ``name`` is how the message names the parameter (``--steps`` on
+    the command line).
+    """
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)):
+        raise InvalidParameter(f"{name} must be an integer, got {brief(steps)}")
+    if steps < least:
+        raise InvalidParameter(f"{name} must be >= {least}, got {steps}")
+    n = max(n, 1)
+    if (steps + 1) * n > MAX_VALUES:
+        raise InvalidParameter(f"{name} {steps} is too many for {n} agent{'s' if n != 1 else ''}: a run keeps "
+                               f"(steps + 1) x n values, at most {MAX_VALUES:,} (so at most "
+                               f"{MAX_VALUES // n - 1:,} steps here)")
+    return int(steps)
+
+
+def check_seed(seed: Any, name: str = "seed") -> int:
+    """``seed`` if it is a non-negative integer (what numpy's SeedSequence takes)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidParameter(f"{name} must be a non-negative integer, got {brief(seed)}")
+    return int(seed)
+
+
+def check_tol(tol: Any, name: str = "tol") -> float:
+    """``tol`` if it is a finite positive number (nan and inf say nothing about convergence)."""
+    try:
+        value = float(tol)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidParameter(f"{name} must be a positive number, got {brief(tol)}") from None
+    if not (np.isfinite(value) and value > 0):
+        raise InvalidParameter(f"{name} must be a finite positive number, got {brief(tol)}")
+    return value
+
+
+def check_range(low: Any, high: Any, name: str = "initial") -> tuple[float, float]:
+    """(low, high) for uniform initial values: finite, low <= high, and high - low finite too."""
+    try:
+        a, b = float(low), float(high)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidParameter(f"{name}: LOW and HIGH must be numbers, got {brief(low)}, {brief(high)}") from None
+    if not (np.isfinite(a) and np.isfinite(b)):
+        raise InvalidParameter(f"{name}: LOW and HIGH must be finite, got {a:g}, {b:g}")
+    if not a <= b:
+        raise InvalidParameter(f"{name}: LOW must not exceed HIGH, got {a:g}, {b:g}")
+    if not np.isfinite(b - a):
+        raise InvalidParameter(f"{name}: HIGH - LOW must be a finite number, got {a:g}, {b:g}")
+    return a, b
 
 
 def uniform_initial(n: int, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
@@ -340,8 +398,11 @@ def simulate(
     behavior = behavior or Behavior("constant", {"value": 100.0})
     if F < 0:
         raise InvalidParameter(f"F must be >= 0, got {F}")
-    if steps < 0:
-        raise InvalidParameter(f"steps must be >= 0, got {steps}")
+    steps = check_steps(n, steps)
+    seed = check_seed(seed)
+    tol = check_tol(tol)
+    if isinstance(initial, tuple):
+        initial = check_range(*initial)
     normal = [i for i in range(n) if i not in L and i not in A]
     if not normal:
         raise InvalidParameter("every agent is a leader or an adversary: there is no normal agent to simulate")
