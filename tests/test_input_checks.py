@@ -217,3 +217,55 @@ def test_replay_bound_is_the_simulators_bound():
         replay_module.check_steps(D, limit + 1)
     with pytest.raises(InvalidParameter, match="too many"):
         simulate(D, 0, steps=limit + 1)
+
+
+# -- item 2: no bound weaker than what the call proved ---------------------------------------------------
+
+def _limit_stub(calls):
+    """An s*(r) optimizer that always hits its limit (proves nothing), recording its keyword arguments."""
+    from robustcheck.engines import Extremum
+
+    def optimizer(D, deadline, **kwargs):
+        calls.append(kwargs)
+        return Extremum(0, D.n, None, {"stub": True})
+    return optimizer
+
+
+@pytest.mark.parametrize("engine", ["portfolio", "exhaustive"])
+def test_rs_robustness_under_a_limit_keeps_the_r_robustness_it_proved(monkeypatch, engine):
+    """docs/definitions.md, *(r,s) versus r*, 3: s*(r) >= 1 iff D is r-robust; an optimizer that hits its
+    limit (here a stub) no longer leaves lower = 0 where the same call proved r-robustness."""
+    from robustcheck.engines import get_engine
+
+    calls: list = []
+    chosen = get_engine(engine)
+    monkeypatch.setitem(chosen.optimizers, "s", _limit_stub(calls))
+    K5 = nx.complete_graph(5, nx.DiGraph)  # r(K5) = 3
+    bound = rc.rs_robustness(K5, 3, engine=engine, time_limit=30)
+    assert calls and (bound.lower, bound.upper) == (1, 5) and bound.note
+    # The optimizers that can use the proof get it (portfolio and pb skip the r-robustness question).
+    assert calls[-1].get("lower") == (1 if "s" in chosen.takes_lower else None)
+
+
+def test_rs_robustness_under_a_limit_answers_zero_when_not_r_robust(monkeypatch):
+    from robustcheck.engines import get_engine
+
+    calls: list = []
+    monkeypatch.setitem(get_engine("portfolio").optimizers, "s", _limit_stub(calls))
+    C6 = nx.cycle_graph(6, nx.DiGraph)  # 1-robust, not 2-robust
+    bound = rc.rs_robustness(C6, 2, engine="portfolio", time_limit=30)
+    assert (bound.lower, bound.upper) == (0, 0) and not calls  # decided before any descent
+    assert bound.witness_params == {"r": 2, "s": 1} and set(bound.witness) == {"S1", "S2"}
+
+
+def test_measure_passes_its_proof_of_r_to_the_s_optimizer(monkeypatch):
+    """measure proved r(D) = R exactly, so s*(R) >= 1 whatever the optimizer managed."""
+    from robustcheck.engines import get_engine
+
+    calls: list = []
+    exhaustive = get_engine("exhaustive")
+    monkeypatch.setitem(exhaustive.optimizers, "s", _limit_stub(calls))
+    monkeypatch.setattr(exhaustive, "takes_lower", {"s"})  # as pb and portfolio do
+    m = rc.measure(nx.complete_graph(5, nx.DiGraph), time_limit=30, only=["s"])
+    assert calls and calls[-1]["lower"] == 1 and calls[-1]["r"] == 3
+    assert m.values["s"].lower >= 1

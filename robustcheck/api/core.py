@@ -22,13 +22,14 @@ else". ``shrink=False`` keeps the engine's own pair.
 from __future__ import annotations
 
 from collections.abc import Hashable, Iterable
+from dataclasses import replace
 from typing import Any
 
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
 from ..errors import InternalError, InvalidParameter, brief
 from ..graph import Digraph, as_digraph
-from ..properties import PairProperty, Property, Quantity, make_property, quantity
+from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Result, Verdict
 
 __all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for"]
@@ -176,12 +177,50 @@ def _bisect(D: Digraph, engine_name: str, q: Quantity, deadline: Deadline, low: 
     return Extremum(low, high, witness, {"method": "bisection over decisions"})
 
 
+#: The share of a time limit that the question "is D r-robust?" may take before an s*(r) search.
+R_ROBUST_SHARE = 0.5
+
+
+def _r_robust_first(D: Digraph, engine: str, r: int, deadline: Deadline, parallel: Parallel | None
+                    ) -> tuple[int, Extremum | None]:
+    """Before s*(r) under a time limit: decide r-robustness, the level s = 1 (docs/definitions.md,
+    *(r,s) versus r*, 3), with at most :data:`R_ROBUST_SHARE` of the time left.
+
+    Returns (the proved lower bound on s*(r), and the exact answer when D is
+    not r-robust: s*(r) = 0 with the re-checked pair). The optimizers that
+    descend from s = n ask this question last, so a limit used to leave
+    lower = 0 even where r-robustness is quick to prove.
+    """
+    prop = RRobust(r=r)
+    chosen = resolve_engine(engine, D, prop)
+    if engine == "auto" and RRobust not in chosen.parallel:
+        parallel = None
+    remaining = deadline.remaining()
+    cap = None if remaining is None else R_ROBUST_SHARE * remaining
+    search = chosen.decide(D, prop, Deadline(cap), parallel)
+    prop.check(D, search.status, search.witness)
+    if search.status == "none":
+        return 1, None
+    if search.status == "violation":
+        return 0, Extremum(0, 0, search.witness, {"r_robust": "violation"}, engine=search.engine or chosen.name)
+    return 0, None
+
+
 def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: Deadline | None = None,
-                     shrink: bool = True, parallel: Parallel | None = None, **fixed: Any) -> Bound:
+                     shrink: bool = True, parallel: Parallel | None = None, lower: int | None = None,
+                     **fixed: Any) -> Bound:
     """:func:`optimize` with its fixed parameters already validated (``leaders`` as node indices).
 
     The pair witness one level up is shrunk (module docstring) unless ``shrink`` is false;
     ``parallel`` as for :func:`decide`.
+
+    ``lower``: a lower bound the caller proved. No bound returned is weaker
+    than what is proved in the call: the lower end is at least ``lower``
+    whatever the engine's optimizer reports (which gets ``lower`` too where
+    it can use it), and for s*(r) under a time limit without ``lower``,
+    r-robustness (s*(r) >= 1) is decided first, so that a limit in the
+    optimizer's descent from s = n cannot leave lower = 0 where it was
+    provable.
     """
     q = quantity(name)
     deadline = deadline or Deadline(None)
@@ -189,11 +228,22 @@ def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: D
     if engine == "auto" and q.name not in chosen.parallel:
         parallel = None  # as in decide
     maximum = q.maximum(D.n)
+    proved = q.minimum if lower is None else max(q.minimum, lower)
     start = deadline.elapsed()
-    if q.name in chosen.optimizers:
-        ext = chosen.optimize(q.name, D, deadline, parallel, **fixed)
+    ext: Extremum | None = None
+    if (q.name == "s" and proved < 1 and fixed.get("r", 0) >= 1 and D.n >= 2
+            and deadline.remaining() is not None):
+        proved, ext = _r_robust_first(D, engine, fixed["r"], deadline, parallel)
+    if ext is not None:
+        pass  # not r-robust: s*(r) = 0, with its pair
+    elif q.name in chosen.optimizers:
+        ext = chosen.optimize(q.name, D, deadline, parallel, lower=proved if proved > q.minimum else None, **fixed)
     else:
-        ext = _bisect(D, chosen.name, q, deadline, q.minimum, maximum, fixed, parallel)
+        ext = _bisect(D, chosen.name, q, deadline, proved, maximum, fixed, parallel)
+    if ext.lower < proved:
+        if ext.upper < proved:
+            raise InternalError(f"engine {chosen.name} bounded {q.name} by {ext.upper}, below the proved {proved}")
+        ext = replace(ext, lower=proved)
     seconds = deadline.elapsed() - start
     if not q.minimum <= ext.lower <= ext.upper <= maximum:
         raise InternalError(f"engine {chosen.name} returned impossible bounds {ext.lower}..{ext.upper} for {q.name}")

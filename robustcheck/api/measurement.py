@@ -598,7 +598,9 @@ class _SLadder(_Ladder):
             return False
         s.report("s: exhaustive optimizer")
         start = s.budget.now()
-        bound = optimize_indices(s.D, "s", engine=s.engine, deadline=deadline, shrink=False, r=R)
+        # R = r(D) is exact, so D is R-robust, s*(R) >= 1: the optimizer gets that proof (docstring, 7).
+        bound = optimize_indices(s.D, "s", engine=s.engine, deadline=deadline, shrink=False, r=R,
+                                 lower=1 if R >= 1 and s.D.n >= 2 else None)
         s.calls += 1
         s.charge("s", s.budget.now() - start)
         s.engines["s"] = bound.engine

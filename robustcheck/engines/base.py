@@ -136,6 +136,8 @@ class Engine:
         self.optimizers: dict[str, Optimizer] = {}
         #: The deciders (by property type) and optimizers (by quantity) that take ``parallel=``.
         self.parallel: set[type[Property] | str] = set()
+        #: The optimizers (by quantity) that take ``lower=``, a bound the caller proved.
+        self.takes_lower: set[str] = set()
 
     def decider(self, *property_types: type[Property], parallel: bool = False) -> Callable[[Decider], Decider]:
         """Decorator registering ``func(D, prop, deadline) -> Search`` for the given property types.
@@ -153,12 +155,17 @@ class Engine:
             return func
         return register
 
-    def optimizer(self, quantity: str, parallel: bool = False) -> Callable[[Optimizer], Optimizer]:
+    def optimizer(self, quantity: str, parallel: bool = False, lower: bool = False
+                  ) -> Callable[[Optimizer], Optimizer]:
         """Decorator registering ``func(D, deadline, **fixed) -> Extremum`` for a quantity.
 
         Quantities (:data:`robustcheck.properties.QUANTITIES`): ``r`` (r(D)),
         ``s`` (s*(r), fixed ``r``), ``strong_r`` and ``tlf_F`` (fixed
         ``leaders``, as indices). ``parallel`` as for :meth:`decider`.
+        ``lower``: the function also takes ``lower=``, a bound the caller
+        proved, and may skip the questions below it. Whether or not it does,
+        the front end never reports a lower bound below what it proved
+        (:func:`robustcheck.api.core.optimize_indices`).
         """
         if quantity not in QUANTITIES:
             raise ValueError(f"unknown quantity {quantity!r}")
@@ -169,6 +176,8 @@ class Engine:
             self.optimizers[quantity] = func
             if parallel:
                 self.parallel.add(quantity)
+            if lower:
+                self.takes_lower.add(quantity)
             return func
         return register
 
@@ -189,9 +198,15 @@ class Engine:
         return func(D, prop, deadline, parallel=parallel)
 
     def optimize(self, name: str, D: Digraph, deadline: Deadline, parallel: Parallel | None = None,
-                 **fixed: Any) -> Extremum:
-        """Run the optimizer for quantity ``name``; ``parallel`` as for :meth:`decide`."""
+                 lower: int | None = None, **fixed: Any) -> Extremum:
+        """Run the optimizer for quantity ``name``; ``parallel`` as for :meth:`decide`.
+
+        ``lower`` (a bound the caller proved) reaches only optimizers
+        registered to take it; the caller applies it to the result either way.
+        """
         func = self.optimizers[name]
+        if lower is not None and name in self.takes_lower:
+            fixed = {**fixed, "lower": lower}
         if parallel is None or not parallel.splits:
             return func(D, deadline, **fixed)
         if name not in self.parallel:

@@ -482,4 +482,4 @@ def with_options(opts: Options, **changes: Any) -> Options:
 ENGINE.decider(RRobust, parallel=True)(decide_r_robust)
 ENGINE.decider(RSRobust, parallel=True)(decide_rs_robust)
 ENGINE.optimizer("r", parallel=True)(robustness)
-ENGINE.optimizer("s", parallel=True)(s_star)
+ENGINE.optimizer("s", parallel=True, lower=True)(s_star)

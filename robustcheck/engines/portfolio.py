@@ -409,7 +409,7 @@ def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: 
 ENGINE.decider(RRobust, parallel=True)(decide_r_robust)
 ENGINE.decider(RSRobust, parallel=True)(decide_rs_robust)
 ENGINE.optimizer("r", parallel=True)(robustness)
-ENGINE.optimizer("s", parallel=True)(s_star)
+ENGINE.optimizer("s", parallel=True, lower=True)(s_star)
 
 
 # -- where the local search of engines/heuristics.py pays (the first upper bound on r(D)) ---------
