@@ -269,3 +269,92 @@ def test_measure_passes_its_proof_of_r_to_the_s_optimizer(monkeypatch):
     m = rc.measure(nx.complete_graph(5, nx.DiGraph), time_limit=30, only=["s"])
     assert calls and calls[-1]["lower"] == 1 and calls[-1]["r"] == 3
     assert m.values["s"].lower >= 1
+
+
+# -- item 20: every line of text output goes through printable ---------------------------------------------
+
+HOSTILE = ["a\x1b[2J", "b\x07", "c\x00", "d\r", "e\nverdict: HOLDS", "f\x1b]0;t\x07"]
+
+
+def _controls(text: str) -> list[str]:
+    """Control characters other than the line feeds the CLI writes itself."""
+    import unicodedata
+
+    return [c for c in text if c != "\n" and unicodedata.category(c) in ("Cc", "Cf", "Zl", "Zp")]
+
+
+@pytest.fixture
+def hostile_cycle(tmp_path):
+    """An undirected 6-cycle (1-robust, not 2-robust) whose labels are ESC, BEL, NUL, CR and LF sequences;
+    the first two are leaders (the file's 'leader' attribute)."""
+    import json
+
+    nodes = [{"id": label, "leader": i < 2} for i, label in enumerate(HOSTILE)]
+    edges = [{"source": HOSTILE[i], "target": HOSTILE[(i + 1) % 6]} for i in range(6)]
+    path = tmp_path / "hostile.json"
+    path.write_text(json.dumps({"directed": False, "nodes": nodes, "edges": edges}))
+    return path
+
+
+def test_no_text_command_prints_a_control_character_from_a_label(cli, hostile_cycle, tmp_path):
+    graph = str(hostile_cycle)
+    runs = {
+        "verify": cli("verify", graph, "--property", "r-robust", "-r", "2"),
+        "verify strong": cli("verify", graph, "--property", "strong", "-r", "1"),
+        "measure": cli("measure", graph),
+        "leaders": cli("leaders", graph, "--property", "strong", "-r", "2"),
+        "repair": cli("repair", graph, "--property", "r-robust", "-r", "2"),
+        "repair strong": cli("repair", graph, "--property", "strong", "-r", "2"),
+        "simulate": cli("simulate", graph, "-F", "0", "--steps", "5", "--adversaries", HOSTILE[2]),
+        "bad label": cli("verify", graph, "--property", "r-reachable", "-r", "1", "--set", "zz\x1b[2J\x00\r\n"),
+    }
+    saved = tmp_path / "r.json"
+    saved.write_text(cli("verify", graph, "--property", "r-robust", "-r", "2", "--json").out)
+    runs["replay"] = cli("replay", str(saved), "--steps", "5")
+    for name, res in runs.items():
+        assert res.code in (0, 1, 2, 3), (name, res.code, res.err)
+        assert not _controls(res.out) and not _controls(res.err), (name, res.out, res.err)
+        lines = res.out.splitlines() + res.err.splitlines()
+        assert sum(line.startswith("verdict:") for line in lines) <= 1, (name, res.out)  # only the CLI's own
+    assert "verdict: FAILS" in runs["verify"].out and "verdict: HOLDS" not in runs["verify"].out.replace(
+        "\\x0averdict: HOLDS", "")
+    # The labels are there, escaped: the fake verdict is inside the line of its label.
+    assert "e\\x0averdict: HOLDS" in runs["verify"].out and "a\\x1b[2J" in runs["verify"].out
+    assert "\\x1b" in runs["repair"].out and "\\x1b" in runs["measure"].out and "\\x07" in runs["leaders"].out
+
+
+def test_the_one_text_writer_refuses_text_not_built_line_by_line(capsys):
+    from robustcheck.cli._common import say, text_lines, write_text
+
+    with pytest.raises(TypeError):
+        write_text("verdict: HOLDS\n")  # type: ignore[arg-type]
+    with pytest.raises(TypeError):
+        write_text(text_lines(["a"]) + "b\n")  # joined to a str: a plain str again
+    write_text(text_lines(["x\x1by", "two\nlines"]))
+    say("\x07bell", err=True)
+    out, err = capsys.readouterr()
+    assert out == "x\\x1by\ntwo\\x0alines\n" and err == "\\x07bell\n"
+
+
+def test_no_cli_module_writes_to_the_terminal_but_through_the_one_writer():
+    """Structural: outside cli/_common.py (the writer, emit_json) nothing in robustcheck/cli calls print()
+    or writes to sys.stdout / sys.stderr, so no new line of text can bypass printable."""
+    import ast
+    from pathlib import Path
+
+    import robustcheck.cli as package
+
+    offenders = []
+    for path in sorted(Path(package.__file__).parent.glob("*.py")):
+        if path.name == "_common.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.Call):
+                continue
+            func = node.func
+            if isinstance(func, ast.Name) and func.id == "print":
+                offenders.append(f"{path.name}:{node.lineno} print()")
+            elif (isinstance(func, ast.Attribute) and func.attr == "write" and isinstance(func.value, ast.Attribute)
+                  and func.value.attr in ("stdout", "stderr")):
+                offenders.append(f"{path.name}:{node.lineno} sys.{func.value.attr}.write")
+    assert not offenders, offenders

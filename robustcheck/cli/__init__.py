@@ -22,7 +22,7 @@ import os
 import sys
 
 from ..errors import InternalError, RobustcheckError
-from ._common import ArgumentParser, emit_json, printable
+from ._common import ArgumentParser, emit_json, say
 
 __all__ = ["main", "COMMANDS", "late_error"]
 
@@ -69,19 +69,19 @@ def main(argv: list[str] | None = None) -> int:
     try:
         status = module.run(args, argv)
         for error in getattr(args, "late_errors", []):
-            print(f"robustcheck {args.command}: error: {printable(error)}", file=sys.stderr)
+            say(f"robustcheck {args.command}: error: {error}", err=True)
             status = 2
         return status
     except InternalError as error:
-        print(f"robustcheck: internal error (a bug, please report it): {printable(error)}", file=sys.stderr)
+        say(f"robustcheck: internal error (a bug, please report it): {error}", err=True)
         return 70
     except RobustcheckError as error:
-        print(f"robustcheck {args.command}: error: {printable(error)}", file=sys.stderr)
+        say(f"robustcheck {args.command}: error: {error}", err=True)
         if getattr(args, "json", False):
             emit_json({"error": str(error), "exit": 2})
         return 2
     except KeyboardInterrupt:
-        print("robustcheck: interrupted", file=sys.stderr)
+        say("robustcheck: interrupted", err=True)
         if getattr(args, "json", False):
             emit_json({"error": "interrupted", "exit": 130})
         return 130

@@ -14,14 +14,14 @@ import re
 import shlex
 import sys
 import unicodedata
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from typing import Any, TypeVar
 
 from ..errors import EngineUnavailable, InvalidParameter
 
 __all__ = ["ArgumentParser", "add_graph_arguments", "add_quiet_argument", "load_from_args", "emit_json", "warn",
-           "hint", "printable", "printable_set", "printable_text", "command_line", "parse_labels", "time_limit", "delimiter",
+           "hint", "Text", "text_lines", "write_text", "say", "printable", "printable_set", "printable_text", "command_line", "parse_labels", "time_limit", "delimiter",
            "about_file", "stamp"]
 
 T = TypeVar("T")
@@ -74,6 +74,49 @@ def printable(value: object, *, newlines: bool = False) -> str:
     return "".join(out)
 
 
+class Text(str):
+    """Text output assembled by :func:`text_lines`, every line of it made printable.
+
+    :func:`write_text`, the command line's one writer of text, takes nothing
+    else, so no line reaches a terminal without :func:`printable`: a label
+    with ESC, BEL, NUL, CR or LF in it shows those as escapes and cannot
+    start a line of its own (a fake ``verdict: HOLDS``). A ``Text`` joined to
+    another string is a plain ``str`` again, and refused.
+    """
+
+    __slots__ = ()
+
+
+def text_lines(lines: Iterable[object]) -> Text:
+    """The one way the command line's text is assembled: each item is one line, through :func:`printable`.
+
+    A line break inside an item is escaped like any other control
+    character; the only line feeds in the result are the ones written here.
+
+    >>> text_lines(["verdict: FAILS", "label a\nverdict: HOLDS"])
+    'verdict: FAILS\nlabel a\\x0averdict: HOLDS\n'
+    """
+    return Text("".join(printable(line) + "\n" for line in lines))
+
+
+def write_text(*texts: Text, err: bool = False) -> None:
+    """Write ``texts`` (from :func:`text_lines`) to stdout, or to stderr with ``err``.
+
+    Raises TypeError for a plain ``str``: text output must be built line by
+    line with :func:`text_lines` (or written with :func:`say`).
+    """
+    stream = sys.stderr if err else sys.stdout
+    for text in texts:
+        if not isinstance(text, Text):
+            raise TypeError("write_text takes the Text of text_lines(...), not a plain string")
+        stream.write(text)
+
+
+def say(*lines: object, err: bool = False) -> None:
+    """Write each of ``lines`` as one line of text output (stdout; stderr with ``err``)."""
+    write_text(text_lines(lines), err=err)
+
+
 def printable_text(text: str) -> str:
     """A multi-line text robustcheck wrote (its line breaks kept), with any other hidden character escaped."""
     return printable(text, newlines=True)
@@ -101,7 +144,8 @@ class ArgumentParser(argparse.ArgumentParser):
         if "--json" in self._arguments:
             # Same shape as the error object of robustcheck.cli.main.
             emit_json({"error": problem, "exit": 2})
-        self.exit(2, f"{self.prog}: error: {problem}\n")
+        say(f"{self.prog}: error: {problem}", err=True)
+        self.exit(2)
 
 
 def printable_set(labels: Any) -> str:
@@ -110,7 +154,7 @@ def printable_set(labels: Any) -> str:
 
 
 def warn(message: str) -> None:
-    print(f"robustcheck: warning: {printable(message)}", file=sys.stderr)
+    say(f"robustcheck: warning: {message}", err=True)
 
 
 def emit_json(obj: Any) -> None:
@@ -185,7 +229,7 @@ def parse_labels(D, text: str, what: str) -> list:
 def hint(args: argparse.Namespace, message: str) -> None:
     """A hint on stderr, in text mode only: never with --json or --quiet."""
     if not getattr(args, "json", False) and not getattr(args, "quiet", False):
-        print(f"robustcheck: hint: {message}", file=sys.stderr)
+        say(f"robustcheck: hint: {message}", err=True)
 
 
 def load_from_args(args: argparse.Namespace):

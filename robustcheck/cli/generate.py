@@ -6,7 +6,7 @@ import argparse
 import json
 
 from ..errors import InvalidParameter
-from ._common import command_line, emit_json, parse_labels, printable
+from ._common import command_line, emit_json, parse_labels, say
 
 #: Options each family needs (argparse dest names); ``undirected`` is optional where listed.
 _NEEDS = {
@@ -77,7 +77,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         if args.json:
             emit_json({"written": paths})
         else:
-            print(f"wrote {len(paths)} instance files under {printable(args.output)}")
+            say(f"wrote {len(paths)} instance files under {args.output}")
         return 0
     D = build(args.family, **_params(args))
     leaders = parse_labels(D, args.leaders, "--leaders") if args.leaders is not None else None
@@ -101,6 +101,6 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         emit_json(summary)
     else:
         kind = "arcs" if D.directed else "edges"
-        print(printable(f"wrote {args.output}: {args.family}, {D.n} nodes, {D.edge_count} {kind}"
-                        + (f", leaders {leaders}" if leaders is not None else "")))
+        say(f"wrote {args.output}: {args.family}, {D.n} nodes, {D.edge_count} {kind}"
+            + (f", leaders {leaders}" if leaders is not None else ""))
     return 0

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from ..errors import InvalidParameter
 from ..leaders import LeaderDesign, minimum_leaders
 from ..properties import PROPERTIES
 from ._common import (
+    Text,
     add_graph_arguments,
     emit_json,
     load_from_args,
@@ -16,8 +16,10 @@ from ._common import (
     printable,
     printable_set,
     stamp,
+    text_lines,
     time_limit,
     warn,
+    write_text,
 )
 
 __all__ = ["add_parser", "run", "format_design", "EXIT_STATUS"]
@@ -46,7 +48,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 
-def format_design(design: LeaderDesign) -> str:
+def format_design(design: LeaderDesign) -> Text:
     """The text report of a leader design."""
     g = design.graph
     p = design.params
@@ -62,7 +64,7 @@ def format_design(design: LeaderDesign) -> str:
         lines.append("status: INFEASIBLE  (no allowed leader set works)")
         lines.append(f"proof: with every allowed node a leader, C = {printable_set(design.counterexample)} is still a "
                      "counterexample, and fewer leaders only make it worse")
-        return "\n".join(lines) + "\n"
+        return text_lines(lines)
     assert design.leaders is not None and design.certificate is not None  # only infeasible has none
     size = len(design.leaders)
     if design.status == "optimal":
@@ -75,7 +77,7 @@ def format_design(design: LeaderDesign) -> str:
     lines.append(f"lower bound: {design.stats.get('lower bound proof')}")
     if design.greedy is not None:
         lines.append(f"greedy: {printable_set(design.greedy['leaders'])} (size {design.greedy['size']}; an upper bound only)")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -95,5 +97,5 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json(design.to_dict())
     else:
-        sys.stdout.write(format_design(design))
+        write_text(format_design(design))
     return EXIT_STATUS[design.status]

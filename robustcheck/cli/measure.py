@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from ..api import measure
 from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
+from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit, write_text
 from .progress import progress_for
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
@@ -71,6 +70,6 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json(result.to_dict())
     else:
-        sys.stdout.write(format_measurement(result))
+        write_text(format_measurement(result))
     # 3, as for verify, when a limit left any value as bounds only.
     return 0 if all(b.exact for b in result.values.values()) else 3

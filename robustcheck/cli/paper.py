@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from ._common import emit_json, printable
+from ._common import emit_json, say
 
 __all__ = ["add_parser", "run"]
 
@@ -31,5 +30,5 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         emit_json({"out": args.out, "files": written})
     else:
         for path in written:
-            sys.stdout.write(f"wrote {printable(path)}\n")
+            say(f"wrote {path}")
     return 0

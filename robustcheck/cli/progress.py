@@ -84,14 +84,18 @@ class Progress:
     def status(self, text: str) -> None:
         """Live text after the bar, e.g. the current bounds of a measurement."""
         if self.enabled:
-            self._bar.set_postfix_str(text, refresh=True)
+            from ._common import printable
+
+            self._bar.set_postfix_str(printable(text), refresh=True)
 
     def write(self, message: str) -> None:
         """Print a line on stderr above the bar (or plainly, when there is no bar)."""
+        from ._common import printable, say
+
         if self.enabled:
-            self._bar.write(message, file=sys.stderr)
+            self._bar.write(printable(message), file=sys.stderr)
         else:
-            print(message, file=sys.stderr)
+            say(message, err=True)
 
     def close(self) -> None:
         self._bar.close()

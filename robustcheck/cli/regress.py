@@ -11,10 +11,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 
 from ..engines import ENGINE_NAMES
-from ._common import add_quiet_argument, command_line, emit_json, printable, time_limit, warn
+from ._common import (
+    Text,
+    add_quiet_argument,
+    command_line,
+    emit_json,
+    printable,
+    say,
+    text_lines,
+    time_limit,
+    warn,
+    write_text,
+)
 from .progress import progress_for
 
 __all__ = ["add_parser", "run", "format_table", "add_executor_arguments", "not_instances_note"]
@@ -48,7 +58,7 @@ def _short(value, limit: int = 70) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def format_table(outcomes) -> str:
+def format_table(outcomes) -> Text:
     """The summary table: one row per check."""
     rows = [("status", "instance", "check", "expected", "found", "engine", "seconds")]
     for o in outcomes:
@@ -58,10 +68,10 @@ def format_table(outcomes) -> str:
     cells = [[printable(cell) for cell in row] for row in rows]
     widths = [max(len(row[c]) for row in cells) for c in range(len(cells[0]))]
     lines = ["  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip() for row in cells]
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
-def format_problems(outcomes) -> str:
+def format_problems(outcomes) -> Text:
     lines = []
     for o in outcomes:
         if o.status == "mismatch" and o.found == "internal error":
@@ -71,7 +81,7 @@ def format_problems(outcomes) -> str:
                          f"(engine {o.engine}); certificate: {json.dumps(o.certificate, default=str)}")
         elif o.status in ("error", "unknown"):
             lines.append(f"{o.status.upper()} {o.instance} [{o.id}] {o.check}: {o.message}")
-    return "".join(printable(line) + "\n" for line in lines)
+    return text_lines(lines)
 
 
 def not_instances_note(paths: list[str], named: list[str]) -> tuple[list[str], str | None]:
@@ -109,7 +119,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     for message in warnings:
         warn(message)
     if summary is not None and not args.quiet:
-        print(f"robustcheck: note: {summary}", file=sys.stderr)
+        say(f"robustcheck: note: {summary}", err=True)
     with progress_for(args, "regress", unit="check") as bar:
         with open_executor(args.workers, args.dask) as executor:
             outcomes = run_regression(discovered, executor, engine=args.engine, time_limit=args.time_limit,
@@ -122,9 +132,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
                    "not_instances": discovered.plain_graphs,
                    "checks": [o.to_dict() for o in outcomes]})
         return status
-    sys.stdout.write(format_table(outcomes))
-    sys.stdout.write(format_problems(outcomes))
+    write_text(format_table(outcomes), format_problems(outcomes))
     files = len({o.instance for o in outcomes})
-    sys.stdout.write(f"{len(outcomes)} checks in {files} files: {counts['pass']} pass, {counts['mismatch']} mismatch, "
-                     f"{counts['unknown']} unknown, {counts['error']} error\n")
+    say(f"{len(outcomes)} checks in {files} files: {counts['pass']} pass, {counts['mismatch']} mismatch, "
+        f"{counts['unknown']} unknown, {counts['error']} error")
     return status

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from ..errors import InvalidParameter
 from ..properties import PROPERTIES
 from ..repair.result import EXIT_STATUS, STATUSES, Repair
 from ._common import (
+    Text,
     about_file,
     add_graph_arguments,
     emit_json,
@@ -17,8 +17,10 @@ from ._common import (
     parse_labels,
     printable_set,
     stamp,
+    text_lines,
     time_limit,
     warn,
+    write_text,
 )
 from .replay import add_replay_arguments
 from .report import add_report_arguments, check_report_target, write_cli_report
@@ -77,7 +79,7 @@ def _certificate(cert: Any) -> str:
     return str(cert)
 
 
-def format_repair(data: dict[str, Any]) -> str:
+def format_repair(data: dict[str, Any]) -> Text:
     """The text report of a repair (the JSON object of ``repair --json``)."""
     g = data["graph"]
     weighted = data["candidates"].get("weighted") or "leader costs" in data["candidates"]
@@ -100,7 +102,7 @@ def format_repair(data: dict[str, Any]) -> str:
         lines.append(f"reason: {data['reason']}")
         if data.get("counterexample"):
             lines.append(f"surviving counterexample: {_certificate(data['counterexample'])}")
-        return "\n".join(lines) + "\n"
+        return text_lines(lines)
     if status == "optimal":
         lines.append(f"status: OPTIMAL  minimum {'cost' if weighted else 'number of arcs'} {_cost(data['cost'])}  "
                      f"({data['method']}, {seconds})")
@@ -131,16 +133,18 @@ def format_repair(data: dict[str, Any]) -> str:
             shown = ", ".join(str(x) for x in order[:30]) + (", ..." if len(order) > 30 else "")
             line += f": order certificate [{shown}]"
         lines.append(line)
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
-def format_replay(replayed: dict[str, Any]) -> str:
+def format_replay(replayed: dict[str, Any]) -> Text:
     before, after = replayed["before"], replayed["after"]
-    return (f"replay: {before['attack']}\n"
-            f"  before the repair: {'FAILURE SHOWN' if before['failure_shown'] else 'failure not shown'}: "
-            f"{before['failure']}\n"
-            f"  after the repair: {'ATTACK DEFEATED' if after['attack_defeated'] else 'attack not defeated'}: "
-            f"{after['statement']}\n")
+    return text_lines([
+        f"replay: {before['attack']}",
+        f"  before the repair: {'FAILURE SHOWN' if before['failure_shown'] else 'failure not shown'}: "
+        f"{before['failure']}",
+        f"  after the repair: {'ATTACK DEFEATED' if after['attack_defeated'] else 'attack not defeated'}: "
+        f"{after['statement']}",
+    ])
 
 
 def _parse(args: argparse.Namespace, D: Any, leaders: Any) -> dict[str, Any]:
@@ -205,7 +209,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json(data)
     else:
-        sys.stdout.write(format_repair(data))
+        write_text(format_repair(data))
         if "replay" in data:
-            sys.stdout.write(format_replay(data["replay"]))
+            write_text(format_replay(data["replay"]))
     return EXIT_STATUS[result.status]

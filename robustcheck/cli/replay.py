@@ -12,11 +12,10 @@ object that ``verify --replay --json`` adds under the key ``replay``:
 from __future__ import annotations
 
 import argparse
-import sys
 
 from ..errors import InvalidParameter, OutputError
 from ..files import check_file_target, write_file
-from ._common import emit_json, printable, warn
+from ._common import Text, emit_json, printable, say, text_lines, warn, write_text
 
 __all__ = ["add_parser", "run", "add_replay_arguments", "run_replay", "format_replay", "check_replay_arguments",
            "replay_if_asked"]
@@ -86,7 +85,7 @@ def run_replay(D, result, *, F: int | None, steps: int, seed: int, plot: str | N
     return outcome
 
 
-def format_replay(outcome) -> str:
+def format_replay(outcome) -> Text:
     from .simulate import settling
 
     data = outcome.to_dict()
@@ -103,7 +102,7 @@ def format_replay(outcome) -> str:
     ]
     if data.get("weights", "uniform") != "uniform":
         lines.insert(2, f"  weights: {data['weights']}")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -138,9 +137,9 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json({"replay": outcome.to_dict()})
     else:
-        sys.stdout.write(format_replay(outcome))
+        write_text(format_replay(outcome))
         if args.plot:
-            sys.stdout.write(f"  plot: {printable(args.plot)}\n")
+            say(f"  plot: {args.plot}")
     return 0 if outcome.failure_shown else 1
 
 

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from ..errors import InvalidParameter, OutputError
-from ._common import printable, time_limit, warn
+from ._common import say, time_limit, warn
 
 __all__ = ["add_parser", "run", "add_report_arguments", "check_report_target", "write_cli_report"]
 
@@ -87,7 +86,7 @@ def write_cli_report(args: argparse.Namespace, data: dict[str, Any], digraph) ->
     except OutputError as error:
         late_error(args, error)
         return
-    print(f"robustcheck: report written to {printable(files.html)}", file=sys.stderr)
+    say(f"robustcheck: report written to {files.html}", err=True)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -111,6 +110,6 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         what = _CLAIM_SUBJECTS.get(claim.subject, f"{claim.subject}'s {claim.side} bound")
         hint = f" ({claim.note})" if claim.note else " (pass --reprove to decide it again)"
         warn(f"{source}: {what} is {STATUS_TEXT[claim.status]}: {claim.statement}{hint}")
-    print(f"robustcheck: report written to {printable(files.html)}", file=sys.stderr)
-    sys.stdout.write("\n".join(printable(files.directory / name) for name in files.names) + "\n")
+    say(f"robustcheck: report written to {files.html}", err=True)
+    say(*(files.directory / name for name in files.names))
     return 0

@@ -5,12 +5,24 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 from typing import Any
 
 from ..errors import InvalidParameter, brief
 from ..files import check_file_target, write_file
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, printable, stamp, warn
+from ._common import (
+    Text,
+    about_file,
+    add_graph_arguments,
+    emit_json,
+    load_from_args,
+    parse_labels,
+    printable,
+    say,
+    stamp,
+    text_lines,
+    warn,
+    write_text,
+)
 
 __all__ = ["add_parser", "run", "parse_initial", "simulation_dict", "format_simulation", "model_warnings", "settling",
            "add_weights_argument", "file_weights"]
@@ -152,7 +164,7 @@ def settling(step: int | None, tol: float, target: str) -> str:
     return f"within {tol:g} of {target} from step {step} on"
 
 
-def format_simulation(sim) -> str:
+def format_simulation(sim) -> Text:
     """Human-readable measurements."""
     m, model = sim.measurements, sim.model
     lines = [
@@ -173,7 +185,7 @@ def format_simulation(sim) -> str:
                          f"error at the end {interval['final_error']:.3g}, "
                          f"{settling(interval['converged_step'], m.tol, 'x_r')}, "
                          f"in hull {'yes' if interval['in_hull'] else 'no'}")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -216,7 +228,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
             out["plot"] = args.plot
         emit_json(out)
     else:
-        sys.stdout.write(format_simulation(sim))
+        write_text(format_simulation(sim))
         if args.plot:
-            sys.stdout.write(f"  plot: {printable(args.plot)}\n")
+            say(f"  plot: {args.plot}")
     return 0

@@ -13,7 +13,7 @@ import os
 
 from ..errors import InvalidParameter, OutputError
 from ..files import check_file_target, write_file
-from ._common import command_line, emit_json, printable, warn
+from ._common import command_line, emit_json, printable, say, warn
 from .progress import progress_for
 from .regress import add_executor_arguments
 
@@ -114,15 +114,15 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
                    "unchecked_count": len(unchecked)})
         return status
     for name, row in contradictions:
-        print(f"CONTRADICTION {args.theorem} {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']} "
+        say(f"CONTRADICTION {args.theorem} {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']} "
               f"window {row[name].get('P_L')} but the property fails; certificate {json.dumps(row[name]['certificate'])}")
     for name, row in unchecked[:10]:
-        print(f"UNCHECKED {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']}: "
+        say(f"UNCHECKED {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']}: "
               f"{printable(row[name].get('message', row[name]['verdict']))}")
     if len(unchecked) > 10:
-        print(f"... and {len(unchecked) - 10} more unchecked")
+        say(f"... and {len(unchecked) - 10} more unchecked")
     gap_counts = {name: sum(1 for prop, _ in gaps if prop == name) for name in ("strong", "tlf")}
-    print(f"{args.theorem}: {len(result.rows)} configurations (n, k, F, L); {len(contradictions)} contradictions, "
+    say(f"{args.theorem}: {len(result.rows)} configurations (n, k, F, L); {len(contradictions)} contradictions, "
           f"{len(unchecked)} unchecked; robust without the window condition: strong {gap_counts['strong']}, "
           f"tlf {gap_counts['tlf']}" + (f"; report {printable(report)}" if report != "-" else ""))
     if unchecked and not contradictions:

@@ -7,7 +7,7 @@ from dataclasses import replace
 from ..graph import Digraph
 from ..properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
 from ..result import Measurement, Result, Verdict
-from ._common import printable, printable_set
+from ._common import Text, printable, printable_set, text_lines
 
 __all__ = ["format_result", "format_measurement", "graph_line"]
 
@@ -24,7 +24,7 @@ def graph_line(g) -> str:
             f"{'directed' if g['directed'] else 'undirected'})")
 
 
-def format_result(result: Result, D: Digraph) -> str:
+def format_result(result: Result, D: Digraph) -> Text:
     """The text of ``verify``: the question, the verdict and the certificate node by node.
 
     Every set is printed in the file's node order (docs/definitions.md,
@@ -91,7 +91,7 @@ def format_result(result: Result, D: Digraph) -> str:
                                        else f"engine {result.engine} proved no counterexample exists"))
     else:
         lines.append("a limit stopped the engine before it decided; nothing is claimed")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
 #: How a value of -1 reads in words (docs/definitions.md, *Measured quantities*).
@@ -131,7 +131,7 @@ def _headline(name: str, b, m: Measurement) -> str:
     return ""
 
 
-def format_measurement(m: Measurement) -> str:
+def format_measurement(m: Measurement) -> Text:
     """The text of ``measure``: each value with its engine, time, exactness and the proof of each end."""
     g = m.graph
     n = g["nodes"]
@@ -166,4 +166,4 @@ def format_measurement(m: Measurement) -> str:
             high = (high + ": " if high else f"counterexample at {params}: ") + _sets(b.witness)
         if high:
             lines.append(f"{'':11}{'not higher' if b.exact else 'at most ' + str(b.upper)}: {high}")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)

@@ -19,7 +19,6 @@ Exit status: 0 report complete, 2 error (including "not circulant"),
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from ..catalogue.theorem import TheoremCheck, theorem_checks
@@ -28,14 +27,18 @@ from ..errors import EngineUnavailable, GraphInputError, InvalidParameter
 from ..graph import Digraph
 from ..theorems import Circulant, Window, in_cyclic_order, recognise_circulant
 from ._common import (
+    Text,
     about_file,
     add_graph_arguments,
     emit_json,
     load_from_args,
     printable,
     printable_set,
+    say,
     stamp,
+    text_lines,
     time_limit,
+    write_text,
 )
 
 __all__ = ["add_parser", "run", "compare", "format_report", "EXIT_VIOLATION"]
@@ -125,7 +128,7 @@ def compare(D: Digraph, circ: Circulant, leaders: list, F: int, engine: str = "a
 
 
 
-def format_report(report: dict[str, Any]) -> str:
+def format_report(report: dict[str, Any]) -> Text:
     c = report["circulant"]
     g = report["graph"]
     shape = f"C_{c['n']}(1..{c['k']})" if c["kind"] == "directed" else f"C_{c['n']}(±1..±{c['k']})"
@@ -157,7 +160,7 @@ def format_report(report: dict[str, Any]) -> str:
         lines.append("")
         lines.append("*** THEOREM VIOLATION: a window condition holds but the exact engine found a re-checked "
                      "counterexample (above). Please report this. ***")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
 def _in_file_order(D: Digraph, report: dict[str, Any]) -> dict[str, Any]:
@@ -198,11 +201,11 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     report["cyclic_order"] = None if circ.order is None else list(cyclic.labels)
     report = stamp({"graph": D.summary(), **_in_file_order(D, report)}, args, loaded, argv)
     if report["violation"]:
-        print("robustcheck theorem: THEOREM VIOLATION (see the report)", file=sys.stderr)
+        say("robustcheck theorem: THEOREM VIOLATION (see the report)", err=True)
     if args.json:
         emit_json(report)
     else:
-        sys.stdout.write(format_report(report))
+        write_text(format_report(report))
     if report["violation"]:
         return EXIT_VIOLATION
     if any(item["verdict"] == "unknown" for item in report["conditions"].values()):

@@ -3,14 +3,23 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from ..api import verify
 from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
 from ..properties import PROPERTIES
 from ..result import EXIT_CODES
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, stamp, time_limit, warn
+from ._common import (
+    about_file,
+    add_graph_arguments,
+    emit_json,
+    load_from_args,
+    parse_labels,
+    stamp,
+    time_limit,
+    warn,
+    write_text,
+)
 from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
@@ -81,7 +90,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json(data)
     else:
-        sys.stdout.write(format_result(result, D))
+        write_text(format_result(result, D))
         if replayed is not None:
-            sys.stdout.write(format_replay(replayed))
+            write_text(format_replay(replayed))
     return EXIT_CODES[result.verdict]
