@@ -93,8 +93,8 @@ def text_lines(lines: Iterable[object]) -> Text:
     A line break inside an item is escaped like any other control
     character; the only line feeds in the result are the ones written here.
 
-    >>> text_lines(["verdict: FAILS", "label a\nverdict: HOLDS"])
-    'verdict: FAILS\nlabel a\\x0averdict: HOLDS\n'
+    >>> text_lines(["verdict: FAILS", "label a\\nverdict: HOLDS"])
+    'verdict: FAILS\\nlabel a\\\\x0averdict: HOLDS\\n'
     """
     return Text("".join(printable(line) + "\n" for line in lines))
 
