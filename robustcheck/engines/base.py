@@ -194,7 +194,7 @@ class Engine:
             return func(D, prop, deadline)
         if type(prop) not in self.parallel:
             raise EngineUnavailable(f"engine {self.name} cannot split a proof of {prop.name} across workers "
-                                    "(--workers/--dask); use --engine pb or auto")
+                                    "(workers, dask); use the engine pb or auto")
         return func(D, prop, deadline, parallel=parallel)
 
     def optimize(self, name: str, D: Digraph, deadline: Deadline, parallel: Parallel | None = None,
@@ -211,7 +211,7 @@ class Engine:
             return func(D, deadline, **fixed)
         if name not in self.parallel:
             raise EngineUnavailable(f"engine {self.name} cannot split the search for {name} across workers "
-                                    "(--workers/--dask); use --engine pb or auto")
+                                    "(workers, dask); use the engine pb or auto")
         return func(D, deadline, parallel=parallel, **fixed)
 
     def supports(self, property_type: type[Property]) -> bool:

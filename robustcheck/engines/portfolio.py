@@ -266,7 +266,7 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     prop = RRobust(r=t + 1)
     if not pb_available():
         if parallel is not None and parallel.splits:
-            raise EngineUnavailable("--workers/--dask split the proof into cubes, which needs the pb engine: "
+            raise EngineUnavailable("splitting the proof into cubes (workers, dask) needs the pb engine: "
                                     "pip install 'robustcheck[pb]'")
         return _answer(sat_pairs.decide_r_robust(D, prop, deadline), "sat", {})
     from . import pb
@@ -294,7 +294,7 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
     prop = RSRobust(r=r, s=s)
     if parallel is not None and parallel.splits:
         if not pb_available():
-            raise EngineUnavailable("--workers/--dask split the proof into cubes, which needs the pb engine: "
+            raise EngineUnavailable("splitting the proof into cubes (workers, dask) needs the pb engine: "
                                     "pip install 'robustcheck[pb]'")
         from . import pb
 

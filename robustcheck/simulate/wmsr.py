@@ -408,7 +408,7 @@ def simulate(
         raise InvalidParameter("every agent is a leader or an adversary: there is no normal agent to simulate")
     following = L - A
     if following and reference is None:
-        raise InvalidParameter("leaders need a reference x_r (--reference)")
+        raise InvalidParameter("leaders need a reference x_r (reference)")
     width = max(D.in_degrees[i] for i in normal) + 1
     if weights is not None and alpha is not None:
         raise InvalidParameter("give either alpha (random weights) or fixed weights, not both")
