@@ -27,7 +27,7 @@ from typing import Any
 
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
-from ..errors import InternalError, InvalidParameter, brief
+from ..errors import EngineUnavailable, InternalError, InvalidParameter, brief
 from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Result, Verdict
@@ -192,7 +192,10 @@ def _r_robust_first(D: Digraph, engine: str, r: int, deadline: Deadline, paralle
     lower = 0 even where r-robustness is quick to prove.
     """
     prop = RRobust(r=r)
-    chosen = resolve_engine(engine, D, prop)
+    try:
+        chosen = resolve_engine(engine, D, prop)
+    except EngineUnavailable:  # an engine that decides (r,s) but not r: its optimizer asks, as before
+        return 0, None
     if engine == "auto" and RRobust not in chosen.parallel:
         parallel = None
     remaining = deadline.remaining()
