@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
 
 from ..api import measure
 from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
+from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit, write_text
 from .progress import progress_for
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
@@ -48,6 +47,11 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     only = args.only.split(",") if args.only is not None else None
     if only is not None and args.report is not None and "r" not in [name.strip() for name in only]:
         raise InvalidParameter("--report needs r among the --only quantities")
+    if only is not None and leaders is None:  # the library's message names no flag; this one does
+        needs = [name.strip() for name in only if name.strip() in ("strong_r", "tlf_F")]
+        if needs:
+            raise InvalidParameter(f"--only {needs[0]} needs leaders: give --leaders, or mark nodes with the "
+                                   "boolean attribute 'leader' in the file")
     D = loaded.digraph
     with progress_for(args, "measure", unit="step") as bar:
         last = {"activity": None}
@@ -66,6 +70,6 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json(result.to_dict())
     else:
-        sys.stdout.write(format_measurement(result))
+        write_text(format_measurement(result))
     # 3, as for verify, when a limit left any value as bounds only.
     return 0 if all(b.exact for b in result.values.values()) else 3

@@ -5,12 +5,24 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 from typing import Any
 
-from ..errors import InvalidParameter
+from ..errors import InvalidParameter, brief
 from ..files import check_file_target, write_file
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, printable, stamp, warn
+from ._common import (
+    Text,
+    about_file,
+    add_graph_arguments,
+    emit_json,
+    load_from_args,
+    parse_labels,
+    printable,
+    say,
+    stamp,
+    text_lines,
+    warn,
+    write_text,
+)
 
 __all__ = ["add_parser", "run", "parse_initial", "simulation_dict", "format_simulation", "model_warnings", "settling",
            "add_weights_argument", "file_weights"]
@@ -72,15 +84,15 @@ def parse_initial(D, text: str) -> Any:
     """``uniform:LOW,HIGH`` -> (low, high); a JSON file -> an array of n values."""
     import numpy as np
 
+    from ..simulate.wmsr import check_range
+
     if text.startswith("uniform"):
         _, _, rest = text.partition(":")
         try:
             low, high = (float(x) for x in (rest or "-25,25").split(","))
         except ValueError:
-            raise InvalidParameter(f"--init {text!r}: expected uniform:LOW,HIGH") from None
-        if not low <= high:
-            raise InvalidParameter(f"--init {text!r}: LOW must not exceed HIGH")
-        return (low, high)
+            raise InvalidParameter(f"--init {brief(text)}: expected uniform:LOW,HIGH") from None
+        return check_range(low, high, f"--init {brief(text)}")
     try:
         with open(text, encoding="utf-8") as handle:
             data = json.load(handle)
@@ -152,7 +164,7 @@ def settling(step: int | None, tol: float, target: str) -> str:
     return f"within {tol:g} of {target} from step {step} on"
 
 
-def format_simulation(sim) -> str:
+def format_simulation(sim) -> Text:
     """Human-readable measurements."""
     m, model = sim.measurements, sim.model
     lines = [
@@ -173,11 +185,12 @@ def format_simulation(sim) -> str:
                          f"error at the end {interval['final_error']:.3g}, "
                          f"{settling(interval['converged_step'], m.tol, 'x_r')}, "
                          f"in hull {'yes' if interval['in_hull'] else 'no'}")
-    return "\n".join(lines) + "\n"
+    return text_lines(lines)
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     from ..simulate import Reference, adversary_model, parse_behavior, simulate
+    from ..simulate.wmsr import check_seed, check_steps, check_tol
 
     loaded, leaders = load_from_args(args)
     D = loaded.digraph
@@ -186,10 +199,10 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         check_file_target(args.plot, args.force)
     if args.F < 0:
         raise InvalidParameter(f"-F must be >= 0, got {args.F}")
-    if args.steps < 0:
-        raise InvalidParameter(f"--steps must be >= 0, got {args.steps}")
-    if args.tol <= 0:
-        raise InvalidParameter(f"--tol must be positive, got {args.tol}")
+    # The library's own checks (robustcheck.simulate.wmsr), here naming the flags, before any work.
+    check_steps(D.n, args.steps, "--steps")
+    check_seed(args.seed, "--seed")
+    check_tol(args.tol, "--tol")
     behavior = parse_behavior(args.behavior)
     reference = Reference.parse(args.reference or "0:40")
     leader_idx = sorted(D.index[label] for label in (leaders or []))
@@ -215,7 +228,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
             out["plot"] = args.plot
         emit_json(out)
     else:
-        sys.stdout.write(format_simulation(sim))
+        write_text(format_simulation(sim))
         if args.plot:
-            sys.stdout.write(f"  plot: {printable(args.plot)}\n")
+            say(f"  plot: {args.plot}")
     return 0

@@ -3,14 +3,23 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from ..api import verify
 from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
 from ..properties import PROPERTIES
 from ..result import EXIT_CODES
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, stamp, time_limit, warn
+from ._common import (
+    about_file,
+    add_graph_arguments,
+    emit_json,
+    load_from_args,
+    parse_labels,
+    stamp,
+    time_limit,
+    warn,
+    write_text,
+)
 from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
@@ -38,12 +47,31 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_report_arguments(p)
 
 
+#: The flag of each property parameter; the library's messages name the parameters as the API does.
+FLAGS = {"r": "-r", "s": "-s", "F": "-F", "S": "--set"}
+
+
+def check_flags(args: argparse.Namespace) -> None:
+    """Refuse a missing or superfluous -r, -s, -F or --set, naming the flag (leaders are handled in :func:`run`)."""
+    parameters = PROPERTIES[args.property].parameters
+    given = {"r": args.r, "s": args.s, "F": args.F, "S": args.set}
+    takes = ", ".join(FLAGS.get(k, "--leaders") for k in parameters)
+    for key, flag in FLAGS.items():
+        if key in parameters and given[key] is None:
+            raise InvalidParameter(f"property {args.property} needs {flag} ({key})")
+        if key not in parameters and given[key] is not None:
+            raise InvalidParameter(f"property {args.property} does not take {flag}; it takes {takes}")
+    if args.workers is not None and args.workers < 1:
+        raise InvalidParameter(f"--workers must be at least 1 (got {args.workers})")
+
+
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     loaded, leaders = load_from_args(args)
     check_report_target(args)  # refuse an occupied --report directory before the search, not after
     D = loaded.digraph
     check_replay_arguments(args)
     with about_file(loaded.path):
+        check_flags(args)
         S = parse_labels(D, args.set, "--set") if args.set is not None else None
         if "leaders" not in PROPERTIES[args.property].parameters:
             given = "--leaders" if args.leaders is not None else "--leaders-file" if args.leaders_file else None
@@ -62,7 +90,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if args.json:
         emit_json(data)
     else:
-        sys.stdout.write(format_result(result, D))
+        write_text(format_result(result, D))
         if replayed is not None:
-            sys.stdout.write(format_replay(replayed))
+            write_text(format_replay(replayed))
     return EXIT_CODES[result.verdict]
