@@ -76,9 +76,12 @@ def _open_directory(directory: Path, create: bool) -> int:
         raise OutputError(f"{directory}: cannot open the directory: {_problem(error)}") from None
 
 
-def _write_at(dir_fd: int, name: str, payload: bytes, shown: str, *, replace: bool = True,
+def _write_at(dir_fd: int, name: str, payload: bytes | Iterable[bytes], shown: str, *, replace: bool = True,
               mode: int | None = None) -> None:
     """Write ``payload`` as ``name`` in the open directory: a fresh temporary file, then a rename.
+
+    ``payload`` is the bytes, or an iterable of chunks written as they come
+    (a long proof is streamed, never held in memory whole).
 
     With ``replace`` false nothing already at ``name`` is replaced (a hard
     link refuses it; where the file system has none, the entry is checked
@@ -99,7 +102,11 @@ def _write_at(dir_fd: int, name: str, payload: bytes, shown: str, *, replace: bo
         with os.fdopen(fd, "wb") as handle:
             if mode is not None:
                 os.fchmod(handle.fileno(), mode)
-            handle.write(payload)
+            if isinstance(payload, bytes):
+                handle.write(payload)
+            else:
+                for chunk in payload:
+                    handle.write(chunk)
         if replace:
             os.replace(temporary, name, src_dir_fd=dir_fd, dst_dir_fd=dir_fd)
         else:
@@ -125,6 +132,12 @@ def _write_at(dir_fd: int, name: str, payload: bytes, shown: str, *, replace: bo
         except OSError:
             pass
         raise OutputError(f"{shown}: cannot be written: {_problem(error)}") from None
+    except BaseException:  # a streamed payload failed (or Ctrl-C): no partial file is left behind
+        try:
+            os.unlink(temporary, dir_fd=dir_fd)
+        except OSError:
+            pass
+        raise
 
 
 def _probe(dir_fd: int, shown: Path) -> None:
@@ -185,8 +198,13 @@ def check_file_target(path: str | os.PathLike, force: bool, *, links: bool = Tru
                           "not exist)")
 
 
-def write_file(path: str | os.PathLike, payload: bytes | str, *, force: bool = False, links: bool = True) -> str:
+def write_file(path: str | os.PathLike, payload: bytes | str | Iterable[bytes], *, force: bool = False,
+               links: bool = True) -> str:
     """Write one file safely (module docstring); return its path.
+
+    ``payload`` may be an iterable of byte chunks, written as they come (a
+    certification proof is streamed this way); the file appears under its
+    name only once the last chunk is written.
 
     Without ``force`` nothing at ``path`` is ever replaced, even a file that
     appears while this runs. With ``force`` a file there is replaced whole
@@ -201,7 +219,7 @@ def write_file(path: str | os.PathLike, payload: bytes | str, *, force: bool = F
     """
     target = Path(path)
     check_file_target(target, force, links=links)
-    data = payload.encode("utf-8") if isinstance(payload, str) else payload
+    data: bytes | Iterable[bytes] = payload.encode("utf-8") if isinstance(payload, str) else payload
     parent = target.parent if str(target.parent) else Path(".")
     dir_fd = _open_directory(parent, create=False)
     try:
