@@ -17,7 +17,7 @@ from dataclasses import asdict, dataclass, field
 from enum import Enum
 from typing import Any
 
-__all__ = ["Verdict", "Result", "Bound", "Measurement", "EXIT_CODES", "set_text", "value_text"]
+__all__ = ["Verdict", "Result", "Bound", "Measurement", "EXIT_CODES", "set_text", "value_text", "certification_text"]
 
 
 class Verdict(str, Enum):
@@ -56,6 +56,24 @@ def value_text(value: Any) -> str:
     return str(value)
 
 
+def certification_text(record: Mapping[str, Any] | None) -> str | None:
+    """The words every output uses for a certification record (None when there is none).
+
+    ``holds, certified: DRAT proof checked by ...`` is kept apart from a plain
+    ``holds`` (proved by the engine, its proof not re-checked by anything).
+    """
+    if record is None:
+        return None
+    if not record.get("certified"):
+        return f"certified: no, reason: {record.get('reason', 'not given')}"
+    if record.get("kind") == "order":
+        return f"holds, certified: order certificate checked by {record.get('checker')}"
+    checkers = " and ".join(str(c.get("checker")) for c in record.get("checks", []))
+    proof = record.get("proof") or {}
+    return (f"holds, certified: DRAT proof checked by {checkers} ({proof.get('lines', 0):,} lines, "
+            f"{proof.get('bytes', 0):,} bytes, sha256 {str(proof.get('sha256', ''))[:16]}...)")
+
+
 def _html_table(caption: str, rows: list[tuple[str, Any]]) -> str:
     body = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
                    f"{html.escape(value_text(v))}</td></tr>" for k, v in rows)
@@ -88,6 +106,11 @@ class Result:
         Engine statistics (JSON-ready).
     command
         The command line that reproduces the result, when it came from one.
+    certification
+        When certification was asked for (``certify`` in the API, ``verify
+        --certify DIR``): the record of :func:`robustcheck.certify.core.certify`
+        (``certified`` true or false with the reason, the CNF and proof hashes
+        and sizes, the checkers and their verdicts); None otherwise.
     """
 
     property: str
@@ -99,6 +122,7 @@ class Result:
     graph: Mapping[str, Any]
     stats: Mapping[str, Any] = field(default_factory=dict)
     command: str | None = None
+    certification: Mapping[str, Any] | None = None
 
     __bool__ = _no_bool
 
@@ -118,6 +142,8 @@ class Result:
         if self.certificate is not None:
             rows.append(("certificate", self.certificate))
         rows += [("engine", self.engine), ("seconds", f"{self.seconds:.3g}")]
+        if self.certification is not None:
+            rows.append(("certification", certification_text(self.certification)))
         return _html_table(f"robustcheck: {self.property}", rows)
 
     def to_dict(self) -> dict[str, Any]:
@@ -127,6 +153,8 @@ class Result:
         out["seconds"] = round(self.seconds, 6)
         if self.command is None:
             del out["command"]
+        if self.certification is None:
+            del out["certification"]
         return out
 
     @classmethod
@@ -142,6 +170,7 @@ class Result:
             graph=dict(data["graph"]),
             stats=dict(data.get("stats") or {}),
             command=data.get("command"),
+            certification=data.get("certification"),
         )
 
 

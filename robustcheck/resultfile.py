@@ -564,7 +564,74 @@ def _check_verdict(c: _Checker, data: Mapping[str, Any], n: int, missing: Callab
     c.number(data["seconds"], "seconds", low=0)
     if data.get("stats") is not None:
         c.obj(data["stats"], "stats")
+    if data.get("certification") is not None:
+        check_certification(c, data["certification"], name, data["verdict"], n)
     return name
+
+
+#: The one encoding a DRAT certification record may name (robustcheck.certify.encode.ENCODING).
+_ENCODINGS = ("robustcheck-certify-1",)
+_FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,200}\Z")
+
+
+def check_certification(c: _Checker, record: Any, name: str | None, verdict: str | None, n: int) -> None:
+    """The ``certification`` object of a result or a bound (robustcheck.certify.core): every field strictly."""
+    record = c.obj(record, "certification")
+    c = c.at("certification")
+    c.boolean(record.get("certified"), "certified")
+    kind = record.get("kind")
+    if kind not in ("drat", "order"):
+        raise c.fail("kind", f"must be 'drat' or 'order', got {_shown(kind)}")
+    if name is not None and kind == "drat" and name not in ("r-robust", "rs-robust"):
+        raise c.fail("kind", f"'drat' certifies only r-robust and rs-robust, not {name}")
+    if record["certified"] and verdict is not None and verdict != "holds":
+        raise c.fail("certified", f"can be true only for a holds verdict, not {verdict}")
+    if not record["certified"]:
+        c.text(record.get("reason"), "reason")
+    c.text(record.get("note"), "note", optional=True)
+    if name is not None and kind == "order" and name not in ("strong", "tlf"):
+        raise c.fail("kind", f"'order' certifies only strong and tlf, not {name}")
+    if kind == "order":
+        c.text(record.get("checker"), "checker")
+        if record["certified"]:
+            c.labels(record.get("order"), "order", limit=n)
+        return
+    if record.get("encoding") not in _ENCODINGS:
+        raise c.fail("encoding", f"must be one of {', '.join(_ENCODINGS)}, got {_shown(record.get('encoding'))}")
+    parts = ("cnf", "proof") if record["certified"] else tuple(p for p in ("cnf", "proof") if p in record)
+    for part in parts:
+        entry = c.obj(record.get(part), part)
+        sub = c.at(part)
+        if entry.get("file") is not None:
+            sub.text(entry["file"], "file")
+            if not _FILE_NAME.match(entry["file"]):
+                raise sub.fail("file", f"must be a plain file name (no folder), got {_shown(entry['file'])}")
+        sha = entry.get("sha256")
+        if not isinstance(sha, str) or not _SHA256.match(sha):
+            raise sub.fail("sha256", f"must be 64 lowercase hexadecimal digits, got {_shown(sha)}")
+        sub.integer(entry.get("bytes"), "bytes", low=0)
+        for key in ("variables", "clauses") if part == "cnf" else ("lines",):
+            sub.integer(entry.get(key), key, low=0)
+        if part == "proof" and entry.get("format") != "DRAT":
+            raise sub.fail("format", f"must be 'DRAT', got {_shown(entry.get('format'))}")
+    c.text(record.get("solver"), "solver", optional=True)
+    checks = record.get("checks", [])
+    if not isinstance(checks, list):
+        raise c.fail("checks", f"must be a list, got {_shown(checks)}")
+    for k, entry in enumerate(checks):
+        entry = c.obj(entry, f"checks[{k}]")
+        sub = c.at(f"checks[{k}]")
+        sub.text(entry.get("checker"), "checker")
+        if entry.get("verdict") not in ("VERIFIED", "REJECTED"):
+            raise sub.fail("verdict", f"must be VERIFIED or REJECTED, got {_shown(entry.get('verdict'))}")
+        sub.number(entry.get("seconds"), "seconds", low=0)
+        sub.text(entry.get("reason"), "reason", optional=True)
+    if record["certified"] and (not checks or any(e["verdict"] != "VERIFIED" for e in checks)):
+        raise c.fail("checks", "must hold at least one check, all VERIFIED, when certified is true")
+    seconds = record.get("seconds")
+    if seconds is not None:
+        for key, value in c.obj(seconds, "seconds").items():
+            c.at("seconds").number(value, str(key), low=0)
 
 
 def check_result(data: Any, source: str = "the result") -> None:

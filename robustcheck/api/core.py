@@ -21,6 +21,8 @@ else". ``shrink=False`` keeps the engine's own pair.
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from collections.abc import Hashable, Iterable
 from typing import Any
 
@@ -31,7 +33,7 @@ from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, make_property, quantity
 from ..result import Bound, Result, Verdict
 
-__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for"]
+__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify"]
 
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
@@ -94,6 +96,9 @@ def verify(
     time_limit: float | None = None,
     workers: int | None = None,
     dask: str | None = None,
+    certify: bool | str | os.PathLike = False,
+    certify_time_limit: float | None = None,
+    graph_name: str | None = None,
 ) -> Result:
     """Decide whether ``G`` has ``property``.
 
@@ -114,6 +119,16 @@ def verify(
         Split the final proof into independent cubes on this many local
         processes, or on the Dask scheduler at this address (engines pb and
         auto; see :mod:`robustcheck.engines.cubes`).
+    certify
+        Certify a ``holds`` (docs/definitions.md, *Certified holds*): for
+        r-robust and rs-robust a DRAT proof of the plain CNF, checked by
+        dratify (the ``certify`` extra) and drat-trim where on PATH, written
+        into this directory (``True``: a temporary one, removed afterwards);
+        for strong and tlf an order certificate checked by the definitions
+        module. The record is ``result.certification``; a certification that
+        fails or runs out of ``certify_time_limit`` says ``certified: false``
+        with the reason and never changes the verdict. ``graph_name`` names
+        the proof files.
 
     Returns
     -------
@@ -137,7 +152,40 @@ def verify(
     """
     D = as_digraph(G)
     prop = make_property(D, property, r=r, s=s, F=F, S=S, leaders=leaders)
-    return decide(D, prop, engine=engine, time_limit=time_limit, parallel=parallel_for(workers, dask))
+    if certify is not False:
+        prepare_certify(prop, certify)
+    result = decide(D, prop, engine=engine, time_limit=time_limit, parallel=parallel_for(workers, dask))
+    if certify is False:
+        return result
+    return certified(D, prop, result, None if certify is True else certify, certify_time_limit, graph_name)
+
+
+def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None:
+    """Refuse certification before the search when it cannot be done: no checker installed, no such directory."""
+    from ..certify.core import certifiable
+    from ..certify.prove import require_checker
+
+    if certifiable(prop):
+        require_checker()
+    if not isinstance(directory, bool) and not os.path.isdir(directory):
+        raise InvalidParameter(f"{os.fspath(directory)}: the certify directory does not exist (create it first)")
+
+
+def certified(D: Digraph, prop: Property, result: Result, directory: str | os.PathLike | None,
+              time_limit: float | None = None, graph_name: str | None = None) -> Result:
+    """``result`` with its certification record when it is a ``holds`` (others are returned unchanged)."""
+    from ..certify.core import certifiable, certify
+    from ..certify.order import order_certificate
+
+    if not result.holds:
+        return result
+    if certifiable(prop):
+        record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
+    elif prop.name in ("strong", "tlf"):
+        record = order_certificate(D, prop)
+    else:
+        return result
+    return dataclasses.replace(result, certification=record)
 
 
 def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:

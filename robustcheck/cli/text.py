@@ -6,7 +6,7 @@ from dataclasses import replace
 
 from ..graph import Digraph
 from ..properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
-from ..result import Measurement, Result, Verdict
+from ..result import Measurement, Result, Verdict, certification_text
 from ._common import printable, printable_set
 
 __all__ = ["format_result", "format_measurement", "graph_line"]
@@ -91,6 +91,12 @@ def format_result(result: Result, D: Digraph) -> str:
                                        else f"engine {result.engine} proved no counterexample exists"))
     else:
         lines.append("a limit stopped the engine before it decided; nothing is claimed")
+    record = result.certification
+    if record is not None:
+        lines.append(printable(certification_text(record)))
+        files = [record[k]["file"] for k in ("cnf", "proof") if isinstance(record.get(k), dict) and record[k].get("file")]
+        if files:
+            lines.append("certificate files: " + ", ".join(printable(f) for f in files))
     return "\n".join(lines) + "\n"
 
 

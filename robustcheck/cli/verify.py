@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from ..api import verify
 from ..engines import ENGINE_NAMES
@@ -34,8 +35,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
     p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
                    "(see robustcheck replay); JSON gets the key 'replay'")
+    add_certify_arguments(p)
     add_replay_arguments(p)
     add_report_arguments(p)
+
+
+def add_certify_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--certify", metavar="DIR", help="certify a 'holds': write the plain CNF and its DRAT proof into "
+                   "DIR and check the proof with dratify (and drat-trim where on PATH); strong and tlf get an order "
+                   "certificate. Needs the certify extra. Existing files are never replaced")
+    p.add_argument("--certify-time-limit", type=time_limit, metavar="SECONDS",
+                   help="give up certifying after this long ('certified: no'); the verdict stands")
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
@@ -54,7 +64,11 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
             raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
                                    "or mark nodes with the boolean attribute 'leader' in the file")
         result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
-                        engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask)
+                        engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask,
+                        certify=args.certify if args.certify is not None else False,
+                        certify_time_limit=args.certify_time_limit, graph_name=Path(loaded.path).stem)
+    if result.certification is not None and result.certification.get("note"):
+        warn(str(result.certification["note"]))
     result = stamp(result, args, loaded, argv)
     replayed = replay_if_asked(args, D, result)
     data = result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {})

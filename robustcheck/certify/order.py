@@ -1,0 +1,48 @@
+"""Order certificates for strong r-robustness and TLF robustness (docs/definitions.md, *Order certificates*).
+
+A ``holds`` of these properties has a polynomial certificate: an order of the
+non-leaders in which each node meets its threshold among the leaders and the
+nodes before it. This finds one by greedy peeling (complete, because the
+condition only gets easier as nodes are placed) and has
+``robustcheck.definitions`` check it; no engine code is involved.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..graph import Digraph
+from ..properties import Property, StrongRobust, TLFRobust
+
+__all__ = ["order_certificate"]
+
+
+def _meets(D: Digraph, prop: Property, i: int, placed: set[int]) -> bool:
+    if isinstance(prop, StrongRobust):
+        return len(D.in_neighbors[i] & placed) >= prop.r
+    assert isinstance(prop, TLFRobust)
+    fed = len(D.in_neighbors[i] & frozenset(prop.leaders)) >= prop.F + 1
+    return fed or len(D.in_neighbors[i] & placed) >= 2 * prop.F + 1
+
+
+def order_certificate(D: Digraph, prop: Property) -> dict[str, Any]:
+    """The certification record of a strong or TLF ``holds``: an order checked by the definitions module."""
+    if not isinstance(prop, (StrongRobust, TLFRobust)):
+        raise TypeError(f"{prop.name} has no order certificate")
+    placed = set(prop.leaders)
+    order: list[int] = []
+    waiting = [i for i in range(D.n) if i not in placed]
+    while waiting:
+        ready = [i for i in waiting if _meets(D, prop, i, placed)]
+        if not ready:
+            break
+        for i in ready:  # each met its threshold before the others of this round were placed
+            order.append(i)
+            placed.add(i)
+        waiting = [i for i in waiting if i not in placed]
+    checker = ("robustcheck.definitions.is_strong_order" if isinstance(prop, StrongRobust)
+               else "robustcheck.definitions.is_tlf_order")
+    if waiting or not prop.is_proof(D, {"order": order}):
+        return {"certified": False, "kind": "order", "checker": checker,
+                "reason": "no order of the non-leaders meets the thresholds"}
+    return {"certified": True, "kind": "order", "checker": checker, "order": [D.labels[i] for i in order]}
