@@ -183,7 +183,9 @@ class Bound:
     or None when ``upper`` is the largest value the quantity can take.
     ``proofs``, when given, says how each end was obtained: ``{"lower": ...,
     "upper": ...}`` in words (an engine's answer, or an implication with the
-    section of docs/definitions.md that proves it).
+    section of docs/definitions.md that proves it). ``certification``, after
+    ``measure --certify``, is the record of the certified lower bound (that of
+    :attr:`Result.certification`, plus ``params``: the level certified).
     """
 
     name: str
@@ -195,6 +197,7 @@ class Bound:
     seconds: float = 0.0
     note: str | None = None
     proofs: Mapping[str, str] | None = None
+    certification: Mapping[str, Any] | None = None
 
     __bool__ = _no_bool
 
@@ -231,6 +234,8 @@ class Bound:
             out["note"] = self.note
         if self.proofs is not None:
             out["proofs"] = dict(self.proofs)
+        if self.certification is not None:
+            out["certification"] = dict(self.certification)
         return out
 
 

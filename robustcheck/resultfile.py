@@ -308,6 +308,20 @@ def _check_bound(c: _Checker, key: str, bound: Any) -> None:
     c.text(bound.get("engine"), f"{key}.engine", optional=True)
     c.number(bound.get("seconds"), f"{key}.seconds", optional=True, low=0)
     c.text(bound.get("note"), f"{key}.note", optional=True)
+    if bound.get("certification") is not None:
+        if key not in ("r", "s"):
+            raise c.fail(f"{key}.certification", "is recorded only for the lower bounds of r and s")
+        record = c.obj(bound["certification"], f"{key}.certification")
+        check_certification(c.at(key), record, "r-robust" if key == "r" else "rs-robust", None, 0)
+        params = c.obj(record.get("params"), f"{key}.certification.params")
+        wanted = ("r",) if key == "r" else ("r", "s")
+        if sorted(params) != sorted(wanted):
+            raise c.fail(f"{key}.certification.params", f"must give {' and '.join(wanted)}, got {_shown(params)}")
+        for name in wanted:
+            c.integer(params[name], f"{key}.certification.params.{name}", 0)
+        if record.get("certified") and params[wanted[-1]] != lower:
+            raise c.fail(f"{key}.certification.params.{wanted[-1]}", f"must be the lower bound {lower}, "
+                         f"got {_shown(params[wanted[-1]])}")
 
 
 #: What ``repair`` can make true, and the statuses of its answer (those of robustcheck.repair.STATUSES).

@@ -31,9 +31,10 @@ from ..engines.heuristics import shrink_pair
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, make_property, quantity
-from ..result import Bound, Result, Verdict
+from ..result import Bound, Measurement, Result, Verdict
 
-__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify"]
+__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify",
+           "certified_measurement"]
 
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
@@ -303,3 +304,29 @@ def optimize(G: Any, name: str, *, r: int | None = None, leaders: Iterable[Hasha
         raise InvalidParameter(f"quantity {q.name} does not take leaders")
     return optimize_indices(D, q.name, engine=engine, deadline=deadline or Deadline(time_limit),
                             parallel=parallel_for(workers, dask), **fixed)
+
+
+def certified_measurement(D: Digraph, m: Measurement, directory: str | os.PathLike | None,
+                          time_limit: float | None = None, graph_name: str | None = None) -> Measurement:
+    """``m`` with the lower bounds of r(D) and s*(r(D)) certified by DRAT proofs (``measure --certify DIR``).
+
+    r(D) >= L is the statement "D is L-robust"; s*(r) >= L (r = r(D) when it is
+    exact) is "D is (r, L)-robust". A lower bound of 0 for s says nothing that
+    needs a proof and is left alone; so is s when r(D) is only bounded. The
+    counterexamples above the values are re-checked as always.
+    """
+    from ..certify.core import certify
+    from ..properties import make_property
+
+    values = dict(m.values)
+    targets: list[tuple[str, dict[str, int]]] = []
+    if "r" in values:
+        targets.append(("r", {"r": values["r"].lower}))
+    if "s" in values and values["s"].lower >= 1 and "r" in values and values["r"].exact:
+        targets.append(("s", {"r": values["r"].lower, "s": values["s"].lower}))
+    for key, params in targets:
+        name = "r-robust" if key == "r" else "rs-robust"
+        prop = make_property(D, name, r=params["r"], s=params.get("s"))
+        record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
+        values[key] = dataclasses.replace(values[key], certification={**record, "params": params})
+    return dataclasses.replace(m, values=values)

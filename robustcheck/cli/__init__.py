@@ -40,6 +40,7 @@ COMMANDS = {
     "leaders": "leaders",
     "theorem": "theorem",
     "repair": "repair",
+    "check-proof": "check_proof",
 }
 
 

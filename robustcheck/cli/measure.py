@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
 from ..api import measure
+from ..api.core import certified_measurement, prepare_certify
 from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
+from ..properties import make_property
+from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit, warn
 from .progress import progress_for
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_measurement
@@ -30,6 +33,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help=f"compute only these quantities, comma-separated, from {','.join(MEASURED)} "
                         "(s and F_local need r, which is then searched but not shown)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--certify", metavar="DIR", help="certify the lower bounds of r(D) and s*(r(D)) by DRAT proofs "
+                   "written into DIR and checked by dratify (and drat-trim where on PATH); needs the certify extra")
+    p.add_argument("--certify-time-limit", type=time_limit, metavar="SECONDS",
+                   help="give up each certification after this long ('certified: no'); the values stand")
     p.add_argument("--progress", action="store_true",
                    help="draw the progress line (current bounds) even when stderr is not a terminal; --quiet hides it")
     add_report_arguments(p)
@@ -49,6 +56,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     if only is not None and args.report is not None and "r" not in [name.strip() for name in only]:
         raise InvalidParameter("--report needs r among the --only quantities")
     D = loaded.digraph
+    if args.certify is not None:
+        prepare_certify(make_property(D, "r-robust", r=0), args.certify)
     with progress_for(args, "measure", unit="step") as bar:
         last = {"activity": None}
 
@@ -61,6 +70,11 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         with about_file(loaded.path):
             result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
                              progress=shown)
+    if args.certify is not None:
+        result = certified_measurement(D, result, args.certify, args.certify_time_limit, Path(loaded.path).stem)
+        for bound in result.values.values():
+            if bound.certification is not None and bound.certification.get("note"):
+                warn(str(bound.certification["note"]))
     result = stamp(result, args, loaded, argv)
     write_cli_report(args, result.to_dict(), D)
     if args.json:

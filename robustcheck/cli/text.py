@@ -160,6 +160,9 @@ def format_measurement(m: Measurement) -> str:
         if b.note and not b.exact:
             line += f"   [{printable(b.note)}]"
         lines.append(line)
+        if b.certification is not None:
+            level = ", ".join(f"{k}={v}" for k, v in (b.certification.get("params") or {}).items())
+            lines.append(f"{'':11}lower bound ({level}): {printable(certification_text(b.certification))}")
         proofs = b.proofs or {}
         low, high = proofs.get("lower", ""), proofs.get("upper", "")
         if low and low == high and b.witness is None:
