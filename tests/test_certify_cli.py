@@ -139,3 +139,15 @@ def test_without_dratify_the_error_names_the_extra(monkeypatch: pytest.MonkeyPat
     monkeypatch.setattr(builtins, "__import__", no_dratify)
     with pytest.raises(EngineUnavailable, match=r"pip install -e '\.\[certify\]'"):
         require_checker()
+
+
+def test_the_report_keeps_certified_apart_from_proved_by_the_solver(cli, tmp_path: Path) -> None:
+    _certify(cli, tmp_path)
+    assert cli("report", tmp_path / "result.json", "--out", tmp_path / "rep").code == 0
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert "holds, certified: DRAT proof checked by dratify" in text and "holds, proved by" not in text
+    plain = cli("verify", tmp_path / "k6.edgelist", "--property", "r-robust", "-r", "2", "--json")
+    (tmp_path / "plain.json").write_text(plain.out)
+    assert cli("report", tmp_path / "plain.json", "--out", tmp_path / "rep2").code == 0
+    text = (tmp_path / "rep2" / "report.md").read_text()
+    assert "holds, proved by" in text and "not certified" in text and "certified: DRAT" not in text

@@ -31,7 +31,7 @@ from ..errors import InvalidParameter
 from ..files import OutputDirectory
 from ..graph import Digraph
 from ..properties import PROPERTIES
-from ..result import set_text, value_text
+from ..result import certification_text, set_text, value_text
 from ..resultfile import (
     CLAIMED,
     MEASURED,
@@ -159,6 +159,25 @@ def _verdict_assurance(data: Mapping[str, Any], assessment: Assessment,
     return claim.shown.capitalize(), explanation.headline, explanation
 
 
+def _certification_row(data: Mapping[str, Any]) -> str | None:
+    """How a ``holds`` is certified, in the words of every output (docs/definitions.md, *Certified holds*).
+
+    A DRAT certification recorded in the file is reported as recorded (the
+    report does not re-run the checker: ``robustcheck check-proof`` does);
+    a ``holds`` of r-robust or rs-robust without one is "proved by the solver".
+    """
+    record = data.get("certification")
+    if record is not None:
+        shown = certification_text(record) or ""
+        return shown + (" (as recorded; re-check it with robustcheck check-proof)" if record.get("certified") else "")
+    if data.get("verdict") == "holds" and data.get("property") in ("r-robust", "rs-robust"):
+        engine = str(data.get("engine", ""))
+        how = "exhaustive search" if engine in ("exhaustive", "naive") else "the solver"
+        return (f"holds, proved by {how} (engine {engine}); not certified "
+                "(verify --certify DIR writes a checkable proof)")
+    return None
+
+
 def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes], assessment: Assessment,
                     fresh: bool) -> dict[str, Any]:
     from .figures import graph_figure
@@ -177,6 +196,9 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
     question = [("property", f"{data['property']} ({description})"), ("parameters", parameter_text)]
     answer = [("verdict", verdict.upper()), ("how it is known", assurance), ("engine", str(data.get("engine", ""))),
               ("time", f"{float(data.get('seconds', 0.0)):.6f} s")]
+    certification = _certification_row(data)
+    if certification is not None:
+        answer.append(("certification", certification))
     title = f"{description}: {verdict.upper()}"
     figure, caption = graph_figure(D, explanation.roles, adversaries=adversaries, title=title)
     context = {
