@@ -151,3 +151,19 @@ def test_the_report_keeps_certified_apart_from_proved_by_the_solver(cli, tmp_pat
     assert cli("report", tmp_path / "plain.json", "--out", tmp_path / "rep2").code == 0
     text = (tmp_path / "rep2" / "report.md").read_text()
     assert "holds, proved by" in text and "not certified" in text and "certified: DRAT" not in text
+
+
+def test_regress_certify_certifies_the_holds_checks_up_to_the_size_given(cli, tmp_path: Path) -> None:
+    import shutil
+
+    root = Path(__file__).resolve().parent.parent / "instances" / "closed"
+    for name in ("complete_n5.graphml", "dcycle_n6.graphml"):
+        shutil.copy(root / name, tmp_path / name)
+    res = cli("regress", tmp_path, "--certify", "8", "--workers", "1", "--json")
+    assert res.code == 0, res.err
+    checks = res.json()["checks"]
+    holds = [c for c in checks if c["found"] == "holds" and c["status"] == "pass" and "property" not in c]
+    assert holds and all((c["certified"] or "").startswith("yes: ") for c in holds), checks
+    assert all(c["certified"] is None for c in checks if c["found"] != "holds")
+    small = cli("regress", tmp_path, "--certify", "4", "--workers", "1", "--json").json()["checks"]
+    assert all(c["certified"] is None for c in small)  # both graphs have more than 4 nodes

@@ -194,6 +194,8 @@ class Outcome:
     seconds: float = 0.0
     certificate: Any = None
     message: str | None = None
+    #: ``regress --certify N``: "yes: DRAT proof checked by ..." or "no: reason" for a holds check, else None.
+    certified: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         out = dict(self.__dict__)
@@ -241,8 +243,16 @@ def with_fallback(engine: str, attempt):
 
 
 def check_expectation(instance: str, D: Digraph, file_leaders: Sequence[Hashable] | None, check: Expectation,
-                      engine: str = "auto", time_limit: float | None = None) -> Outcome:
-    """Re-check one expectation on ``D``; never raises for an expected error (it becomes ``error``)."""
+                      engine: str = "auto", time_limit: float | None = None,
+                      certify_up_to: int | None = None) -> Outcome:
+    """Re-check one expectation on ``D``; never raises for an expected error (it becomes ``error``).
+
+    With ``certify_up_to``, a passing ``holds`` verdict check on a graph of at
+    most that many nodes is certified as well (docs/definitions.md, *Certified
+    holds*; the proof is checked in a temporary directory and not kept): a
+    proof the checker rejects makes the check ``error``, a certification
+    stopped by ``time_limit`` makes it ``unknown``.
+    """
     base = dict(instance=instance, id=check.id, check=check.describe(), expected=check.expect)
     leaders = _leaders_for(check, file_leaders)
     try:
@@ -251,7 +261,10 @@ def check_expectation(instance: str, D: Digraph, file_leaders: Sequence[Hashable
             return Outcome(**base, found=None, status="error",
                            message="needs leaders, but the file marks none and the check names none")
         if check.kind == "verdict":
-            return _check_verdict(base, D, check, leaders if needs_leaders else None, engine, time_limit)
+            outcome = _check_verdict(base, D, check, leaders if needs_leaders else None, engine, time_limit)
+            if certify_up_to is not None and D.n <= certify_up_to and outcome.status == "pass" and outcome.found == "holds":
+                return _certify_outcome(outcome, D, check, leaders if needs_leaders else None, time_limit)
+            return outcome
         return _check_value(base, D, check, leaders if needs_leaders else None, engine, time_limit)
     except InternalError as error:
         # an engine answered with a certificate the definitions reject: that is a
@@ -282,6 +295,31 @@ def _check_verdict(base, D, check, leaders, engine, time_limit) -> Outcome:
     return Outcome(**base, found=found, status=status, engine=result.engine, seconds=result.seconds,
                    certificate=result.certificate,
                    message="time limit reached" if status == "unknown" else None)
+
+
+def _certify_outcome(outcome: Outcome, D: Digraph, check: Expectation, leaders: Sequence[Hashable] | None,
+                     time_limit: float | None) -> Outcome:
+    from dataclasses import replace
+
+    from ..certify.core import certifiable, certify
+    from ..certify.order import order_certificate
+    from ..result import certification_text
+
+    params = dict(check.params)
+    if leaders is not None:
+        params["leaders"] = leaders
+    prop = make_property(D, check.property_name or "", **params)
+    if certifiable(prop):
+        record = certify(D, prop, None, time_limit=time_limit)
+    elif prop.name in ("strong", "tlf"):
+        record = order_certificate(D, prop)
+    else:
+        return outcome
+    if record["certified"]:
+        return replace(outcome, certified="yes: " + (certification_text(record) or "").removeprefix("holds, certified: "))
+    reason = str(record.get("reason"))
+    status = "unknown" if "time limit" in reason else "error"
+    return replace(outcome, status=status, certified=f"no: {reason}", message=f"holds, but not certified: {reason}")
 
 
 def _check_value(base, D, check, leaders, engine, time_limit) -> Outcome:

@@ -69,19 +69,25 @@ def discover(*roots: str | os.PathLike) -> Discovered:
 
 
 def run_check(path: str, D: Digraph, leaders: tuple | None, check: Expectation, engine: str,
-              time_limit: float | None) -> dict:
+              time_limit: float | None, certify_up_to: int | None = None) -> dict:
     """One task: re-check one expectation (runs on a worker).
 
     The task carries the graph itself, not the file name, so workers of a
     Dask cluster need no access to the catalogue's file system.
     """
-    return check_expectation(path, D, leaders, check, engine=engine, time_limit=time_limit).to_dict()
+    return check_expectation(path, D, leaders, check, engine=engine, time_limit=time_limit,
+                             certify_up_to=certify_up_to).to_dict()
 
 
 def run_regression(discovered: Discovered, executor, *, engine: str = "auto", time_limit: float | None = None,
-                   progress: Callable[[int, int], None] | None = None) -> list[Outcome]:
-    """Run every discovered check on ``executor``; load errors come first, then checks in file order."""
-    tasks = [(path, D, leaders, check, engine, time_limit) for path, D, leaders, check in discovered.tasks]
+                   progress: Callable[[int, int], None] | None = None,
+                   certify_up_to: int | None = None) -> list[Outcome]:
+    """Run every discovered check on ``executor``; load errors come first, then checks in file order.
+
+    ``certify_up_to``: certify every passing ``holds`` check on graphs of at most this many nodes
+    (:func:`~robustcheck.catalogue.expectations.check_expectation`).
+    """
+    tasks = [(path, D, leaders, check, engine, time_limit, certify_up_to) for path, D, leaders, check in discovered.tasks]
     results = run_tasks(executor, run_check, tasks, progress=progress)
     return list(discovered.errors) + [Outcome(**result) for result in results]
 

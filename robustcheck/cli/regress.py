@@ -14,6 +14,7 @@ import os
 import sys
 
 from ..engines import ENGINE_NAMES
+from ..errors import InvalidParameter
 from ._common import add_quiet_argument, command_line, emit_json, printable, time_limit, warn
 from .progress import progress_for
 
@@ -40,6 +41,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "pass; 1: a mismatch; 3: a check was unknown or could not be checked.")
     p.add_argument("paths", nargs="+", metavar="PATH", help="instance files or directories (searched recursively)")
     add_executor_arguments(p)
+    p.add_argument("--certify", type=int, metavar="MAX_NODES",
+                   help="also certify every passing 'holds' check on graphs of at most MAX_NODES nodes (a DRAT proof "
+                        "checked by dratify for r-robust and rs-robust, an order certificate for strong and tlf; the "
+                        "proofs are checked in a temporary directory and not kept); needs the certify extra")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
 
 
@@ -49,12 +54,15 @@ def _short(value, limit: int = 70) -> str:
 
 
 def format_table(outcomes) -> str:
-    """The summary table: one row per check."""
-    rows = [("status", "instance", "check", "expected", "found", "engine", "seconds")]
+    """The summary table: one row per check (and a column ``certified`` after ``--certify``)."""
+    certified = any(getattr(o, "certified", None) is not None for o in outcomes)
+    rows = [("status", "instance", "check", "expected", "found", "engine", "seconds") + (("certified",) if certified
+                                                                                          else ())]
     for o in outcomes:
         found = "-" if o.found is None else _short(o.found, 12)
+        extra = (_short(o.certified or "-", 60),) if certified else ()
         rows.append((o.status, o.instance, o.check, _short(o.expected, 12),
-                     found, o.engine or "-", f"{o.seconds:.2f}"))
+                     found, o.engine or "-", f"{o.seconds:.2f}", *extra))
     cells = [[printable(cell) for cell in row] for row in rows]
     widths = [max(len(row[c]) for row in cells) for c in range(len(cells[0]))]
     lines = ["  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip() for row in cells]
@@ -104,6 +112,12 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     from ..catalogue.executor import open_executor
     from ..catalogue.regress import discover, exit_status, run_regression, summarise
 
+    if args.certify is not None:
+        from ..certify.prove import require_checker
+
+        if args.certify < 0:
+            raise InvalidParameter(f"--certify must be a number of nodes, at least 0 (got {args.certify})")
+        require_checker()
     discovered = discover(*args.paths)
     warnings, summary = not_instances_note(discovered.plain_graphs, args.paths)
     for message in warnings:
@@ -113,7 +127,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     with progress_for(args, "regress", unit="check") as bar:
         with open_executor(args.workers, args.dask) as executor:
             outcomes = run_regression(discovered, executor, engine=args.engine, time_limit=args.time_limit,
-                                      progress=bar)
+                                      progress=bar, certify_up_to=args.certify)
     counts = summarise(outcomes)
     status = exit_status(outcomes)
     if args.json:
@@ -127,4 +141,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     files = len({o.instance for o in outcomes})
     sys.stdout.write(f"{len(outcomes)} checks in {files} files: {counts['pass']} pass, {counts['mismatch']} mismatch, "
                      f"{counts['unknown']} unknown, {counts['error']} error\n")
+    if args.certify is not None:
+        done = sum(1 for o in outcomes if (o.certified or "").startswith("yes"))
+        sys.stdout.write(f"certified: {done} of the passing holds checks on graphs of at most {args.certify} nodes "
+                         f"({sum(1 for o in outcomes if o.certified is not None)} attempted)\n")
     return status
