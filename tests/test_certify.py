@@ -163,3 +163,35 @@ def test_binary_drat_decodes_to_text() -> None:
 def test_the_record_is_json(tmp_path: Path) -> None:
     rec, _, _ = _certified(tmp_path, r=2)
     assert json.loads(json.dumps(rec)) == rec
+
+
+def test_the_api_certifies_a_holds_and_only_a_holds(tmp_path: Path) -> None:
+    from robustcheck import verify
+
+    res = verify(nx.complete_graph(6, nx.DiGraph), "rs-robust", r=3, s=6, certify=tmp_path, graph_name="k6")
+    assert res.holds and res.certification is not None and res.certification["certified"] is True
+    assert res.to_dict()["certification"]["proof"]["file"] == "k6-rs-robust-r3-s6.drat"
+    kept = verify(nx.complete_graph(6, nx.DiGraph), "r-robust", r=3, certify=True)
+    assert kept.certification is not None and kept.certification["proof"]["file"] is None
+    fails = verify(nx.complete_graph(6, nx.DiGraph), "r-robust", r=4, certify=True)
+    assert fails.fails and fails.certification is None and "certification" not in fails.to_dict()
+    plain = verify(nx.complete_graph(6, nx.DiGraph), "r-robust", r=3)
+    assert plain.certification is None and "certification" not in plain.to_dict()
+    from robustcheck.result import Result
+
+    assert Result.from_dict(res.to_dict()).certification == res.certification
+
+
+def test_a_streamed_file_is_written_whole_or_not_at_all(tmp_path: Path) -> None:
+    from robustcheck.files import write_file
+
+    write_file(tmp_path / "ok.txt", iter([b"a\n", b"b\n"]))
+    assert (tmp_path / "ok.txt").read_bytes() == b"a\nb\n"
+
+    def broken():
+        yield b"partial\n"
+        raise ValueError("the stream broke")
+
+    with pytest.raises(ValueError, match="the stream broke"):
+        write_file(tmp_path / "bad.txt", broken())
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.txt"]  # no bad.txt, no .partial file

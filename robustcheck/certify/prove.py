@@ -156,16 +156,21 @@ def solve(cnf_text: str, time_limit: float | None, on_unsat: Any) -> SolveOutcom
         # CaDiCaL in python-sat has no interrupt(): under a time limit it runs in conflict budgets, the clock
         # checked between them; the proof trace simply continues from one call to the next.
         answer: bool | None
-        if time_limit is None:
-            answer = bool(solver.solve())
-        else:
-            budget = 2000
-            while True:
-                solver.conf_budget(budget)
-                answer = solver.solve_limited()
-                if answer is not None or time.perf_counter() - start >= time_limit:
-                    break
-                budget = min(2 * budget, 20_000)
+        try:
+            if time_limit is None:
+                answer = bool(solver.solve())
+            else:
+                budget = 2000
+                while True:
+                    solver.conf_budget(budget)
+                    answer = solver.solve_limited()
+                    if answer is not None or time.perf_counter() - start >= time_limit:
+                        break
+                    budget = min(2 * budget, 20_000)
+        except Exception as error:  # python-sat reports Ctrl-C as pysolvers.error: make it the usual KeyboardInterrupt
+            if type(error).__module__ == "pysolvers" and "keyboard interrupt" in str(error).lower():
+                raise KeyboardInterrupt from None
+            raise
         seconds = time.perf_counter() - start
         if answer is None:
             return SolveOutcome("limit", seconds, solver=name)
