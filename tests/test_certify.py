@@ -195,3 +195,25 @@ def test_a_streamed_file_is_written_whole_or_not_at_all(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="the stream broke"):
         write_file(tmp_path / "bad.txt", broken())
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.txt"]  # no bad.txt, no .partial file
+
+
+def test_drat_trim_on_path_is_run_too_and_must_agree(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+    import stat
+
+    (tmp_path / "proofs").mkdir()
+    _, cnf, proof = _certified(tmp_path / "proofs", r=3)
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    verdict = tmp_path / "verdict"
+    fake = bin_dir / "drat-trim"  # stands in for drat-trim: answers what the test tells it, for files that exist
+    fake.write_text(f'#!/bin/sh\n[ -f "$1" ] && [ -f "$2" ] && cat "{verdict}"\n')
+    fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
+    monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
+    (tmp_path / "f.cnf").write_bytes(cnf)
+    (tmp_path / "p.drat").write_text("".join(f"{line}\n" for line in proof))
+    verdict.write_text("c drat-trim\ns VERIFIED\n")
+    both = check(cnf, tmp_path / "p.drat", cnf_path=tmp_path / "f.cnf")
+    assert [o.checker for o in both.outcomes][1:] == ["drat-trim"] and both.verified
+    verdict.write_text("s NOT VERIFIED\n")
+    assert not check(cnf, tmp_path / "p.drat", cnf_path=tmp_path / "f.cnf").verified  # dratify alone is not enough
