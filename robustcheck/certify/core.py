@@ -81,7 +81,8 @@ def certify(D: Digraph, prop: Property, directory: str | os.PathLike | None, *, 
 
     ``directory`` receives ``STEM.cnf`` and ``STEM.drat``; with None they go
     to a temporary directory that is removed afterwards (the record then
-    names no files). ``time_limit`` bounds the solver and drat-trim.
+    names no files). ``time_limit`` bounds the solver and drat-trim; the
+    in-process dratify check runs to its end (it has no time limit).
     Raises EngineUnavailable when dratify is missing, InternalError when the
     CNF has a model that is a re-checked counterexample (an engine said
     ``holds`` wrongly).
@@ -101,9 +102,8 @@ def certify(D: Digraph, prop: Property, directory: str | os.PathLike | None, *, 
     stem, note = _fresh(folder, stem_for(prop, graph_name))
     cnf_name, proof_name = f"{stem}.cnf", f"{stem}.drat"
     write_file(folder / cnf_name, enc.data)
-    cnf_record: dict[str, Any] = {"file": cnf_name, "sha256": hashlib.sha256(enc.data).hexdigest(), "bytes": len(enc.data),
-                  "variables": enc.variables, "clauses": enc.clauses}
-
+    cnf_record: dict[str, Any] = {"file": cnf_name, "sha256": hashlib.sha256(enc.data).hexdigest(),
+                                  "bytes": len(enc.data), "variables": enc.variables, "clauses": enc.clauses}
     written: dict[str, Hashing] = {}
     problems: list[str] = []
 
