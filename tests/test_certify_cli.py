@@ -116,6 +116,10 @@ def test_measure_certify_certifies_the_lower_bounds(cli, tmp_path: Path) -> None
     (tmp_path / "m.json").write_text(res.out)
     checked = cli("check-proof", tmp_path / "m.json")
     assert checked.code == 0 and checked.out.count("holds, certified: DRAT") == 2, checked.out
+    text = cli("measure", graph, "--certify", tmp_path)
+    assert text.out.count("lower bound (r=3") == 2 and "holds, certified: DRAT proof checked by" in text.out
+    assert cli("report", tmp_path / "m.json", "--out", tmp_path / "rep").code == 0
+    assert (tmp_path / "rep" / "report.md").read_text().count("holds, certified: DRAT proof checked by") == 2
 
 
 def test_a_missing_certify_directory_is_refused_before_the_search(cli, tmp_path: Path) -> None:

@@ -306,6 +306,10 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
         sets_text = "; ".join(f"{k} = {value_text(v)}" for k, v in witness.items()) if isinstance(witness, Mapping) else ""
         sides = {side: assessment.of(key, side) for side in ("lower", "upper")}
         why = {side: (claim.shown if claim is not None else "—") for side, claim in sides.items()}
+        record = bound.get("certification")
+        if isinstance(record, Mapping):  # measure --certify: the lower bound's DRAT proof, as recorded
+            why["lower"] += "; " + (certification_text(record) or "") + (
+                " (as recorded; re-check it with robustcheck check-proof)" if record.get("certified") else "")
         claimed = any(claim is not None and claim.status == CLAIMED for claim in sides.values())
         rows.append({"name": key, "meaning": meaning, "value": value + (" (claimed)" if claimed else ""),
                      "lower": bound.get("lower"), "upper": bound.get("upper"), "level": level_text,
