@@ -217,3 +217,14 @@ def test_drat_trim_on_path_is_run_too_and_must_agree(tmp_path: Path, monkeypatch
     assert [o.checker for o in both.outcomes][1:] == ["drat-trim"] and both.verified
     verdict.write_text("s NOT VERIFIED\n")
     assert not check(cnf, tmp_path / "p.drat", cnf_path=tmp_path / "f.cnf").verified  # dratify alone is not enough
+
+
+def test_file_names_are_plain_whatever_the_graph_is_called() -> None:
+    import re
+
+    from robustcheck.certify.core import stem_for
+
+    prop = make_property(K6, "rs-robust", r=2, s=3)
+    for name in ("-odd name", "../../etc/passwd", ".hidden", "", None, "ünïcode"):
+        stem = stem_for(prop, name)
+        assert re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", stem) and stem.endswith("-rs-robust-r2-s3"), stem

@@ -56,7 +56,7 @@ def encoding_for(D: Digraph, prop: Property) -> Encoding:
 def stem_for(prop: Property, graph_name: str | None = None) -> str:
     """A file-name stem such as ``gnp_n30_p50-r-robust-r7``."""
     params = "-".join(f"{k}{getattr(prop, k)}" for k in prop.parameters)
-    base = re.sub(r"[^A-Za-z0-9_.-]+", "_", graph_name or "graph").strip("._") or "graph"
+    base = re.sub(r"[^A-Za-z0-9_.-]+", "_", graph_name or "graph").strip("._-") or "graph"
     return f"{base}-{prop.name}-{params}"
 
 
