@@ -21,6 +21,8 @@ else". ``shrink=False`` keeps the engine's own pair.
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from collections.abc import Hashable, Iterable
 from dataclasses import replace
 from typing import Any
@@ -30,9 +32,10 @@ from ..engines.heuristics import shrink_pair
 from ..errors import EngineUnavailable, InternalError, InvalidParameter, brief
 from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
-from ..result import Bound, Result, Verdict
+from ..result import Bound, Measurement, Result, Verdict
 
-__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for"]
+__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify",
+           "certified_measurement"]
 
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
@@ -95,6 +98,9 @@ def verify(
     time_limit: float | None = None,
     workers: int | None = None,
     dask: str | None = None,
+    certify: bool | str | os.PathLike = False,
+    certify_time_limit: float | None = None,
+    graph_name: str | None = None,
 ) -> Result:
     """Decide whether ``G`` has ``property``.
 
@@ -115,6 +121,16 @@ def verify(
         Split the final proof into independent cubes on this many local
         processes, or on the Dask scheduler at this address (engines pb and
         auto; see :mod:`robustcheck.engines.cubes`).
+    certify
+        Certify a ``holds`` (docs/definitions.md, *Certified holds*): for
+        r-robust and rs-robust a DRAT proof of the plain CNF, checked by
+        dratify (the ``certify`` extra) and drat-trim where on PATH, written
+        into this directory (``True``: a temporary one, removed afterwards);
+        for strong and tlf an order certificate checked by the definitions
+        module. The record is ``result.certification``; a certification that
+        fails or runs out of ``certify_time_limit`` says ``certified: false``
+        with the reason and never changes the verdict. ``graph_name`` names
+        the proof files.
 
     Returns
     -------
@@ -138,7 +154,40 @@ def verify(
     """
     D = as_digraph(G)
     prop = make_property(D, property, r=r, s=s, F=F, S=S, leaders=leaders)
-    return decide(D, prop, engine=engine, time_limit=time_limit, parallel=parallel_for(workers, dask))
+    if certify is not False:
+        prepare_certify(prop, certify)
+    result = decide(D, prop, engine=engine, time_limit=time_limit, parallel=parallel_for(workers, dask))
+    if certify is False:
+        return result
+    return certified(D, prop, result, None if certify is True else certify, certify_time_limit, graph_name)
+
+
+def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None:
+    """Refuse certification before the search when it cannot be done: no checker installed, no such directory."""
+    from ..certify.core import certifiable
+    from ..certify.prove import require_checker
+
+    if certifiable(prop):
+        require_checker()
+    if not isinstance(directory, bool) and not os.path.isdir(directory):
+        raise InvalidParameter(f"{os.fspath(directory)}: the certify directory does not exist (create it first)")
+
+
+def certified(D: Digraph, prop: Property, result: Result, directory: str | os.PathLike | None,
+              time_limit: float | None = None, graph_name: str | None = None) -> Result:
+    """``result`` with its certification record when it is a ``holds`` (others are returned unchanged)."""
+    from ..certify.core import certifiable, certify
+    from ..certify.order import order_certificate
+
+    if not result.holds:
+        return result
+    if certifiable(prop):
+        record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
+    elif prop.name in ("strong", "tlf"):
+        record = order_certificate(D, prop)
+    else:
+        return result
+    return dataclasses.replace(result, certification=record)
 
 
 def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
@@ -308,3 +357,29 @@ def optimize(G: Any, name: str, *, r: int | None = None, leaders: Iterable[Hasha
         raise InvalidParameter(f"quantity {q.name} does not take leaders")
     return optimize_indices(D, q.name, engine=engine, deadline=deadline or Deadline(time_limit),
                             parallel=parallel_for(workers, dask), **fixed)
+
+
+def certified_measurement(D: Digraph, m: Measurement, directory: str | os.PathLike | None,
+                          time_limit: float | None = None, graph_name: str | None = None) -> Measurement:
+    """``m`` with the lower bounds of r(D) and s*(r(D)) certified by DRAT proofs (``measure --certify DIR``).
+
+    r(D) >= L is the statement "D is L-robust"; s*(r) >= L (r = r(D) when it is
+    exact) is "D is (r, L)-robust". A lower bound of 0 for s says nothing that
+    needs a proof and is left alone; so is s when r(D) is only bounded. The
+    counterexamples above the values are re-checked as always.
+    """
+    from ..certify.core import certify
+    from ..properties import make_property
+
+    values = dict(m.values)
+    targets: list[tuple[str, dict[str, int]]] = []
+    if "r" in values:
+        targets.append(("r", {"r": values["r"].lower}))
+    if "s" in values and values["s"].lower >= 1 and "r" in values and values["r"].exact:
+        targets.append(("s", {"r": values["r"].lower, "s": values["s"].lower}))
+    for key, params in targets:
+        name = "r-robust" if key == "r" else "rs-robust"
+        prop = make_property(D, name, r=params["r"], s=params.get("s"))
+        record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
+        values[key] = dataclasses.replace(values[key], certification={**record, "params": params})
+    return dataclasses.replace(m, values=values)

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 from ..graph import Digraph
 from ..properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
-from ..result import Measurement, Result, Verdict
+from ..result import Measurement, Result, Verdict, certification_text
 from ._common import Text, printable, printable_set, text_lines
 
 __all__ = ["format_result", "format_measurement", "graph_line"]
@@ -91,6 +91,12 @@ def format_result(result: Result, D: Digraph) -> Text:
                                        else f"engine {result.engine} proved no counterexample exists"))
     else:
         lines.append("a limit stopped the engine before it decided; nothing is claimed")
+    record = result.certification
+    if record is not None:
+        lines.append(certification_text(record) or "")
+        files = [record[k]["file"] for k in ("cnf", "proof") if isinstance(record.get(k), dict) and record[k].get("file")]
+        if files:
+            lines.append("certificate files: " + ", ".join(printable(f) for f in files))
     return text_lines(lines)
 
 
@@ -154,6 +160,9 @@ def format_measurement(m: Measurement) -> Text:
         if b.note and not b.exact:
             line += f"   [{printable(b.note)}]"
         lines.append(line)
+        if b.certification is not None:
+            level = ", ".join(f"{k}={v}" for k, v in (b.certification.get("params") or {}).items())
+            lines.append(f"{'':11}lower bound ({level}): {printable(certification_text(b.certification))}")
         proofs = b.proofs or {}
         low, high = proofs.get("lower", ""), proofs.get("upper", "")
         if low and low == high and b.witness is None:
