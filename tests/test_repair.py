@@ -597,3 +597,77 @@ def test_every_repair_result_passes_the_saved_result_schema(name, params):
         assessment = resultfile.assess(data, D)
         assert assessment.of("before") is not None
         assert (assessment.of("after") is not None) == (data["after"] is not None)
+
+
+# -- exact costs (issue 18, item 1) -------------------------------------------------------------------
+
+TINY = [("2", "1", 5e-09), ("3", "1", 5e-09), ("4", "3", 3e-09), ("5", "3", 3e-09), ("5", "4", 1e-09),
+        ("6", "4", 1e-09)]
+
+
+def _paper_brute(scale: float) -> float:
+    D = Digraph.from_networkx(__import__("networkx").read_graphml(PAPER))
+    cands = [(D.index[u], D.index[v]) for u, v, _ in TINY]
+    return brute_minimum(D.n, list(D.in_masks), cands, [c * scale for *_, c in TINY], "r-robust", r=5)
+
+
+@pytest.mark.parametrize("master", ["auto", "highs", "sat"])
+@pytest.mark.parametrize("scale", [1.0, 1e9, 1e12])
+def test_tiny_and_huge_costs_give_the_brute_force_optimum(cli, tmp_path, master, scale):
+    """Costs of about 1e-9 are not lost in a solver's tolerance (HiGHS's mip_abs_gap is 1e-6): the
+    5-robust repair of the paper's example with these candidates is 5 -> 4 and 6 -> 4 (2e-09), the
+    brute-force minimum, not four arcs at 1.2e-08; the same costs times 1e9 and 1e12 (whole numbers,
+    scaled exactly to 5, 3, 1) give the same arcs, optimal, with no time limit and no 'limit reached'."""
+    path = tmp_path / "links.txt"
+    path.write_text("".join(f"{u} {v} {round(c * scale) if scale > 1 else c!r}\n" for u, v, c in TINY))
+    res = cli("repair", PAPER, "--property", "r-robust", "-r", "5", "--candidates", path, "--cost", "km",
+              "--master", master, "--json")
+    assert res.code == 0, res.err
+    data = res.json()
+    best = _paper_brute(scale)
+    assert data["status"] == "optimal" and data["cost"] == pytest.approx(best, rel=1e-12)
+    assert sorted((str(a["source"]), str(a["target"])) for a in data["arcs"]) == [("5", "4"), ("6", "4")]
+    assert data["lower"] == data["upper"] == data["cost"]
+    if master == "highs":
+        assert "re-proved in exact integer arithmetic" in data["proof"]["lower bound"]
+
+
+def test_costs_are_scaled_exactly_to_small_integers():
+    """docs/definitions.md, *Repair*: costs become integers after one exact rational scaling, divided by
+    their common factor; a ratio needing more than 12 significant digits is refused, not rounded."""
+    from fractions import Fraction
+
+    from robustcheck.repair.problem import scale_costs
+
+    unit, units = scale_costs([5e-09, 3e-09, 1e-09, 0.0])
+    assert unit == Fraction(1, 10**9) and units == {5e-09: 5, 3e-09: 3, 1e-09: 1, 0.0: 0}
+    unit, units = scale_costs([5000.0, 3000.0, 1000.0])
+    assert unit == 1000 and units == {5000.0: 5, 3000.0: 3, 1000.0: 1}
+    assert scale_costs([0.1, 0.2, 0.3]) == (Fraction(1, 10), {0.1: 1, 0.2: 2, 0.3: 3})
+    with pytest.raises(InvalidParameter, match="cannot be scaled exactly"):
+        scale_costs([5000.0, 1000.0000000000001])
+    D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
+    with pytest.raises(InvalidParameter, match="cannot be scaled exactly"):
+        repair(D, "r-robust", r=1, candidates={(0, 2): 1e-300, (1, 2): 1e300})
+
+
+@pytest.mark.parametrize("index", range(12))
+def test_weighted_milp_master_matches_brute_force_on_tiny_costs(index):
+    """The HiGHS master on costs spread over 1e-12 .. 1 (seeded): its optimum equals the brute-force
+    minimum over every candidate subset, or it is reported as an upper bound, never optimal above it."""
+    rng = random.Random(f"tiny-costs/{index}")
+    n = rng.choice([4, 5, 6])
+    D = random_digraph(n, 0.4, index)
+    missing = [(j, i) for i in range(n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
+    cands = rng.sample(missing, min(len(missing), 9))
+    weights = [rng.choice([1e-12, 3e-12, 2e-9, 7e-9, 1e-6, 0.25, 1.0]) for _ in cands]
+    best = brute_minimum(n, list(D.in_masks), cands, weights, "r-robust", r=2)
+    fix = repair(D, "r-robust", r=2, master="highs",
+                 candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
+    if best is None:
+        assert fix.status == "impossible"
+        return
+    assert fix.status in ("optimal", "upper-bound")
+    assert fix.lower <= best * (1 + 1e-12) and fix.cost >= best * (1 - 1e-12)
+    if fix.status == "optimal":
+        assert fix.cost == pytest.approx(best, rel=1e-12, abs=0)

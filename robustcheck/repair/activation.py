@@ -463,7 +463,7 @@ def exact_cegar(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, u
     for i in range(n):  # singletons up front: a follower with too few in-neighbours
         if i not in L and len(problem.base[i]) < t and (f is None or _leader_degree(problem, prop, i) < f):
             cut(frozenset({i}))
-    loop = MasterLoop(master, upper_arcs, problem.total(upper_arcs))
+    loop = MasterLoop(master, upper_arcs)
     peel_seconds = 0.0
     try:
         for C in _counterexamples(problem, prop, [], deadline):
@@ -477,18 +477,19 @@ def exact_cegar(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, u
             found = _counterexamples(problem, prop, current, deadline)
             peel_seconds += time.perf_counter() - started
             if not found:
-                loop.verified(current, problem.total(current), len(cut_sets))
-                break
+                if loop.verified(current, len(cut_sets)):
+                    break
+                continue
             for C in found:
                 cut(C)
             # Completion: the greedy from D + current gives a repair containing it (an upper bound).
             extra = greedy_arcs(Problem(with_arcs(problem.D, current), _rest(problem, current),
                                         _rest_costs(problem, current)), prop, deadline)
             trial = _prune(problem, prop, current + extra, deadline)
-            if loop.improve(trial, problem.total(trial)):
+            if loop.improve(trial):
                 break
     finally:
-        lower = loop.finish()
+        lower = loop.finish(deadline)
     for C in cut_sets:
         if not prop.is_counterexample(problem.D, {"C": C}):
             raise InternalError("a cut's set is not a counterexample of the original graph")
@@ -570,7 +571,14 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
     x = {a: var("x") for a in problem.arcs if a[1] in fset}
     lc = dict(leader_cost or {})
     y = {i: var("y") for i in followers if i in lc}
-    model += (pulp.lpSum(problem.arc_cost(a) * v for a, v in x.items())
+    # Without new leaders the objective is in the arcs' integer units (problem.scale_costs), so no
+    # solver tolerance exceeds the difference between two repairs; with them, in costs.
+    integral = not lc
+
+    def weight(a: Arc) -> float:
+        return problem.arc_units(a) if integral else problem.arc_cost(a)
+
+    model += (pulp.lpSum(weight(a) * v for a, v in x.items())
               + pulp.lpSum(lc[i] * v for i, v in y.items()))
     if y:
         row(pulp.lpSum(y.values()) >= min(n, t if f is None else f) - len(L))
@@ -622,10 +630,8 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
                 exempt.append(z)
         total = const + pulp.lpSum(counted)
         row(total >= t * (1 - pulp.lpSum(exempt)) if exempt else total >= t)
-    integral = problem.integral and all(float(c).is_integer() for c in lc.values())
     if upper_arcs is not None and integral:
-        row(pulp.lpSum(problem.arc_cost(a) * v for a, v in x.items())
-            + pulp.lpSum(lc[i] * v for i, v in y.items()) <= problem.total(upper_arcs))
+        row(pulp.lpSum(weight(a) * v for a, v in x.items()) <= problem.total_units(upper_arcs))
     started = time.perf_counter()
     answer = solve_milp(model, milp_backend(backend), deadline)
     seconds = time.perf_counter() - started
@@ -637,9 +643,15 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
                        proof_kind="solver proof of infeasibility", method=method, master=milp_backend(backend),
                        reason="the solver proved that no order, arcs and new leaders meet the requirements",
                        stats=stats)
+    def proved(bound: float | None) -> float:
+        if bound is None or not math.isfinite(bound):
+            return 0.0
+        if integral:
+            return problem.cost_of_units(max(0, math.ceil(bound - 1e-6)))
+        return max(0.0, bound - 1e-6 * max(1.0, abs(bound)))
+
     if not answer.has_point:
-        lower = 0.0 if answer.bound is None else max(0.0, answer.bound)
-        lower = problem.round_lower(lower) if integral else lower
+        lower = proved(answer.bound)
         return Outcome(status="unknown", arcs=None if upper_arcs is None else list(upper_arcs), lower=lower,
                        proof="the solver's dual bound when the limit stopped it", proof_kind="MILP dual bound",
                        method=method, master=milp_backend(backend), stats=stats)
@@ -647,9 +659,8 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
     added = sorted(i for i, v in y.items() if (v.value() or 0) > 0.5)
     value = problem.total(arcs) + sum(lc[i] for i in added)
     bound = answer.objective if answer.state == "optimal" and answer.bound is None else answer.bound
-    lower = value if bound is None else min(value, bound)
-    lower = problem.round_lower(lower) if integral else lower
-    optimal = answer.state == "optimal" and lower >= value - 1e-6 * max(1.0, value)
+    lower = value if bound is None else min(value, proved(bound))
+    optimal = answer.state == "optimal" and (lower >= value if integral else lower >= value - 1e-6 * max(1.0, value))
     if upper_arcs is not None and not y and problem.total(upper_arcs) < value:  # keep the better repair
         arcs, value = sorted(upper_arcs), problem.total(upper_arcs)
     arcs = _drop_free(problem, replace(prop, leaders=L | frozenset(added)), arcs)

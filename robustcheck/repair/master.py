@@ -59,12 +59,14 @@ Handle = Any  # True, False, a SAT literal or a PuLP variable
 
 @dataclass(frozen=True)
 class MasterAnswer:
-    """A master solve: ``optimal`` (``arcs`` is a cheapest solution of the master, of cost ``lower``),
-    ``infeasible`` (no solution below the cutoff: the best known repair is optimal) or ``limit``
-    (``lower`` is still proved)."""
+    """A master solve: ``optimal`` (``arcs`` is a solution of the master and every solution costs at
+    least ``lower`` units; the choice is the cheapest only when its exact cost in units equals
+    ``lower``), ``infeasible`` (no solution below the cutoff: the best known repair is optimal) or
+    ``limit`` (``lower`` is still a bound). Costs are in the problem's integer units
+    (:func:`~robustcheck.repair.problem.scale_costs`)."""
 
     state: str
-    lower: float
+    lower: int
     arcs: list[Arc] | None = None
 
 
@@ -85,6 +87,14 @@ class Master(ABC):
         for j, i in self.arcs:
             self.sources[i].append(j)
         self.cuts = 0
+        #: Every cut added, as (method name, arguments), so that another master can be given the same
+        #: cuts (:meth:`MasterLoop.finish` re-proves a MILP master's optimum with the SAT master).
+        self.log: list[tuple[str, tuple[Any, ...]]] = []
+
+    def replay(self, log: Iterable[tuple[str, tuple[Any, ...]]]) -> None:
+        """Add the cuts of another master's :attr:`log`."""
+        for name, args in log:
+            getattr(self, name)(*args)
 
     # -- primitives --------------------------------------------------------------
     @abstractmethod
@@ -104,8 +114,8 @@ class Master(ABC):
         """At least one of ``handles`` (variables) is True."""
 
     @abstractmethod
-    def set_cutoff(self, upper: float) -> None:
-        """Only solutions cheaper than ``upper`` (by at least 1 for integer costs) are of interest."""
+    def set_cutoff(self, upper: int) -> None:
+        """Only solutions cheaper than ``upper`` units (so of at most ``upper - 1``) are of interest."""
 
     @abstractmethod
     def solve(self, deadline: Deadline) -> MasterAnswer: ...
@@ -193,11 +203,13 @@ class Master(ABC):
     def add_pair_cut(self, S1: frozenset[int], S2: frozenset[int], r: int) -> bool:
         """r-robust cut: S1 or S2 becomes r-reachable. False if it never can."""
         self.cuts += 1
+        self.log.append(("add_pair_cut", (S1, S2, r)))
         return self._clause([self.reach(S1, r), self.reach(S2, r)])
 
     def add_rs_cut(self, S1: frozenset[int], S2: frozenset[int], r: int, s: int) -> bool:
         """(r,s) cut: all of S1 reaches, or all of S2, or s members of S1 ∪ S2 do. False if impossible."""
         self.cuts += 1
+        self.log.append(("add_rs_cut", (S1, S2, r, s)))
         handles = list(self.members(S1, r).values()) + list(self.members(S2, r).values())
         have = sum(1 for h in handles if h is True)
         live = [h for h in handles if h is not True and h is not False]
@@ -209,6 +221,7 @@ class Master(ABC):
         """Strong/TLF cut: some member of C becomes t-reachable from outside C, or (TLF) gets
         ``fed_need[i]`` more leader in-neighbours. False if it never can."""
         self.cuts += 1
+        self.log.append(("add_set_cut", (C, t, fed_need, leaders)))
         handles = [self.reach(C, t)]
         if fed_need:
             handles += [self.fed(i, leaders, fed_need[i]) for i in sorted(C) if i in fed_need]
@@ -222,18 +235,16 @@ class SatMaster(Master):
 
     def __init__(self, problem: Problem, arcs: Sequence[Arc], solver_name: str = SAT_SOLVER) -> None:
         super().__init__(problem, arcs)
-        if not all(float(problem.arc_cost(a)).is_integer() for a in self.arcs):
-            raise ValueError("the SAT master needs integer costs")
         self.solver_name = solver_name
         self.solver = sat_solver(solver_name)
         self.top = 0
         for a in self.arcs:
             self.x[a] = self._fresh()
-        self.objective = [self.x[a] for a in self.arcs for _ in range(int(problem.arc_cost(a)))]
+        self.objective = [self.x[a] for a in self.arcs for _ in range(problem.arc_units(a))]
         self.totalizer: Any = None
         self.cap = 0
         self.k = 0  # every cost below k has been refuted (UNSAT)
-        self.upper: float | None = None
+        self.upper: int | None = None
         self.clauses = 0
 
     def _fresh(self) -> int:
@@ -283,8 +294,16 @@ class SatMaster(Master):
     def _require(self, handles: list[Handle]) -> None:
         self._add(list(handles))
 
-    def set_cutoff(self, upper: float) -> None:
+    def set_cutoff(self, upper: int) -> None:
         self.upper = upper
+
+    def refute(self, k: int, deadline: Deadline) -> bool | None:
+        """True when no choice of cost <= ``k`` units meets the cuts (the solver's UNSAT proof, exact
+        integer arithmetic), False when one does, None at the deadline."""
+        if k < 0:
+            return True
+        answer = solve_sat(self.solver, self._at_most(k), deadline, self.solver_name)
+        return None if answer is None else not answer
 
     def add_lex_leader(self, perm: Sequence[int]) -> bool:
         # x <=lex y with y_k = x_{sigma(arc_k)}: a[k] "equal so far" (a[0] true);
@@ -335,23 +354,29 @@ class SatMaster(Master):
         """
         while True:
             if self.upper is not None and self.k >= self.upper:
-                return MasterAnswer("infeasible", float(self.k))
+                return MasterAnswer("infeasible", self.k)
             answer = solve_sat(self.solver, self._at_most(self.k), deadline, self.solver_name)
             if answer is None:
-                return MasterAnswer("limit", float(self.k))
+                return MasterAnswer("limit", self.k)
             if not answer:
                 self.k += 1
                 continue
             model = self.solver.get_model()
             true = {literal for literal in model if literal > 0}
-            return MasterAnswer("optimal", float(self.k), [a for a, v in self.x.items() if v in true])
+            return MasterAnswer("optimal", self.k, [a for a, v in self.x.items() if v in true])
 
     def close(self) -> None:
         self.solver.delete()
 
 
 class MilpMaster(Master):
-    """The cuts as rows of a PuLP problem solved by HiGHS (or CBC)."""
+    """The cuts as rows of a PuLP problem solved by HiGHS (or CBC), the objective in integer units.
+
+    The solver's answers are floating point: its bound is read as a whole
+    number of units (after a tolerance of 1e-6 units), and a choice counts as
+    the cheapest only when its exact cost reaches that bound. An optimum that
+    the loop ends with is re-proved by the SAT master (:meth:`MasterLoop.finish`).
+    """
 
     def __init__(self, problem: Problem, arcs: Sequence[Arc], backend: str = "highs") -> None:
         import pulp
@@ -363,10 +388,9 @@ class MilpMaster(Master):
         self.names = 0
         for a in self.arcs:
             self.x[a] = self._var("x", "Binary")
-        self.cost_expression = pulp.lpSum(problem.arc_cost(a) * v for a, v in self.x.items())
+        self.cost_expression = pulp.lpSum(problem.arc_units(a) * v for a, v in self.x.items())
         self.model += self.cost_expression
         self.cutoff: str | None = None
-        self.integral = all(float(problem.arc_cost(a)).is_integer() for a in self.arcs)
 
     def _var(self, prefix: str, cat: str) -> Any:
         self.names += 1
@@ -399,9 +423,7 @@ class MilpMaster(Master):
     def _require(self, handles: list[Handle]) -> None:
         self._row(self.pulp.lpSum(handles) >= 1)
 
-    def set_cutoff(self, upper: float) -> None:
-        if not self.integral:
-            return
+    def set_cutoff(self, upper: int) -> None:
         if self.cutoff is None:
             self.cutoff = "cutoff"
             self.model.addConstraint(self.cost_expression <= upper - 1, self.cutoff)
@@ -411,24 +433,27 @@ class MilpMaster(Master):
     def solve(self, deadline: Deadline) -> MasterAnswer:
         answer = solve_milp(self.model, self.backend, deadline)
         if answer.state == "infeasible":
-            return MasterAnswer("infeasible", 0.0)
+            return MasterAnswer("infeasible", 0)
         bound = answer.bound
         if answer.state == "optimal":
-            value = answer.objective or 0.0
-            proved = value if bound is None else min(value, bound)
-            lower = self.problem.round_lower(proved) if self.integral else proved
             arcs = [a for a, v in self.x.items() if v.value() is not None and v.value() > 0.5]
-            return MasterAnswer("optimal", lower, arcs)
-        lower = 0.0 if bound is None or not math.isfinite(bound) else max(0.0, bound)
-        return MasterAnswer("limit", self.problem.round_lower(lower) if self.integral else lower)
+            value = self.problem.total_units(arcs)
+            proved = value if bound is None else min(value, _units_above(bound))
+            return MasterAnswer("optimal", proved, arcs)
+        return MasterAnswer("limit", 0 if bound is None else _units_above(bound))
+
+
+def _units_above(bound: float) -> int:
+    """A solver's bound on an integer objective, as the whole number it proves (tolerance 1e-6)."""
+    if not math.isfinite(bound):
+        return 0
+    return max(0, math.ceil(bound - 1e-6))
 
 
 def make_master(problem: Problem, arcs: Sequence[Arc], name: str = "auto") -> Master:
     """The master ``name`` (``auto``: SAT for integer costs of moderate size, else HiGHS)."""
     if name == "auto":
-        costs = [problem.arc_cost(a) for a in arcs]
-        integral = all(float(c).is_integer() for c in costs)
-        name = "sat" if integral and sum(costs) <= SAT_OBJECTIVE_MAX else "highs"
+        name = "sat" if problem.total_units(arcs) <= SAT_OBJECTIVE_MAX else "highs"
     if name == "sat":
         return SatMaster(problem, arcs)
     if name in ("highs", "cbc"):
@@ -439,23 +464,30 @@ def make_master(problem: Problem, arcs: Sequence[Arc], name: str = "auto") -> Ma
 class MasterLoop:
     """The bookkeeping both counterexample-guided repairs share (:mod:`.pairs`, :mod:`.activation`).
 
-    It holds the best repair known (``best``, of cost ``upper``), the
-    master's proved lower bound, and the status, proof and proof kind the
-    search ends with. :meth:`ask` solves the master once and says whether
+    It holds the best repair known (``best``, of cost ``upper`` units), the
+    master's proved lower bound (units), and the status, proof and proof kind
+    the search ends with. :meth:`ask` solves the master once and says whether
     the search goes on; :meth:`verified` records a master choice that the
-    oracle found to be a repair (so it is optimal); :meth:`improve` records a
-    cheaper repair found some other way.
+    oracle found to be a repair; :meth:`improve` records a repair found some
+    other way. Every comparison is between whole numbers of units
+    (:func:`~robustcheck.repair.problem.scale_costs`), never floats.
     """
 
-    def __init__(self, master: Master, best: Sequence[Arc], upper: float) -> None:
+    def __init__(self, master: Master, best: Sequence[Arc]) -> None:
         self.master = master
-        self.best, self.upper = list(best), upper
-        master.set_cutoff(upper)
-        self.lower = 0.0
+        self.problem = master.problem
+        self.best = list(best)
+        self.upper = self.problem.total_units(self.best)
+        master.set_cutoff(self.upper)
+        self.lower = 0
         self.status, self.kind = "unknown", "none"
         self.proof = "a limit stopped the search before the master proved a lower bound"
         self.iterations = 0
         self.seconds = 0.0
+        self.recheck = "none"
+
+    def _cost(self, units: int) -> str:
+        return f"{self.problem.cost_of_units(units):g}"
 
     def ask(self, deadline: Deadline, cuts: int) -> list[Arc] | None:
         """The master's cheapest choice under the ``cuts`` cuts so far, or None when the search is over."""
@@ -467,39 +499,82 @@ class MasterLoop:
         backend = self.master.backend
         if answer.state == "infeasible":
             self.lower, self.status, self.kind = self.upper, "optimal", "master infeasible below the best repair"
-            self.proof = f"with the {cuts} cuts found, the {backend} master has no solution cheaper than {self.upper:g}"
+            self.proof = (f"with the {cuts} cuts found, the {backend} master has no solution cheaper than "
+                          f"{self._cost(self.upper)}")
             return None
         if answer.state != "optimal":
             self.proof, self.kind = f"the {backend} master's bound when the limit stopped it", "master bound at the limit"
             return None
         if self.lower >= self.upper:
             self.status, self.kind = "optimal", "master optimum"
-            self.proof = f"the {backend} master proved cost >= {self.lower:g}"
+            self.proof = f"the {backend} master proved cost >= {self._cost(self.lower)}"
             return None
         return list(answer.arcs or [])
 
-    def verified(self, arcs: Sequence[Arc], cost: float, cuts: int) -> None:
-        """The master's choice ``arcs`` is a repair: being the master's cheapest, it is optimal."""
-        self.best, self.upper = list(arcs), cost
-        self.status, self.kind = "optimal", "master optimum"
-        self.proof = (f"the {self.master.backend} master proved that every repair satisfying the {cuts} cuts costs "
-                      f"at least {self.lower:g}, and D + its choice was verified")
-
-    def improve(self, arcs: Sequence[Arc], cost: float) -> bool:
-        """Keep ``arcs`` (a repair) when cheaper than the best; True when that closes the gap (optimal)."""
-        if cost >= self.upper:
-            return False
-        self.best, self.upper = list(arcs), cost
-        self.master.set_cutoff(cost)
+    def verified(self, arcs: Sequence[Arc], cuts: int) -> bool:
+        """The master's choice ``arcs`` is a repair. True when it is proved optimal (its exact cost
+        meets the master's bound: no solution of the master, hence no repair, is cheaper); otherwise
+        it is kept as the best repair if cheaper, the cutoff moves below it and the search goes on."""
+        units = self.problem.total_units(arcs)
+        if units < self.upper:
+            self.best, self.upper = list(arcs), units
+            self.master.set_cutoff(units)
         if self.lower >= self.upper:
             self.status, self.kind = "optimal", "master optimum"
-            self.proof = f"the {self.master.backend} master proved cost >= {self.lower:g}"
+            self.proof = (f"the {self.master.backend} master proved that every repair satisfying the {cuts} cuts "
+                          f"costs at least {self._cost(self.lower)}, and D + its choice was verified")
             return True
         return False
 
-    def finish(self) -> float:
-        """Close the solver; the lower bound to report (at most ``upper``; equal means optimal)."""
+    def improve(self, arcs: Sequence[Arc]) -> bool:
+        """Keep ``arcs`` (a repair) when cheaper than the best; True when that closes the gap (optimal)."""
+        units = self.problem.total_units(arcs)
+        if units >= self.upper:
+            return False
+        self.best, self.upper = list(arcs), units
+        self.master.set_cutoff(units)
+        if self.lower >= self.upper:
+            self.status, self.kind = "optimal", "master optimum"
+            self.proof = f"the {self.master.backend} master proved cost >= {self._cost(self.lower)}"
+            return True
+        return False
+
+    def finish(self, deadline: Deadline | None = None) -> float:
+        """Close the solver; the lower bound to report, as a cost (at most ``upper``; equal means optimal).
+
+        An optimum that a MILP master (floating point) claimed is re-proved by
+        the SAT master over the same cuts in exact integer arithmetic ("no
+        choice of cost <= upper - 1 units meets them": UNSAT), when the SAT
+        objective is small enough (:data:`SAT_OBJECTIVE_MAX` literals). If it
+        cannot be re-proved, the repair is reported as an upper bound
+        (status ``upper-bound``) whose lower bound is the MILP's, kept below it.
+        """
         self.master.close()
         if self.status != "optimal" and self.lower >= self.upper:
             self.status = "optimal"
-        return min(self.lower, self.upper)
+        if self.status == "optimal" and self.master.backend != "sat" and self.upper > 0:
+            self._recheck(deadline or Deadline(None))
+        return self.problem.cost_of_units(min(self.lower, self.upper))
+
+    def _recheck(self, deadline: Deadline) -> None:
+        backend = self.master.backend
+        answer: bool | None = None
+        if self.problem.total_units(self.master.arcs) <= SAT_OBJECTIVE_MAX:
+            sat = SatMaster(self.problem, self.master.arcs)
+            try:
+                sat.replay(self.master.log)
+                answer = sat.refute(self.upper - 1, deadline)
+            finally:
+                sat.close()
+        if answer:
+            self.recheck = "re-proved by the SAT master"
+            self.proof += (f"; re-proved in exact integer arithmetic: the SAT master over the same cuts has no "
+                           f"choice cheaper than {self._cost(self.upper)}")
+            return
+        self.recheck = {None: "not re-proved (too large for the SAT master, or a limit)",
+                        False: "refuted by the SAT master"}[answer]
+        self.status = "upper-bound"
+        self.lower = min(self.lower, self.upper - 1) if answer is None else 0
+        self.kind = f"{backend} master bound (floating point, not re-proved exactly)"
+        self.proof = (f"the {backend} master's floating-point bound, {self._cost(self.lower)}; its claim that the "
+                      f"repair of cost {self._cost(self.upper)} is optimal was {self.recheck}")

@@ -322,7 +322,7 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
             if len(problem.base[i]) < r:
                 cut((frozenset({i}), everyone - {i}), [])
     cut(first, [])
-    loop = MasterLoop(master, problem.arcs, problem.total(problem.arcs))
+    loop = MasterLoop(master, problem.arcs)
     completions = 0
     try:
         while not deadline.expired():
@@ -333,8 +333,9 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
             if pair == "limit":
                 break
             if pair is None:
-                loop.verified(current, problem.total(current), len(cut_pairs))
-                break
+                if loop.verified(current, len(cut_pairs)):
+                    break
+                continue
             assert isinstance(pair, tuple)
             cut(pair, current)
             if not completion:
@@ -361,10 +362,10 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
                     chosen = trial
                 elif isinstance(found, tuple):
                     cut(found, trial)
-            if loop.improve(sorted(chosen), problem.total(chosen)):
+            if loop.improve(sorted(chosen)):
                 break
     finally:
-        lower = loop.finish()
+        lower = loop.finish(deadline)
     # Every cut is a counterexample of D itself (monotonicity), re-checked by the definitions.
     for S1, S2 in cut_pairs:
         if not prop.is_counterexample(D, {"S1": S1, "S2": S2}):

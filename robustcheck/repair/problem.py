@@ -15,11 +15,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Mapping
+from fractions import Fraction
 
 from ..errors import InvalidParameter
 from ..graph import Digraph
 
-__all__ = ["Arc", "Problem", "with_arcs"]
+__all__ = ["Arc", "Problem", "with_arcs", "exact_cost", "scale_costs", "UNITS_MAX"]
+
+#: The largest cost in units after exact scaling (:func:`scale_costs`); far below 2**53, so that
+#: sums of up to millions of such integers stay exact in a double and a solver sees moderate numbers.
+UNITS_MAX = 10**12
 
 #: An arc by index: (j, i) is j -> i.
 Arc = tuple[int, int]
@@ -42,6 +47,49 @@ def with_arcs(D: Digraph, arcs: Iterable[Arc]) -> Digraph:
     for i, sources in added.items():
         incoming[i] = incoming[i] | sources
     return Digraph(labels=D.labels, in_neighbors=tuple(incoming), directed=True)
+
+
+def exact_cost(value: float) -> Fraction:
+    """The cost as an exact fraction: the decimal that ``repr`` writes for the float (``5e-09`` is
+    5/10**9, not the binary fraction nearest to it), which is the number the user wrote."""
+    return Fraction(repr(float(value)))
+
+
+def scale_costs(costs: Iterable[float]) -> tuple[Fraction, dict[float, int]]:
+    """``(unit, units)``: every cost c is exactly ``units[c] * unit``, the units are integers with no
+    common factor, and the largest is at most :data:`UNITS_MAX`.
+
+    The common denominator of the exact fractions (:func:`exact_cost`) makes
+    them integers; dividing by their greatest common divisor makes them as
+    small as exact scaling allows (``5e-09, 3e-09, 1e-09`` become 5, 3, 1, and
+    so do ``5000, 3000, 1000``). Solvers then see only these integers, so no
+    tolerance of theirs (HiGHS's ``mip_abs_gap`` is 1e-6) can be larger than
+    the difference between two repairs.
+
+    Raises
+    ------
+    InvalidParameter
+        When the largest unit exceeds :data:`UNITS_MAX` (costs whose ratio
+        needs more than 12 significant digits).
+    """
+    values = sorted(set(costs))
+    fractions = {c: exact_cost(c) for c in values}
+    denominator = 1
+    for q in fractions.values():
+        denominator = denominator * q.denominator // math.gcd(denominator, q.denominator)
+    numerators = {c: int(q * denominator) for c, q in fractions.items()}
+    common = 0
+    for v in numerators.values():
+        common = math.gcd(common, v)
+    common = common or 1
+    units = {c: v // common for c, v in numerators.items()}
+    largest = max(units.values(), default=0)
+    if largest > UNITS_MAX:
+        low = min((c for c in values if c > 0), default=0.0)
+        raise InvalidParameter(f"the arc costs cannot be scaled exactly to integers of at most 10^12 (the costs "
+                               f"{low!r} and {max(values)!r} need {largest} units); give costs with fewer "
+                               "significant digits")
+    return Fraction(common, denominator), units
 
 
 class Problem:
@@ -77,9 +125,13 @@ class Problem:
         self._given = given
         self._cost: dict[Arc, float] | None = None
         self._cand_in: list[list[tuple[float, int]]] | None = None
-        values = given.values() if self._arcs is None else [given.get(a, 1.0) for a in self._arcs]
+        values = list(given.values() if self._arcs is None else [given.get(a, 1.0) for a in self._arcs])
+        if self._arcs is None or not values:
+            values.append(1.0)  # the default cost of arcs not named
         self.uniform = all(c == 1.0 for c in values)
-        self.integral = all(float(c).is_integer() for c in values)
+        self.unit, self._units = scale_costs(values)
+        #: Every cost is an integer number of units (always true; kept for the callers' rounding).
+        self.integral = True
 
     @property
     def arcs(self) -> list[Arc]:
@@ -116,9 +168,22 @@ class Problem:
     def arc_cost(self, arc: Arc) -> float:
         return self._given.get(arc, 1.0)
 
+    def arc_units(self, arc: Arc) -> int:
+        """The arc's cost in units (:func:`scale_costs`): ``arc_cost = arc_units * unit`` exactly."""
+        return self._units[self._given.get(arc, 1.0)]
+
+    def total_units(self, arcs: Iterable[Arc]) -> int:
+        """The exact cost of ``arcs`` in units."""
+        units, get = self._units, self._given.get
+        return sum(units[get(a, 1.0)] for a in arcs)
+
+    def cost_of_units(self, units: int) -> float:
+        """A cost in units as a number (exact arithmetic, then the nearest float)."""
+        return float(units * self.unit)
+
     def total(self, arcs: Iterable[Arc]) -> float:
-        get = self._given.get
-        return float(sum(get(a, 1.0) for a in arcs))
+        """The cost of ``arcs``: the exact sum (in units), as the nearest float."""
+        return self.cost_of_units(self.total_units(arcs))
 
     def cheapest_into(self, i: int, need: int, allowed: Callable[[int], bool],
                       exclude: set[Arc] | frozenset[Arc] = frozenset()) -> tuple[float, list[Arc]] | None:
@@ -139,7 +204,7 @@ class Problem:
         return None
 
     def round_lower(self, value: float) -> float:
-        """A solver's proved lower bound, rounded up when every cost is an integer."""
-        if self.integral:
-            return float(max(0, math.ceil(value - 1e-6)))
-        return max(0.0, value - 1e-6 * max(1.0, abs(value)))
+        """A solver's lower bound on the cost, as a cost: rounded up to a whole number of units after a
+        tolerance of 1e-6 units (every repair costs a whole number of units)."""
+        units = value / self.unit
+        return self.cost_of_units(max(0, math.ceil(float(units) - 1e-6)))
