@@ -648,7 +648,7 @@ def test_costs_are_scaled_exactly_to_small_integers():
         scale_costs([5000.0, 1000.0000000000001])
     D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
     with pytest.raises(InvalidParameter, match="cannot be scaled exactly"):
-        repair(D, "r-robust", r=1, candidates={(0, 2): 1e-300, (1, 2): 1e300})
+        repair(D, "r-robust", r=1, candidates={(0, 2): 1e-300, (1, 2): 1e14})
 
 
 @pytest.mark.parametrize("index", range(12))
@@ -671,3 +671,44 @@ def test_weighted_milp_master_matches_brute_force_on_tiny_costs(index):
     assert fix.lower <= best * (1 + 1e-12) and fix.cost >= best * (1 - 1e-12)
     if fix.status == "optimal":
         assert fix.cost == pytest.approx(best, rel=1e-12, abs=0)
+
+
+# -- hostile costs (issue 18, item 14) -------------------------------------------------------------------
+
+@pytest.mark.parametrize("name, text, problem", [
+    ("digits.json", '[["a", "c", ' + "9" * 5001 + "]]", "more than 4300 digits"),
+    ("deep.json", "[" * 100_000 + "]" * 100_000, "nested too deeply"),
+    ("inf.json", '[["a", "c", 1e400]]', "too large for a floating-point number"),
+    ("huge.json", '[["a", "c", 1e308], ["b", "c", 1e308]]', "larger than 1e+15"),
+    ("long.json", '[["a", "c", ' + "9" * 400 + "]]", "larger than 1e+15"),
+    ("text.json", '[["a", "c", "abc"]]', "not a number"),
+    ("null.json", '[["a", "c", null]]', "not a number"),
+    ("huge.csv", "source,target,w\na,c,1e400\n", "finite"),
+])
+def test_candidate_json_files_keep_the_readers_limits(tmp_path, cli, name, text, problem):
+    """A candidates file goes through the graph readers' JSON limits (robustcheck.io.parse_json) and
+    the one cost check (repair.problem.cost_value): one line naming the file, exit 2, no traceback."""
+    D = Digraph.from_edges(["a", "b", "c"], [("a", "b")])
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(GraphInputError) as error:
+        read_candidates(path, D, "w")
+    assert str(path) in str(error.value) and problem in str(error.value) and "\n" not in str(error.value)
+    res = cli("repair", PAPER, "--property", "r-robust", "-r", "5", "--candidates", path, "--cost", "w")
+    assert res.code == 2 and res.out == "" and len(res.err.strip().splitlines()) == 1, res.err
+    assert "Traceback" not in res.err
+
+
+@pytest.mark.parametrize("cost, problem", [(10**400, "larger than 1e"), ("abc", "not a number"),
+                                           (None, "not a number"), (True, "not a number"),
+                                           (float("nan"), "finite"), (-1, "finite"), (1e300, "larger")])
+def test_api_costs_are_checked_once(cost, problem):
+    """The API's candidates and leader costs share the check of the files (cost_value)."""
+    D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
+    with pytest.raises(InvalidParameter, match=problem):
+        repair(D, "r-robust", r=1, candidates={(0, 2): cost})
+    with pytest.raises(InvalidParameter, match=problem):
+        repair(D, "r-robust", r=1, candidates=[(0, 2, cost)])
+    if cost is not None:  # leader_cost=None means no new leaders
+        with pytest.raises(InvalidParameter, match=problem):
+            repair(D, "strong", r=1, leaders=[0], leader_cost=cost)

@@ -65,8 +65,9 @@ reading), one reader per format (:mod:`.edgelist`, :mod:`.adjlist`,
 
 from __future__ import annotations
 
-from ._common import FORMATS, LoadedGraph, detect_format, read_text_file
+from ._common import FORMATS, LoadedGraph, detect_format, parse_json, read_text_file
 from .reader import load_graph, read_graph
 from .writer import write_graph
 
-__all__ = ["FORMATS", "LoadedGraph", "load_graph", "read_graph", "write_graph", "detect_format", "read_text_file"]
+__all__ = ["FORMATS", "LoadedGraph", "load_graph", "read_graph", "write_graph", "detect_format", "read_text_file",
+           "parse_json"]

@@ -28,8 +28,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
-import math
 import os
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -37,7 +35,8 @@ from typing import Any
 
 from ..errors import GraphInputError, InvalidParameter
 from ..graph import Digraph
-from .problem import Arc
+from ..io import parse_json
+from .problem import Arc, cost_value
 
 __all__ = ["CandidateArcs", "read_candidates", "resolve_candidates"]
 
@@ -60,15 +59,10 @@ class CandidateArcs:
 
 
 def _number(path: str, where: str, value: Any, attribute: str) -> float:
-    if isinstance(value, bool):
-        raise GraphInputError(path, f"{where}: the cost {attribute!r} is {value!r}, not a number")
     try:
-        cost = float(value)
-    except (TypeError, ValueError):
-        raise GraphInputError(path, f"{where}: the cost {attribute!r} is {value!r}, not a number") from None
-    if not math.isfinite(cost) or cost < 0:
-        raise GraphInputError(path, f"{where}: the cost {attribute!r} is {value!r}; costs must be finite and >= 0")
-    return cost
+        return cost_value(value)
+    except InvalidParameter as error:
+        raise GraphInputError(path, f"{where}: {attribute!r}: {error}") from None
 
 
 def _rows_edgelist(path: str, text: str, weighted: bool) -> Iterable[tuple[str, Any, Any, Any]]:
@@ -119,10 +113,7 @@ def _rows_csv(path: str, text: str, attribute: str | None) -> Iterable[tuple[str
 
 
 def _rows_json(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise GraphInputError(path, f"malformed JSON: {error.msg} at line {error.lineno}") from None
+    data = parse_json(path, text)  # the readers' limits: digits, nesting, NaN and overflowing numbers
     if isinstance(data, dict):
         key = next((k for k in ("edges", "links", "arcs") if k in data), None)
         if key is None:
@@ -186,7 +177,7 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
         if a == b:
             raise GraphInputError(path, f"{where}: the self-loop {a!r} -> {b!r} cannot be a candidate (W-MSR "
                                         "ignores self-loops)")
-        c = 1.0 if value is None else _number(path, where, value, cost or "cost")
+        c = 1.0 if cost is None else _number(path, where, value, cost)
         if D.index[a] in D.in_neighbors[D.index[b]]:
             present += 1
             continue
@@ -233,9 +224,10 @@ def resolve_candidates(D: Digraph, candidates: Any) -> tuple[list[Arc] | None, d
         j, i = D.resolve_each([u, v], "a candidate arc")
         if i == j:
             raise InvalidParameter(f"candidate {item!r} is a self-loop, which W-MSR ignores")
-        c = float(rest[0]) if rest else 1.0
-        if not math.isfinite(c) or c < 0:
-            raise InvalidParameter(f"candidate {item!r} has cost {c}; costs must be finite and >= 0")
+        try:
+            c = cost_value(rest[0]) if rest else 1.0
+        except InvalidParameter as error:
+            raise InvalidParameter(f"candidate ({u!r}, {v!r}): {error}") from None
         if j in D.in_neighbors[i]:
             continue
         arcs.append((j, i))

@@ -17,7 +17,7 @@ from .activation import exact_cegar, exact_order, greedy, greedy_arcs
 from .candidates import resolve_candidates
 from .outcome import Outcome
 from .pairs import repair_pairs
-from .problem import Problem, with_arcs
+from .problem import Problem, cost_value, with_arcs
 from .result import Repair, number
 
 __all__ = ["repair", "METHODS", "EXACT_MAX_FOLLOWERS", "MASTERS"]
@@ -83,14 +83,15 @@ def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidate
         raise InvalidParameter(f"new leaders (leader_cost) apply to strong and tlf, not {prop.name}")
     allowed = (frozenset(range(D.n)) if leader_candidates is None
                else D.resolve(leader_candidates, "--leader-candidates"))
-    if isinstance(leader_cost, Mapping):
-        costs = {i: float(c) for i, c in zip(D.resolve_each(leader_cost, "leader_cost"), leader_cost.values())}
-    else:
-        costs = {i: float(leader_cost) for i in range(D.n)}
-    out = {i: c for i, c in costs.items() if i in allowed and i not in prop.leaders}
-    if any(not (c >= 0 and c < float("inf")) for c in out.values()):
-        raise InvalidParameter("leader costs must be finite and nonnegative")
-    return out
+    try:
+        if isinstance(leader_cost, Mapping):
+            costs = {i: cost_value(c) for i, c in zip(D.resolve_each(leader_cost, "leader_cost"),
+                                                      leader_cost.values())}
+        else:
+            costs = {i: cost_value(leader_cost) for i in range(D.n)}
+    except InvalidParameter as error:
+        raise InvalidParameter(f"leader_cost: {error}") from None
+    return {i: c for i, c in costs.items() if i in allowed and i not in prop.leaders}
 
 
 def _result_dict(result: Result) -> dict[str, Any]:

@@ -20,7 +20,11 @@ from fractions import Fraction
 from ..errors import InvalidParameter
 from ..graph import Digraph
 
-__all__ = ["Arc", "Problem", "with_arcs", "exact_cost", "scale_costs", "UNITS_MAX"]
+__all__ = ["Arc", "Problem", "with_arcs", "cost_value", "exact_cost", "scale_costs", "UNITS_MAX", "COST_MAX"]
+
+#: The largest cost an arc or a leader may have: sums of many such costs stay far from overflow, and
+#: whole-number costs up to it are exact in a double.
+COST_MAX = 1e15
 
 #: The largest cost in units after exact scaling (:func:`scale_costs`); far below 2**53, so that
 #: sums of up to millions of such integers stay exact in a double and a solver sees moderate numbers.
@@ -47,6 +51,41 @@ def with_arcs(D: Digraph, arcs: Iterable[Arc]) -> Digraph:
     for i, sources in added.items():
         incoming[i] = incoming[i] | sources
     return Digraph(labels=D.labels, in_neighbors=tuple(incoming), directed=True)
+
+
+def cost_value(value: object) -> float:
+    """A cost as a float: a number (not a bool), finite, at least 0 and at most :data:`COST_MAX`.
+
+    The one check of every cost (candidate files, the API's candidates and
+    leader costs, :class:`Problem`); the message says what is wrong with it
+    (the caller names where it came from).
+
+    Raises
+    ------
+    InvalidParameter
+        For anything else: text, None, a bool, NaN, an infinity, a negative
+        number, or one too large (``10**400`` included).
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, Fraction, str)):
+        raise InvalidParameter(f"the cost {_shown(value)} is not a number")
+    try:
+        cost = float(value)
+    except OverflowError:
+        raise InvalidParameter(f"the cost {_shown(value)} is larger than {COST_MAX:g}, the most allowed") from None
+    except ValueError:
+        raise InvalidParameter(f"the cost {_shown(value)} is not a number") from None
+    if not math.isfinite(cost) or cost < 0:
+        raise InvalidParameter(f"the cost {_shown(value)} is not allowed: costs must be finite and >= 0")
+    if cost > COST_MAX:
+        raise InvalidParameter(f"the cost {_shown(value)} is larger than {COST_MAX:g}, the most allowed")
+    return cost
+
+
+def _shown(value: object, limit: int = 24) -> str:
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of {value.bit_length()} bits"
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit]}… ({len(text)} characters)"
 
 
 def exact_cost(value: float) -> Fraction:
@@ -119,9 +158,7 @@ class Problem:
         self._arcs: list[Arc] | None = None
         if candidates is not None:
             self._arcs = sorted({(j, i) for j, i in candidates if j != i and j not in self.base[i]})
-        given = {a: float(c) for a, c in (cost or {}).items()}
-        if any(not math.isfinite(c) or c < 0 for c in given.values()):
-            raise InvalidParameter("arc costs must be finite and nonnegative")
+        given = {a: cost_value(c) for a, c in (cost or {}).items()}
         self._given = given
         self._cost: dict[Arc, float] | None = None
         self._cand_in: list[list[tuple[float, int]]] | None = None
