@@ -83,10 +83,14 @@ _VERDICTS = ("holds", "fails", "unknown")
 _SHA256 = re.compile(r"[0-9a-f]{64}\Z")
 #: The most entries of the lists the report draws (trajectory steps and agents).
 _MAX_TRAJECTORY = 100_000
+#: The largest magnitude of a number field: sums and products of a few such numbers stay finite floats.
+_NUMBER_MAX = 1e300
 
 
 def _shown(value: Any) -> str:
     """A short, escaped rendering of a value from the file, for a message."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"an integer of {len(str(abs(value)))} digits"
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
@@ -124,8 +128,14 @@ class _Checker:
     def number(self, value: Any, field: str, *, optional: bool = False, low: float | None = None) -> None:
         if value is None and optional:
             return
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(field, f"must be a number, got {_shown(value)}")
+        try:
+            finite = math.isfinite(value)  # an int too large for a float raises OverflowError here
+        except OverflowError:
+            finite = False
+        if not finite or abs(value) > _NUMBER_MAX:
+            raise self.fail(field, f"must be a number of magnitude at most {_NUMBER_MAX:g}, got {_shown(value)}")
         if low is not None and value < low:
             raise self.fail(field, f"must be at least {low}, got {_shown(value)}")
 
@@ -332,6 +342,7 @@ def _check_arcs(c: _Checker, value: Any, field: str, n: int) -> list[Mapping[str
         raise c.fail(field, f"must be a list of arcs, got {_shown(value)}")
     if len(value) > n * (n - 1):
         raise c.fail(field, f"lists {len(value)} arcs, more than the {n * (n - 1)} a graph on {n} nodes can have")
+    seen: dict[tuple[Any, Any], int] = {}
     for position, arc in enumerate(value):
         arc = c.obj(arc, f"{field}[{position}]")
         for end in ("source", "target"):
@@ -339,7 +350,23 @@ def _check_arcs(c: _Checker, value: Any, field: str, n: int) -> list[Mapping[str
                 raise c.fail(f"{field}[{position}]", f"must have a {end}")
             c.label(arc[end], f"{field}[{position}].{end}")
         c.number(arc.get("cost"), f"{field}[{position}].cost", low=0)
+        key = (_label_key(arc["source"]), _label_key(arc["target"]))
+        if key[0] == key[1]:
+            raise c.fail(f"{field}[{position}]", f"is the self-loop {_shown(arc['source'])} -> itself")
+        if key in seen:
+            raise c.fail(f"{field}[{position}]", f"repeats the arc {_shown(arc['source'])} -> "
+                                                 f"{_shown(arc['target'])} of {field}[{seen[key]}]")
+        seen[key] = position
     return value
+
+
+def _label_key(label: Any) -> tuple[str, Any]:
+    """A label as a dictionary key that keeps the text "1" apart from the number 1 (two nodes)."""
+    return ("text", label) if isinstance(label, str) else ("number", label)
+
+
+def _label_set(labels: Any) -> frozenset[tuple[str, Any]]:
+    return frozenset(_label_key(label) for label in labels or ())
 
 
 def _check_sets(c: _Checker, value: Any, field: str, keys: tuple[str, ...], n: int) -> None:
@@ -435,6 +462,14 @@ def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
             if result["params"].get(level) != params.get(level):
                 raise c.fail(f"{key}.params.{level}", f"must be the repair's {level} = {params.get(level)}, got "
                                                       f"{_shown(result['params'].get(level))}")
+        if leader_kind:
+            # before: the repair's leaders; after: those and the new ones (robustcheck/repair/core.py)
+            wanted_leaders = _label_set(params["leaders"]) | (
+                _label_set(data.get("leaders_added")) if key == "after" else frozenset())
+            if _label_set(result["params"].get("leaders")) != wanted_leaders:
+                raise c.fail(f"{key}.params.leaders", "must be the repair's leaders"
+                             + (" and the new ones (leaders_added)" if key == "after" else "")
+                             + f", got {_shown(result['params'].get('leaders'))}")
         if result.get("graph") is not None:
             graph = _check_graph(sub, result["graph"])
             if graph["nodes"] != n:

@@ -491,7 +491,7 @@ def test_report_of_an_impossible_target(tmp_path, cli):
     res = cli("repair", PAPER, "--property", "tlf", "-F", "2", "--leaders", "1,4", "--report", out)
     assert res.code == 1
     md = (out / "report.md").read_text()
-    assert "Why no repair exists" in md and "|L| = 2 < F + 1 = 3" in md
+    assert "Why no repair exists" in md and r"\|L\| = 2 < F + 1 = 3" in md  # | escaped for Markdown tables
 
 
 def test_report_escapes_labels(tmp_path):
@@ -712,3 +712,104 @@ def test_api_costs_are_checked_once(cost, problem):
     if cost is not None:  # leader_cost=None means no new leaders
         with pytest.raises(InvalidParameter, match=problem):
             repair(D, "strong", r=1, leaders=[0], leader_cost=cost)
+
+
+# -- saved repairs: the schema, the headline, Markdown (issue 18, items 3, 4, 15, 21) ---------------------
+
+def test_a_saved_repair_headlines_claims_as_claims(cli, tmp_path):
+    """One arc dropped and cost, lower and upper set to 1 still fits the schema, but nothing re-checks
+    that the remaining arc repairs the graph or that it is cheapest: the headline says the file claims
+    it (as a verify report does), never "no cheaper repair exists" as a fact; the title is the
+    property's own description, not the file's free-text description."""
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5")
+    assert data["status"] == "optimal" and len(data["arcs"]) == 2
+    data["arcs"].pop()
+    data.update(size=1, cost=1, lower=1, upper=1, description="# Forged <script>alert(1)</script>")
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 0, res.err
+    md = (tmp_path / "out" / "report.md").read_text()
+    html = (tmp_path / "out" / "report.html").read_text()
+    status_line = next(line for line in md.splitlines() if line.startswith("**Status"))
+    assert "claimed by the file, not re-proved here" in status_line
+    assert "no cheaper repair exists are claimed" in status_line
+    assert "Optimal: adding" not in md and "Optimal: adding" not in html
+    assert md.startswith("# robustcheck repair: making the graph 5-robust\n")
+    assert "<title>robustcheck repair: making the graph 5-robust</title>" in html
+    assert "<script>alert" not in md and "<script>alert" not in html
+    fresh = cli("repair", tmp_path / Path(PAPER).name, "--property", "r-robust", "-r", "5",
+                "--report", tmp_path / "fresh")
+    assert fresh.code == 0, fresh.err
+    assert "Optimal: adding 2 arc(s) (cost 2) makes the graph 5-robust, and no cheaper repair exists." in (
+        tmp_path / "fresh" / "report.md").read_text()
+
+
+PAIR_ARGS = ("--property", "r-robust", "-r", "5")
+MIX_ARGS = ("--property", "strong", "-r", "5", "--leaders", "1,4,5", "--leader-cost", "3")
+
+
+@pytest.mark.parametrize("args, edit, problem", [
+    (PAIR_ARGS, lambda d: d["arcs"].append(dict(d["arcs"][0])) or d.update(size=3, cost=3, upper=3, lower=3),
+     "arcs[2] repeats the arc"),
+    (MIX_ARGS, lambda d: d["before"]["params"].update(leaders=d["before"]["params"]["leaders"][:-1]),
+     "before.params.leaders must be the repair's leaders"),
+    (MIX_ARGS, lambda d: d["after"]["params"].update(leaders=d["params"]["leaders"]),
+     "after.params.leaders must be the repair's leaders and the new ones"),
+    (PAIR_ARGS, lambda d: d.update(seconds=10**400), "seconds must be a number of magnitude at most"),
+    (PAIR_ARGS, lambda d: d["arcs"][0].update(cost=-(10**400)), "cost must be a number of magnitude at most"),
+])
+def test_the_saved_repair_schema_refuses_duplicates_other_leaders_and_huge_numbers(cli, tmp_path, args, edit,
+                                                                                   problem):
+    """resultfile.validate_result, the one schema: an arc listed twice, a before or after verdict on
+    other leaders than the repair's (after: the repair's and the new ones), and a 400-digit number are
+    one-line errors (exit 2), not an OverflowError or a silently wrong report."""
+    saved, data = _saved_repair(cli, tmp_path, *args)
+    assert data["status"] == "optimal"
+    edit(data)
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 2 and problem in res.err and len(res.err.strip().splitlines()) == 1, res.err
+    assert "Traceback" not in res.err and not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("how", ["missing", "null"])
+def test_a_saved_replay_without_a_trajectory_is_reported_without_a_figure(cli, tmp_path, how):
+    """The templates run with StrictUndefined behind the schema: every key they read is in the context,
+    so a replay with no trajectory (absent or null) gives a report without the trajectory figure."""
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5", "--replay")
+    for side in ("before", "after"):
+        if how == "missing":
+            data["replay"][side].pop("trajectory", None)
+        else:
+            data["replay"][side]["trajectory"] = None
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 0, res.err
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "## The attack, before and after the repair" in md and "trajectory" not in md.split("## The attack")[1]
+    assert not (tmp_path / "out" / "trajectory-before.png").exists()
+
+
+def test_repair_markdown_escapes_labels_file_names_and_forged_fields(cli, tmp_path):
+    """repair.md.j2 shows every value through the md filter and the command through mdcode: labels
+    cannot inject HTML into the cut list, a file name with a triple backtick cannot leave the command's
+    fence, and forged proof/description/command fields add no HTML and no headings."""
+    from robustcheck.report.render import render_report
+
+    bad = "<script>x</script>"
+    D = Digraph.from_edges([bad, "b", "c", "d"], [(bad, "b"), ("b", bad), ("c", "d"), ("d", "c")])
+    fix = repair(D, "r-robust", r=1)
+    data = json.loads(json.dumps(fix.to_dict()))
+    data["command"] = "robustcheck repair 'x```\n# Heading <b>bold</b>' --property r-robust -r 1"
+    data["proof"]["lower bound"] = "# Forged heading <img src=x onerror=alert(1)>"
+    data["proof"]["kind"] = "\n## also forged"
+    data["description"] = "<script>y</script>"
+    md = render_report(data, D, proved=False)["report.md"].decode()
+    fence = next(line for line in md.splitlines() if line.startswith("```"))
+    assert len(fence) > 3 and set(fence) == {"`"}  # longer than the file name's backtick run
+    before, body, after = md.split(fence)
+    assert "x```" in body and "# Heading <b>bold</b>" in body and "\n" not in body.strip()  # verbatim, one line
+    outside = before + after
+    assert "<script>" not in outside and "<img" not in outside and "&lt;script>x&lt;/script>" in outside
+    headings = [line for line in md.splitlines() if line.startswith("#")]
+    assert not any("orged" in h or "Heading" in h or "<script" in h for h in headings), headings

@@ -248,6 +248,26 @@ def test_replay_section(example_result, tmp_path):
     assert "misbehaved in the replay" not in without["report.html"].decode()
 
 
+@pytest.mark.parametrize("how", ["missing", "null", "no steps"])
+def test_replay_without_a_trajectory_has_no_figure(example_result, how):
+    """issue 18, item 15: the templates run with StrictUndefined, so every key they read is in the
+    context; a saved replay whose trajectory is absent, null or empty is reported without its figure
+    (it was a jinja2 UndefinedError at report.html.j2)."""
+    D, data = example_result
+    data["replay"] = replay_dict(D, adversaries=[3, 8], leaders=[1])
+    if how == "missing":
+        del data["replay"]["trajectory"]
+    elif how == "null":
+        data["replay"]["trajectory"] = None
+    else:
+        data["replay"]["trajectory"] = {"steps": [], "agents": [], "values": []}
+    files = render_report(data, D, proved=False)
+    assert "trajectory.png" not in files
+    markdown = files["report.md"].decode()
+    assert "## The replay (W-MSR simulation)" in markdown and "trajectory.png" not in markdown
+    assert "| attack | F-local constant |" in markdown
+
+
 def test_two_renders_are_byte_identical(example_result):
     """Determinism: the same result renders to the same bytes, figures included."""
     D, data = example_result

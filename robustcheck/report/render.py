@@ -134,8 +134,9 @@ def _replay_context(replay: Mapping[str, Any], D: Digraph, files: dict[str, byte
     if not fresh:
         facts.insert(0, ("how it is known", "the simulation is claimed by the file, not re-run here (robustcheck "
                                             "replay RESULT.json runs it again)"))
+    # Every key the templates read is set (they run with StrictUndefined): no figure without a trajectory.
     context: dict[str, Any] = {"facts": facts, "failure_shown": bool(replay.get("failure_shown")),
-                               "failure": replay.get("failure") or ""}
+                               "failure": replay.get("failure") or "", "figure": None}
     if replay.get("trajectory") and replay["trajectory"].get("steps"):
         figure, caption = trajectory_figure(replay, sets)
         context["figure"] = _figure_entry("trajectory", figure, caption, files, "trajectories of the replay")

@@ -17,8 +17,8 @@ from typing import Any
 from ..errors import InvalidParameter
 from ..graph import Digraph
 from ..result import value_text
-from ..resultfile import Assessment
-from .explain import explain, resolve_labels
+from ..resultfile import CLAIMED, Assessment
+from .explain import describe, explain, resolve_labels
 
 __all__ = ["is_repair", "check_repair", "repair_context"]
 
@@ -75,7 +75,8 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     check_repair(data)
     status = data["status"]
     params = data.get("params") or {}
-    description = data.get("description") or data["property"]
+    # The property's own description from its parameters, never the file's free text ``description``.
+    description = describe(D, data["property"], params)
     arcs = data.get("arcs") or []
     added = [(resolve_labels(D, [a["source"]], "an added arc")[0], resolve_labels(D, [a["target"]], "an added arc")[0])
              for a in arcs]
@@ -111,17 +112,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
         roles = dict(impossible["roles"])
     if leaders is not None or new_leaders:
         roles["leaders"] = tuple(list(leaders or []) + list(new_leaders))
-    if status == "impossible":
-        headline = f"Impossible: no allowed set of arcs makes the graph {description}. {data.get('reason') or ''}"
-    elif status == "optimal":
-        headline = (f"Optimal: adding {len(arcs)} arc(s) (cost {_number(data.get('cost'))}) makes the graph "
-                    f"{description}, and no cheaper repair exists.")
-    elif status == "upper-bound":
-        headline = (f"Upper bound only: adding {len(arcs)} arc(s) (cost {_number(data.get('cost'))}) makes the graph "
-                    f"{description}; the cheapest repair costs at least {_number(data.get('lower'))}.")
-    else:
-        headline = (f"Unknown: a limit stopped the search. The best repair found costs {_number(data.get('cost'))}; "
-                    f"the cheapest costs at least {_number(data.get('lower'))}.")
+    headline = _headline(data, status, description, len(arcs), assessment)
     title = (f"{description}: " if len(description) <= 40 else "") + status.upper() + (
         f", {len(arcs)} arc(s) added" if arcs else "")
     figure, caption = graph_figure(repaired if arcs else D, roles, title=title, added=added)
@@ -133,7 +124,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
         replay_view = {"before": _replay_context(replay["before"], D, files, roles, True),
                        "after": _after_replay(replay["after"], files, roles)}
         # the figure of the original replay is named trajectory-before
-        if "figure" in replay_view["before"]:
+        if replay_view["before"].get("figure"):
             entry = replay_view["before"]["figure"]
             files["trajectory-before.png"] = files.pop("trajectory.png")
             files["trajectory-before.svg"] = files.pop("trajectory.svg")
@@ -178,6 +169,54 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     }
 
 
+def _headline(data: Mapping[str, Any], status: str, description: str, count: int,
+              assessment: Assessment | None) -> str:
+    """The report's first sentence, stating as fact only what a certificate or this run proved.
+
+    As a verify report does (render._verdict_assurance): a statement the
+    assessment only has as claimed by the file ("the repaired graph has the
+    property", "no cheaper repair exists", "no allowed arcs suffice") is
+    headlined as what the file says, with the words of
+    :data:`robustcheck.resultfile.STATUS_TEXT`, never as a proved fact.
+    """
+    from .render import NOT_REPROVED
+
+    cost, lower = _number(data.get("cost")), _number(data.get("lower"))
+    claims = assessment.claims if assessment is not None else ()
+
+    def claimed(subject: str, side: str = "verdict") -> bool:
+        return any(c.subject == subject and c.side == side and c.status == CLAIMED for c in claims)
+
+    works = f"adding {count} arc(s) (cost {cost}) makes the graph {description}"
+    if status == "impossible":
+        statement = f"no allowed set of arcs makes the graph {description}"
+        if claimed("impossible") or claimed("before"):
+            return (f"The result file says that {statement}; this is {NOT_REPROVED}. "
+                    f"{data.get('reason') or ''}").rstrip()
+        return f"Impossible: {statement}. {data.get('reason') or ''}".rstrip()
+    if status == "unknown":
+        found = (f"The best repair found costs {cost}" + (" (claimed by the file)" if claimed("after") else "")
+                 if data.get("arcs") is not None else "No repair was found")
+        bound = "" if lower == "0" else (f"; the file says the cheapest costs at least {lower}, {NOT_REPROVED}"
+                                         if claimed("cost", "lower") else f"; the cheapest costs at least {lower}")
+        return f"Unknown: a limit stopped the search. {found}{bound}."
+    if status == "optimal" and count == 0 and not claimed("before"):
+        return f"Optimal: the graph is already {description}; no arc is needed."
+    unproved = [what for what, subject, side in (
+        (f"that {works}", "after", "verdict"),
+        ("that no cheaper repair exists" if status == "optimal" else f"that the cheapest repair costs at least {lower}",
+         "cost", "lower"),
+        ("that the original graph fails", "before", "verdict")) if claimed(subject, side)]
+    if unproved:
+        label = "Optimal" if status == "optimal" else "Upper bound only"
+        return (f"{label}, as the result file says: {' and '.join(unproved)} {'are' if len(unproved) > 1 else 'is'} {NOT_REPROVED} (see What this "
+                "report re-checked; robustcheck report --reprove decides the verdicts again, robustcheck repair "
+                "re-proves the bound).")
+    if status == "optimal":
+        return f"Optimal: {works}, and no cheaper repair exists."
+    return f"Upper bound only: {works}; the cheapest repair costs at least {lower}."
+
+
 def _after_replay(after: Mapping[str, Any], files: dict[str, bytes], roles: Mapping[str, Any]) -> dict[str, Any]:
     from .figures import trajectory_figure
 
@@ -194,7 +233,7 @@ def _after_replay(after: Mapping[str, Any], files: dict[str, bytes], roles: Mapp
               else "did not converge"),
              ("the attacked sets kept their values", "yes" if after.get("sets_held") else "no")]
     context: dict[str, Any] = {"facts": facts, "defeated": bool(after.get("attack_defeated")),
-                               "statement": str(after.get("statement", ""))}
+                               "statement": str(after.get("statement", "")), "figure": None}
     if after.get("trajectory") and after["trajectory"].get("steps"):
         figure, caption = trajectory_figure(after, {k: v for k, v in roles.items() if k != "leaders"})
         context["pending"], context["caption"] = figure, caption
