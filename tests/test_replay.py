@@ -218,3 +218,38 @@ def test_strong_without_f_local_attack_replays_with_f_r_minus_1():
     assert not first.failure_shown and NO_ATTACK in first.failure and "-F 2" in first.failure
     second = replay(D, result, F=2, steps=30)
     assert second.failure_shown and not second.attack.adversaries
+
+
+def test_cli_replay_of_a_repair_result_is_the_repair_replay(cli, tmp_path):
+    """issue 18, item 13: `replay` on a repair --json result (a KeyError 'verdict' before) replays the
+    original counterexample before and after the repair, exactly as repair --replay does; exit 0 when
+    the failure is shown before and the attack defeated after. With an arc removed from the file the
+    attack is not defeated (exit 1); a repair of a graph that already held has nothing to replay, and
+    the verify-only options are refused: one line, exit 2."""
+    res = cli("repair", GRAPH, "--property", "r-robust", "-r", "5", "--replay", "--steps", "40", "--json")
+    assert res.code == 0, res.err
+    data = res.json()
+    saved = tmp_path / "repair.json"
+    saved.write_text(json.dumps({k: v for k, v in data.items() if k != "replay"}))
+    again = cli("replay", saved, "--graph", GRAPH, "--steps", "40", "--json")
+    assert again.code == 0, again.err
+    assert again.json()["replay"] == data["replay"]
+    assert data["replay"]["before"]["failure_shown"] and data["replay"]["after"]["attack_defeated"]
+    text = cli("replay", saved, "--graph", GRAPH, "--steps", "40")
+    assert text.code == 0 and "FAILURE SHOWN" in text.out and "ATTACK DEFEATED" in text.out
+    dropped = dict(data, arcs=data["arcs"][:-1], size=len(data["arcs"]) - 1)
+    dropped.update(cost=dropped["size"], lower=dropped["size"], upper=dropped["size"])
+    dropped.pop("replay")
+    saved.write_text(json.dumps(dropped))
+    weak = cli("replay", saved, "--graph", GRAPH, "--steps", "40")
+    assert weak.code == 1 and "attack not defeated" in weak.out, weak.err
+    saved.write_text(json.dumps({k: v for k, v in data.items() if k != "replay"}))
+    for flags, problem in ((("-F", "1"), "-F applies to a verify result"),
+                           (("--plot", tmp_path / "p.png"), "--plot applies to a verify result")):
+        refused = cli("replay", saved, "--graph", GRAPH, *flags)
+        assert refused.code == 2 and problem in refused.err and len(refused.err.strip().splitlines()) == 1
+    holds = cli("repair", GRAPH, "--property", "r-robust", "-r", "2", "--json")
+    saved.write_text(holds.out)
+    nothing = cli("replay", saved, "--graph", GRAPH)
+    assert nothing.code == 2 and "no attack to replay" in nothing.err and "Traceback" not in nothing.err
+    assert len(nothing.err.strip().splitlines()) == 1

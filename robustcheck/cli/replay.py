@@ -7,6 +7,17 @@ object that ``verify --replay --json`` adds under the key ``replay``:
 ``in_hull``), ``failure_shown``, ``failure``, ``trajectory`` (``steps``,
 ``agents``, ``values``, ``roles``), plus ``kind``, ``attack_exists``,
 ``adversary_model``, ``certificate``, ``pinned`` and ``note``.
+
+A ``repair --json`` result is replayed too, as ``repair --replay`` does: the
+counterexample of its ``before`` verdict (re-checked against the graph first)
+is the attack, run on the original graph and then, unchanged, on the graph
+with the repair's arcs (and new leaders) added (:func:`robustcheck.repair.replay.replay_repair`).
+``--json`` prints ``{"replay": {"before": ..., "after": ...}}``; the exit
+status is 0 when the failure is shown before the repair and the attack is
+defeated after it, 1 otherwise. A repair whose original graph did not fail
+has nothing to replay (exit 2); one with no repair (impossible, or a limit)
+replays the original counterexample alone, as for a verify result. ``-F``,
+``--weights file`` and ``--plot`` apply to verify results only.
 """
 
 from __future__ import annotations
@@ -43,7 +54,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "2 on error (a tampered result or another graph included).")
     from ..io import FORMATS
 
-    p.add_argument("result", metavar="RESULT.json", help="output of robustcheck verify --json")
+    p.add_argument("result", metavar="RESULT.json", help="output of robustcheck verify --json (or repair --json: "
+                                                        "its original counterexample, before and after the repair)")
     p.add_argument("--graph", metavar="FILE", help="the graph file, instead of the one the result names (it must "
                                                    "have the SHA-256 the result records)")
     p.add_argument("--format", choices=sorted(FORMATS), help="format of --graph, overriding the extension")
@@ -109,11 +121,13 @@ def format_replay(outcome) -> str:
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     """Load the result and its graph with every check ``report`` makes (:mod:`robustcheck.resultfile`), then replay."""
     from ..result import Result
-    from ..resultfile import assess, is_measurement, load_result, load_result_graph, result_graph_path
+    from ..resultfile import assess, is_measurement, is_repair, load_result, load_result_graph, result_graph_path
 
     data = load_result(args.result)  # the schema
     if is_measurement(data):
         raise InvalidParameter(f"{args.result}: is a measure result; replay takes the output of verify --json")
+    if is_repair(data):
+        return _run_repair(args, data)
     if data["verdict"] != "fails":
         raise InvalidParameter(f"{args.result}: replay needs a 'fails' verdict with a counterexample; this result "
                                f"{data['verdict']}")
@@ -173,3 +187,42 @@ def replay_if_asked(args: argparse.Namespace, D, result):
 
     weights = file_weights(D, args.graph, result.graph.get("format") or "", args)
     return run_replay(D, result, F=None, steps=args.steps, seed=args.seed, plot=args.plot, weights=weights, args=args)
+
+
+def _run_repair(args: argparse.Namespace, data: dict) -> int:
+    """Replay a saved repair: its original counterexample before and after the repair (module docstring)."""
+    from ..repair.replay import replay_repair
+    from ..result import Result
+    from ..resultfile import assess, load_result_graph, repaired_graph
+    from ..simulate.replay import check_steps
+    from .repair import format_replay as format_repair_replay
+
+    before = data["before"]
+    if before["verdict"] != "fails":
+        raise InvalidParameter(f"{args.result}: replay needs a 'fails' verdict with a counterexample; the original "
+                               f"graph of this repair {before['verdict']}, so there is no attack to replay")
+    for given, flag in ((args.F is not None, "-F"), (args.weights != "uniform", "--weights file"),
+                        (bool(args.plot), "--plot")):
+        if given:
+            raise InvalidParameter(f"{args.result}: {flag} applies to a verify result; a repair result is replayed "
+                                   "as repair --replay does (the original attack, uniform weights, no plot)")
+    D = load_result_graph(data, args.result, graph=args.graph, format=args.format, undirected=args.undirected,
+                          warn=warn)
+    assess(data, D)  # the counterexample, the cuts and the repaired graph's certificate re-checked
+    check_steps(D, args.steps)
+    original = Result.from_dict(before)
+    if data["arcs"] is None:  # no repair (impossible, or a limit): the original counterexample alone
+        outcome = run_replay(D, original, F=None, steps=args.steps, seed=args.seed, plot=None, args=args)
+        if args.json:
+            emit_json({"replay": outcome.to_dict()})
+        else:
+            sys.stdout.write(format_replay(outcome))
+        return 0 if outcome.failure_shown else 1
+    repaired = repaired_graph(data, D)
+    new = frozenset(D.resolve_each(data.get("leaders_added") or [], "the new leaders", by_text=True))
+    replayed = replay_repair(D, original, repaired, new_leaders=new, steps=args.steps, seed=args.seed)
+    if args.json:
+        emit_json({"replay": replayed})
+    else:
+        sys.stdout.write("".join(printable(line) + "\n" for line in format_repair_replay(replayed).splitlines()))
+    return 0 if replayed["before"]["failure_shown"] and replayed["after"]["attack_defeated"] else 1
