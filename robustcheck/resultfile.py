@@ -323,8 +323,8 @@ def _check_bound(c: _Checker, key: str, bound: Any) -> None:
 #: What ``repair`` can make true, and the statuses of its answer (those of robustcheck.repair.STATUSES).
 REPAIRABLE = ("r-robust", "rs-robust", "strong", "tlf")
 REPAIR_STATUSES = ("optimal", "upper-bound", "unknown", "impossible")
-#: Costs are floats summed in one order; compared with this relative slack (a solver's bound is rounded down
-#: by 1e-6 relative when the costs are not integers: robustcheck.repair.problem.Problem.round_lower).
+#: Costs are floats (the nearest to exact sums of whole units, robustcheck.repair.problem.scale_costs) and a
+#: file's sum of them is in another order; compared with this relative slack.
 _COST_SLACK = 1e-5
 
 

@@ -813,3 +813,30 @@ def test_repair_markdown_escapes_labels_file_names_and_forged_fields(cli, tmp_pa
     assert "<script>" not in outside and "<img" not in outside and "&lt;script>x&lt;/script>" in outside
     headings = [line for line in md.splitlines() if line.startswith("#")]
     assert not any("orged" in h or "Heading" in h or "<script" in h for h in headings), headings
+
+
+@pytest.mark.parametrize("method", ["exact", "order", "greedy"])
+@pytest.mark.parametrize("index", range(6))
+def test_leader_repairs_on_tiny_costs_never_claim_optimal_above_brute_force(method, index):
+    """Strong r-robustness with costs of about 1e-9 (docs/definitions.md, *Leaders*): the exact search,
+    the order MILP (objective in whole units) and the greedy (packing bound summed in units) each
+    claim "optimal" only at the brute-force minimum, and never a lower bound above it."""
+    rng = random.Random(f"tiny-leaders/{index}")
+    n = rng.choice([5, 6])
+    D = random_digraph(n, 0.35, 50 + index)
+    leaders = (0, 1)
+    missing = [(j, i) for i in range(2, n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
+    cands = rng.sample(missing, min(len(missing), 10))
+    weights = [rng.choice([1e-9, 2e-9, 3e-9, 5e-9]) for _ in cands]
+    best = brute_minimum(n, list(D.in_masks), cands, weights, "strong", r=2, leaders=leaders)
+    fix = repair(D, "strong", r=2, leaders=[D.labels[k] for k in leaders], method=method,
+                 candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
+    if best is None:
+        assert fix.status == "impossible"
+        return
+    assert fix.lower <= best * (1 + 1e-12)
+    assert fix.cost >= best * (1 - 1e-12)
+    if fix.status == "optimal":
+        assert fix.cost == pytest.approx(best, rel=1e-12, abs=0)
+    if method != "greedy":
+        assert fix.status == "optimal"

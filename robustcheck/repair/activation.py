@@ -89,7 +89,8 @@ def _leader_degree(problem: Problem, prop: LeaderProperty, i: int) -> int:
 # -- the lower bound ----------------------------------------------------------------------
 
 def fix_cost(problem: Problem, prop: LeaderProperty, i: int, C: frozenset[int]) -> float:
-    """The cheapest arcs that stop C (containing i) being a counterexample through i (inf if none)."""
+    """The cost in whole units (problem.scale_costs) of the cheapest arcs that stop C (containing i)
+    being a counterexample through i (inf if none): exact integers, so the packing bound is exact."""
     t, f, base, L = prop.threshold, _fed_at(prop), problem.base, prop.leaders
     best = math.inf
     outside = len(base[i] - C)
@@ -104,16 +105,16 @@ def fix_cost(problem: Problem, prop: LeaderProperty, i: int, C: frozenset[int]) 
         return best
     found = problem.cheapest_into(i, t - outside, lambda j: j not in C)
     if found is not None:
-        best = found[0]
+        best = problem.total_units(found[1])
     if f is not None:
         found = problem.cheapest_into(i, f - len(base[i] & L), lambda j: j in L)
         if found is not None:
-            best = min(best, found[0])
+            best = min(best, problem.total_units(found[1]))
     return best
 
 
 def _cheapest_fix(problem: Problem, prop: LeaderProperty, C: frozenset[int]) -> float:
-    """min over the members i of C of fix_cost(i, C), stopping at 1 with unit costs (no fix is cheaper)."""
+    """min over the members i of C of fix_cost(i, C) (units), stopping at 1 with unit costs (no fix is cheaper)."""
     best = math.inf
     floor = 1.0 if problem.uniform else 0.0
     for i in C:
@@ -133,10 +134,11 @@ def packing_bound(problem: Problem, prop: LeaderProperty, largest: frozenset[int
     distinct, so the costs add up. Singletons {i} first (a follower with too
     few in-neighbours), then the largest counterexample of the rest, shrunk
     to a minimal one while small, repeatedly. ``largest`` (the before
-    verdict's counterexample, the largest of D) saves the first peel.
+    verdict's counterexample, the largest of D) saves the first peel. The
+    bound is summed in whole units (exact) and returned as a cost.
     """
     D, L, t, f = problem.D, prop.leaders, prop.threshold, _fed_at(prop)
-    total = 0.0
+    total: float = 0
     packed: list[frozenset[int]] = []
     taken: set[int] = set()
     for i in range(problem.n):
@@ -169,7 +171,7 @@ def packing_bound(problem: Problem, prop: LeaderProperty, largest: frozenset[int
         taken |= Cs
         if not small:
             break  # a large counterexample: one is all the bound gets at this size
-    return total, packed
+    return (total if math.isinf(total) else problem.cost_of_units(int(total))), packed
 
 
 # -- greedy -----------------------------------------------------------------------------------
@@ -400,9 +402,8 @@ def greedy(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, larges
     cost = problem.total(arcs)
     started = time.perf_counter()
     lower, packed = packing_bound(problem, prop, largest, deadline) if bound else (0.0, [])
-    lower = problem.round_lower(lower) if problem.integral else lower
     bound_seconds = time.perf_counter() - started
-    optimal = lower >= cost - 1e-9
+    optimal = lower >= cost  # both exact sums of whole units, as the nearest floats (monotone)
     proof = (f"a packing of {len(packed)} disjoint counterexample(s) of D, each needing its own arcs, proves "
              f"cost >= {lower:g}") if packed else "none (no packing computed)"
     return Outcome(status="optimal" if optimal else "upper-bound", arcs=arcs, lower=min(lower, cost), proof=proof,

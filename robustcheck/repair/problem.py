@@ -166,9 +166,8 @@ class Problem:
         if self._arcs is None or not values:
             values.append(1.0)  # the default cost of arcs not named
         self.uniform = all(c == 1.0 for c in values)
+        #: Every cost is ``units * unit`` exactly, the units whole numbers (:func:`scale_costs`).
         self.unit, self._units = scale_costs(values)
-        #: Every cost is an integer number of units (always true; kept for the callers' rounding).
-        self.integral = True
 
     @property
     def arcs(self) -> list[Arc]:
@@ -239,9 +238,3 @@ class Problem:
                 if len(chosen) == need:
                     return total, chosen
         return None
-
-    def round_lower(self, value: float) -> float:
-        """A solver's lower bound on the cost, as a cost: rounded up to a whole number of units after a
-        tolerance of 1e-6 units (every repair costs a whole number of units)."""
-        units = value / self.unit
-        return self.cost_of_units(max(0, math.ceil(float(units) - 1e-6)))
