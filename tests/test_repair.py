@@ -840,3 +840,60 @@ def test_leader_repairs_on_tiny_costs_never_claim_optimal_above_brute_force(meth
         assert fix.cost == pytest.approx(best, rel=1e-12, abs=0)
     if method != "greedy":
         assert fix.status == "optimal"
+
+
+def test_weighted_at_most_is_exact_against_enumeration():
+    """The binary-adder encoding of sum(w_i x_i) <= k (repair.master.weighted_at_most) holds for
+    exactly the assignments whose weighted sum is at most k, for weights up to 10**12."""
+    from pysat.solvers import Solver
+
+    from robustcheck.repair.master import weighted_at_most
+
+    rng = random.Random("weighted-at-most")
+    for _ in range(120):
+        n = rng.randint(1, 5)
+        weights = [rng.choice([0, 1, 2, 3, 7, 8, 999, 2**40 + 3, rng.randint(0, 10**12)]) for _ in range(n)]
+        k = rng.choice([-1, 0, 1, 3, 8, 1000, sum(weights), sum(weights) - 1, rng.randint(0, max(1, sum(weights)))])
+        top = [n]
+
+        def fresh(top=top):
+            top[0] += 1
+            return top[0]
+
+        clauses: list[list[int]] = []
+        weighted_at_most(clauses.append, fresh, [(i + 1, w) for i, w in enumerate(weights)], k)
+        with Solver(name="cadical195", bootstrap_with=clauses) as solver:
+            for bits in itertools.product((0, 1), repeat=n):
+                assumptions = [i + 1 if b else -(i + 1) for i, b in enumerate(bits)]
+                expected = sum(w for w, b in zip(weights, bits) if b) <= k
+                assert solver.solve(assumptions=assumptions) == expected, (weights, k, bits)
+
+
+def test_large_integer_costs_are_optimal_by_highs_with_the_exact_re_proof(cli, tmp_path):
+    """Costs near 1000..5000 with no common factor: HiGHS's optimum is re-proved by the SAT solver over
+    the same cuts with the binary-adder bound (no unary objective), and equals brute force."""
+    costs = [4999, 5001, 3001, 2999, 1001, 999]
+    path = tmp_path / "links.txt"
+    path.write_text("".join(f"{u} {v} {c}\n" for (u, v, _), c in zip(TINY, costs)))
+    res = cli("repair", PAPER, "--property", "r-robust", "-r", "5", "--candidates", path, "--cost", "km", "--json")
+    assert res.code == 0, res.err
+    data = res.json()
+    D = Digraph.from_networkx(__import__("networkx").read_graphml(PAPER))
+    best = brute_minimum(D.n, list(D.in_masks), [(D.index[u], D.index[v]) for u, v, _ in TINY], costs,
+                         "r-robust", r=5)
+    assert data["status"] == "optimal" and data["cost"] == best == 2000 and data["master"] == "highs"
+    assert "re-proved in exact integer arithmetic" in data["proof"]["lower bound"]
+
+
+def test_a_milp_optimum_the_exact_re_proof_refutes_is_only_an_upper_bound(monkeypatch):
+    """A MILP master whose claim is wrong (here forced: 'infeasible below the best repair' at once, so
+    every candidate would be 'optimal') is caught by the exact re-proof: status upper-bound, with a
+    lower bound below the cost, never optimal (docs/definitions.md, *Verdicts*)."""
+    from robustcheck.repair import master as master_module
+
+    monkeypatch.setattr(master_module.MilpMaster, "solve",
+                        lambda self, deadline: master_module.MasterAnswer("infeasible", 0))
+    D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
+    fix = repair(D, "r-robust", r=1, master="highs", candidates={(0, 2): 10, (1, 2): 10, (0, 3): 3, (3, 1): 3})
+    assert fix.status == "upper-bound" and fix.cost == 26 and fix.lower < fix.cost
+    assert "refuted by the SAT master" in fix.proof["lower bound"]

@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 import time
 from abc import ABC, abstractmethod
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -48,11 +48,17 @@ from ..engines.base import Deadline
 from ..engines.solvers import SAT_SOLVER, new_variable, sat_solver, solve_milp, solve_sat
 from .problem import Arc, Problem
 
-__all__ = ["MasterAnswer", "Master", "SatMaster", "MilpMaster", "make_master", "MasterLoop", "SAT_OBJECTIVE_MAX"]
+__all__ = ["MasterAnswer", "Master", "SatMaster", "MilpMaster", "make_master", "MasterLoop", "SAT_OBJECTIVE_MAX",
+           "SAT_UNIT_MAX", "weighted_at_most"]
 
 #: The SAT master repeats each arc literal ``cost`` times in its objective; above this many literals
 #: (large integer costs) the MILP master is used instead.
 SAT_OBJECTIVE_MAX = 20_000
+
+#: ... and ``auto`` uses it only while no arc costs more than this many units: the unary objective's
+#: totalizer grows with the costs (integer costs near 1000 and 5000 took 80 s where HiGHS, with the
+#: exact re-proof of its optimum, takes under a second).
+SAT_UNIT_MAX = 100
 
 Handle = Any  # True, False, a SAT literal or a PuLP variable
 
@@ -240,7 +246,7 @@ class SatMaster(Master):
         self.top = 0
         for a in self.arcs:
             self.x[a] = self._fresh()
-        self.objective = [self.x[a] for a in self.arcs for _ in range(problem.arc_units(a))]
+        self._objective: list[int] | None = None
         self.totalizer: Any = None
         self.cap = 0
         self.k = 0  # every cost below k has been refuted (UNSAT)
@@ -297,12 +303,24 @@ class SatMaster(Master):
     def set_cutoff(self, upper: int) -> None:
         self.upper = upper
 
+    @property
+    def objective(self) -> list[int]:
+        """The unary objective: each arc's literal repeated once per unit of its cost (built when first used)."""
+        if self._objective is None:
+            self._objective = [self.x[a] for a in self.arcs for _ in range(self.problem.arc_units(a))]
+        return self._objective
+
     def refute(self, k: int, deadline: Deadline) -> bool | None:
         """True when no choice of cost <= ``k`` units meets the cuts (the solver's UNSAT proof, exact
-        integer arithmetic), False when one does, None at the deadline."""
+        integer arithmetic), False when one does, None at the deadline.
+
+        The bound is added as clauses by :func:`weighted_at_most` (binary adders, exact for any size of
+        costs), so this needs no unary objective; the solver is used for nothing else afterwards.
+        """
         if k < 0:
             return True
-        answer = solve_sat(self.solver, self._at_most(k), deadline, self.solver_name)
+        weighted_at_most(self._add, self._fresh, [(self.x[a], self.problem.arc_units(a)) for a in self.arcs], k)
+        answer = solve_sat(self.solver, [], deadline, self.solver_name)
         return None if answer is None else not answer
 
     def add_lex_leader(self, perm: Sequence[int]) -> bool:
@@ -347,26 +365,115 @@ class SatMaster(Master):
         return [-self.totalizer.rhs[k]]
 
     def solve(self, deadline: Deadline) -> MasterAnswer:
-        """Raise k while "cost <= k" is UNSAT; a SAT answer at k then costs exactly k.
+        """The cheapest choice meeting the cuts: probe "cost <= p" from the refuted bound k upwards in
+        growing steps (k, k+1, k+3, k+7, ...) until one is satisfiable, then bisect between the last
+        refuted bound and that model's exact cost (in units).
 
-        Cuts are only ever added, so a cost refuted once stays refuted; the
-        first satisfiable k is the master's optimum.
+        Every UNSAT answer at p is the solver's proof that every choice costs
+        more than p; cuts are only ever added, so a refuted cost stays refuted
+        (``k`` only grows). The answer is "optimal" only when the model's
+        exact cost equals the refuted bound. The steps keep the totalizer's
+        bound within twice the optimum, as the one-by-one search did, with
+        logarithmically many solves instead of one per unit of cost.
         """
+        best: list[Arc] | None = None
+        high: int | None = None  # the exact cost of ``best``
+        step = 1
         while True:
-            if self.upper is not None and self.k >= self.upper:
+            cap = None if self.upper is None else self.upper - 1
+            if high is not None and self.k >= high:
+                return MasterAnswer("optimal", high, best)
+            if cap is not None and self.k > cap:
                 return MasterAnswer("infeasible", self.k)
-            answer = solve_sat(self.solver, self._at_most(self.k), deadline, self.solver_name)
+            if high is None:
+                probe = self.k if step == 1 else self.k + step - 1
+                if cap is not None:
+                    probe = min(probe, cap)
+            else:
+                probe = (self.k + high - 1) // 2
+            answer = solve_sat(self.solver, self._at_most(probe), deadline, self.solver_name)
             if answer is None:
                 return MasterAnswer("limit", self.k)
             if not answer:
-                self.k += 1
+                self.k = probe + 1
+                step *= 2
                 continue
             model = self.solver.get_model()
             true = {literal for literal in model if literal > 0}
-            return MasterAnswer("optimal", self.k, [a for a, v in self.x.items() if v in true])
+            best = [a for a, v in self.x.items() if v in true]
+            high = self.problem.total_units(best)
 
     def close(self) -> None:
         self.solver.delete()
+
+
+def weighted_at_most(add: Callable[[list[int]], None], fresh: Callable[[], int],
+                     terms: Sequence[tuple[int, int]], k: int) -> None:
+    """Clauses that hold exactly when ``sum(weight for literal, weight in terms if literal) <= k``.
+
+    The weights are added in binary: each weight's set bits put its literal
+    in the column of that power of two, and full and half adders (Tseitin
+    encodings of both directions, so every sum bit is a function of the
+    literals) reduce each column to one bit, carrying into the next. Then,
+    for every bit position i where k has a 0, the clause "not (bit i is 1 and
+    every higher bit equals k's)" forbids exactly the sums above k (at the
+    highest bit where a larger sum differs from k, it has a 1 and k a 0).
+    Integer arithmetic throughout; the size is about the number of set bits
+    of the weights times a small constant, whatever the weights' magnitude.
+    """
+    if k < 0:
+        add([])
+        return
+    columns: dict[int, list[int]] = {}
+    for literal, weight in terms:
+        position = 0
+        while weight:
+            if weight & 1:
+                columns.setdefault(position, []).append(literal)
+            weight >>= 1
+            position += 1
+    bits: dict[int, int] = {}
+    position = 0
+    while columns:
+        column = columns.pop(position, [])
+        while len(column) >= 2:
+            a, b = column.pop(), column.pop()
+            c = column.pop() if column else None
+            total, carry = fresh(), fresh()
+            if c is None:  # half adder: total = a xor b, carry = a and b
+                for clause in ([-a, -b, -total], [a, b, -total], [a, -b, total], [-a, b, total],
+                               [-carry, a], [-carry, b], [carry, -a, -b]):
+                    add(clause)
+            else:  # full adder: total = a xor b xor c, carry = majority(a, b, c)
+                for x in (a, -a):
+                    for y in (b, -b):
+                        for z in (c, -c):
+                            odd = (x > 0) + (y > 0) + (z > 0)
+                            add([-x, -y, -z, total if odd % 2 else -total])
+                for clause in ([-a, -b, carry], [-a, -c, carry], [-b, -c, carry],
+                               [a, b, -carry], [a, c, -carry], [b, c, -carry]):
+                    add(clause)
+            column.insert(0, total)
+            columns.setdefault(position + 1, []).append(carry)
+        if column:
+            bits[position] = column[0]
+        position += 1
+    top = max(bits, default=-1)
+    for i in range(top + 1):
+        if k >> i & 1 or i not in bits:
+            continue
+        clause = [-bits[i]]
+        trivially_true = False
+        for j in range(i + 1, max(top, k.bit_length()) + 1):
+            if k >> j & 1:
+                if j not in bits:
+                    trivially_true = True  # bit j is 0 < 1: the sum is below k there
+                    break
+                clause.append(-bits[j])
+            elif j in bits:
+                clause.append(bits[j])
+        if not trivially_true:
+            add(clause)
 
 
 class MilpMaster(Master):
@@ -453,7 +560,8 @@ def _units_above(bound: float) -> int:
 def make_master(problem: Problem, arcs: Sequence[Arc], name: str = "auto") -> Master:
     """The master ``name`` (``auto``: SAT for integer costs of moderate size, else HiGHS)."""
     if name == "auto":
-        name = "sat" if problem.total_units(arcs) <= SAT_OBJECTIVE_MAX else "highs"
+        small = problem.total_units(arcs) <= SAT_OBJECTIVE_MAX and max(map(problem.arc_units, arcs), default=0) <= SAT_UNIT_MAX
+        name = "sat" if small else "highs"
     if name == "sat":
         return SatMaster(problem, arcs)
     if name in ("highs", "cbc"):
@@ -558,20 +666,18 @@ class MasterLoop:
 
     def _recheck(self, deadline: Deadline) -> None:
         backend = self.master.backend
-        answer: bool | None = None
-        if self.problem.total_units(self.master.arcs) <= SAT_OBJECTIVE_MAX:
-            sat = SatMaster(self.problem, self.master.arcs)
-            try:
-                sat.replay(self.master.log)
-                answer = sat.refute(self.upper - 1, deadline)
-            finally:
-                sat.close()
+        sat = SatMaster(self.problem, self.master.arcs)
+        try:
+            sat.replay(self.master.log)
+            answer = sat.refute(self.upper - 1, deadline)
+        finally:
+            sat.close()
         if answer:
             self.recheck = "re-proved by the SAT master"
             self.proof += (f"; re-proved in exact integer arithmetic: the SAT master over the same cuts has no "
                            f"choice cheaper than {self._cost(self.upper)}")
             return
-        self.recheck = {None: "not re-proved (too large for the SAT master, or a limit)",
+        self.recheck = {None: "not re-proved (a limit stopped the SAT solver)",
                         False: "refuted by the SAT master"}[answer]
         self.status = "upper-bound"
         self.lower = min(self.lower, self.upper - 1) if answer is None else 0
