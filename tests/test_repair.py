@@ -815,19 +815,22 @@ def test_repair_markdown_escapes_labels_file_names_and_forged_fields(cli, tmp_pa
     assert not any("orged" in h or "Heading" in h or "<script" in h for h in headings), headings
 
 
+@pytest.mark.parametrize("scale", ["tiny", "large"])
 @pytest.mark.parametrize("method", ["exact", "order", "greedy"])
 @pytest.mark.parametrize("index", range(6))
-def test_leader_repairs_on_tiny_costs_never_claim_optimal_above_brute_force(method, index):
-    """Strong r-robustness with costs of about 1e-9 (docs/definitions.md, *Leaders*): the exact search,
-    the order MILP (objective in whole units) and the greedy (packing bound summed in units) each
-    claim "optimal" only at the brute-force minimum, and never a lower bound above it."""
+def test_leader_repairs_on_tiny_costs_never_claim_optimal_above_brute_force(method, index, scale):
+    """Strong r-robustness with costs of about 1e-9, or whole numbers near 1000..5000 with no common
+    factor (docs/definitions.md, *Leaders*): the exact search, the order MILP (objective in whole units,
+    no relative gap) and the greedy (packing bound summed in units) each claim "optimal" only at the
+    brute-force minimum, never a lower bound above it, and the exact methods prove it with no limit."""
     rng = random.Random(f"tiny-leaders/{index}")
     n = rng.choice([5, 6])
     D = random_digraph(n, 0.35, 50 + index)
     leaders = (0, 1)
     missing = [(j, i) for i in range(2, n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
     cands = rng.sample(missing, min(len(missing), 10))
-    weights = [rng.choice([1e-9, 2e-9, 3e-9, 5e-9]) for _ in cands]
+    choices = [1e-9, 2e-9, 3e-9, 5e-9] if scale == "tiny" else [999, 1001, 2999, 3001, 4999, 5001]
+    weights = [rng.choice(choices) for _ in cands]
     best = brute_minimum(n, list(D.in_masks), cands, weights, "strong", r=2, leaders=leaders)
     fix = repair(D, "strong", r=2, leaders=[D.labels[k] for k in leaders], method=method,
                  candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
@@ -897,3 +900,21 @@ def test_a_milp_optimum_the_exact_re_proof_refutes_is_only_an_upper_bound(monkey
     fix = repair(D, "r-robust", r=1, master="highs", candidates={(0, 2): 10, (1, 2): 10, (0, 3): 3, (3, 1): 3})
     assert fix.status == "upper-bound" and fix.cost == 26 and fix.lower < fix.cost
     assert "refuted by the SAT master" in fix.proof["lower bound"]
+
+
+@pytest.mark.parametrize("index", range(4))
+def test_new_leaders_and_tiny_arc_costs_are_scaled_together(index):
+    """The leader mix (order MILP): arc costs of 1e-9 and a leader cost of 2.5e-9 are scaled to whole
+    units together, and the optimum is the brute-force minimum over new leader sets and arc sets."""
+    rng = random.Random(f"tiny-mix/{index}")
+    n = rng.choice([4, 5])
+    D = random_digraph(n, 0.3, 80 + index)
+    leaders = (0,)
+    missing = [(j, i) for i in range(1, n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
+    cands = rng.sample(missing, min(len(missing), 8))
+    weights = [rng.choice([1e-9, 2e-9, 3e-9]) for _ in cands]
+    best = brute_mix(n, list(D.in_masks), cands, weights, "strong", 2.5e-9, 2, leaders)
+    fix = repair(D, "strong", r=2, leaders=[D.labels[0]], leader_cost=2.5e-9,
+                 candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
+    assert best is not None and fix.status == "optimal"
+    assert fix.cost == pytest.approx(best, rel=1e-9, abs=0) and fix.lower == fix.cost

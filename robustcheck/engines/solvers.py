@@ -268,19 +268,30 @@ def milp_backend(name: str = "auto") -> str:
     return name
 
 
-def milp_solver(backend: str, time_limit: float | None, log_path: str | None = None) -> Any:
+#: The gaps at which a solve of an objective that takes only whole values may stop: HiGHS's defaults
+#: (mip_rel_gap 1e-4, mip_abs_gap 1e-6) let it stop with an incumbent of 20000 and a bound of 19998.5,
+#: which proves only 19999; with no relative gap and an absolute gap of half a unit, the bound rounded
+#: up is the incumbent when the solver says optimal.
+INTEGRAL_GAPS = {"gapRel": 0.0, "gapAbs": 0.5}
+
+
+def milp_solver(backend: str, time_limit: float | None, log_path: str | None = None, *,
+                integral: bool = False) -> Any:
     """A silent PuLP solver for ``backend`` with robustcheck's one choice of options.
 
     The HiGHS thread count is left at its default everywhere (see the module
     docstring for why it must never differ between solves). CBC writes its
     log to ``log_path`` when given, which is where its lower bound is read.
+    ``integral``: the objective takes only whole values (integer
+    coefficients on integer variables), so the gaps are :data:`INTEGRAL_GAPS`.
     """
     import pulp
 
+    gaps: dict[str, float] = dict(INTEGRAL_GAPS) if integral else {}
     if backend == "highs":
-        return pulp.HiGHS(msg=False, timeLimit=time_limit)
+        return pulp.HiGHS(msg=False, timeLimit=time_limit, **gaps)
     limit = None if time_limit is None else max(0.01, time_limit)
-    coin = pulp.COIN_CMD(msg=False, timeLimit=limit, logPath=log_path)
+    coin = pulp.COIN_CMD(msg=False, timeLimit=limit, logPath=log_path, **gaps)
     if coin.available():
         return coin
     legacy = getattr(pulp, "PULP_CBC_CMD", None)  # PuLP 3's bundled CBC, gone in PuLP 4
@@ -288,7 +299,7 @@ def milp_solver(backend: str, time_limit: float | None, log_path: str | None = N
         raise EngineUnavailable("no CBC solver found: install it with pip install 'robustcheck[cbc]'")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
-        return legacy(msg=False, timeLimit=limit, logPath=log_path)
+        return legacy(msg=False, timeLimit=limit, logPath=log_path, **gaps)
 
 
 def new_variable(problem: Any, name: str, low: float | None = None, high: float | None = None,
@@ -353,10 +364,11 @@ def _highs_bound(problem: Any) -> float | None:
     return value if math.isfinite(value) and abs(value) < _NO_BOUND else None
 
 
-def solve_milp(problem: Any, backend: str, deadline: Deadline) -> MilpAnswer:
+def solve_milp(problem: Any, backend: str, deadline: Deadline, *, integral: bool = False) -> MilpAnswer:
     """Solve a PuLP problem with ``backend`` ("highs" or "cbc") within the deadline, quietly.
 
     Reads ``sol_status``, never just ``status``: see the module docstring.
+    ``integral``: the objective takes only whole values (:func:`milp_solver`).
     """
     import pulp
 
@@ -365,7 +377,7 @@ def solve_milp(problem: Any, backend: str, deadline: Deadline) -> MilpAnswer:
         return MilpAnswer("unknown")
     with tempfile.TemporaryDirectory(prefix="robustcheck-milp-") as folder:
         log_path = os.path.join(folder, "cbc.log") if backend == "cbc" else None
-        solver = milp_solver(backend, remaining, log_path)
+        solver = milp_solver(backend, remaining, log_path, integral=integral)
         started = time.monotonic()
         with quiet_stdout():
             problem.solve(solver)

@@ -66,7 +66,7 @@ from ..leaders.oracle import Oracle
 from ..properties import LeaderProperty
 from .master import MasterLoop, make_master
 from .outcome import Outcome
-from .problem import Arc, Problem, with_arcs
+from .problem import Arc, Problem, scale_costs, with_arcs
 
 __all__ = ["greedy", "exact_cegar", "exact_order", "packing_bound", "PRUNE_WORK"]
 
@@ -572,15 +572,21 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
     x = {a: var("x") for a in problem.arcs if a[1] in fset}
     lc = dict(leader_cost or {})
     y = {i: var("y") for i in followers if i in lc}
-    # Without new leaders the objective is in the arcs' integer units (problem.scale_costs), so no
-    # solver tolerance exceeds the difference between two repairs; with them, in costs.
-    integral = not lc
+    # The objective is in whole units, the arcs' and the new leaders' costs scaled together exactly
+    # (problem.scale_costs), so no solver tolerance exceeds the difference between two repairs.
+    unit, units = scale_costs([problem.arc_cost(a) for a in x] + list(lc.values()) + [1.0])
 
-    def weight(a: Arc) -> float:
-        return problem.arc_units(a) if integral else problem.arc_cost(a)
+    def weight(a: Arc) -> int:
+        return units[problem.arc_cost(a)]
+
+    def in_units(arcs: list[Arc], new: list[int]) -> int:
+        return sum(weight(a) for a in arcs) + sum(units[lc[i]] for i in new)
+
+    def as_cost(whole: int) -> float:
+        return float(whole * unit)
 
     model += (pulp.lpSum(weight(a) * v for a, v in x.items())
-              + pulp.lpSum(lc[i] * v for i, v in y.items()))
+              + pulp.lpSum(units[lc[i]] * v for i, v in y.items()))
     if y:
         row(pulp.lpSum(y.values()) >= min(n, t if f is None else f) - len(L))
     p = {i: var("p", "Continuous", M) for i in followers}
@@ -631,10 +637,11 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
                 exempt.append(z)
         total = const + pulp.lpSum(counted)
         row(total >= t * (1 - pulp.lpSum(exempt)) if exempt else total >= t)
-    if upper_arcs is not None and integral:
-        row(pulp.lpSum(weight(a) * v for a, v in x.items()) <= problem.total_units(upper_arcs))
+    if upper_arcs is not None:
+        row(pulp.lpSum(weight(a) * v for a, v in x.items())
+            + pulp.lpSum(units[lc[i]] * v for i, v in y.items()) <= in_units(upper_arcs, []))
     started = time.perf_counter()
-    answer = solve_milp(model, milp_backend(backend), deadline)
+    answer = solve_milp(model, milp_backend(backend), deadline, integral=True)
     seconds = time.perf_counter() - started
     stats = {"variables": len(model.variables()), "constraints": model.numConstraints(),
              "solver seconds": round(seconds, 3)}
@@ -644,26 +651,26 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
                        proof_kind="solver proof of infeasibility", method=method, master=milp_backend(backend),
                        reason="the solver proved that no order, arcs and new leaders meet the requirements",
                        stats=stats)
-    def proved(bound: float | None) -> float:
+    def proved(bound: float | None) -> int:
+        """The solver's bound on the objective, as the whole number of units it proves."""
         if bound is None or not math.isfinite(bound):
-            return 0.0
-        if integral:
-            return problem.cost_of_units(max(0, math.ceil(bound - 1e-6)))
-        return max(0.0, bound - 1e-6 * max(1.0, abs(bound)))
+            return 0
+        return max(0, math.ceil(bound - 1e-6))
 
     if not answer.has_point:
-        lower = proved(answer.bound)
+        lower = as_cost(proved(answer.bound))
         return Outcome(status="unknown", arcs=None if upper_arcs is None else list(upper_arcs), lower=lower,
                        proof="the solver's dual bound when the limit stopped it", proof_kind="MILP dual bound",
                        method=method, master=milp_backend(backend), stats=stats)
     arcs = sorted(a for a, v in x.items() if (v.value() or 0) > 0.5)
     added = sorted(i for i, v in y.items() if (v.value() or 0) > 0.5)
-    value = problem.total(arcs) + sum(lc[i] for i in added)
+    whole = in_units(arcs, added)
     bound = answer.objective if answer.state == "optimal" and answer.bound is None else answer.bound
-    lower = value if bound is None else min(value, proved(bound))
-    optimal = answer.state == "optimal" and (lower >= value if integral else lower >= value - 1e-6 * max(1.0, value))
-    if upper_arcs is not None and not y and problem.total(upper_arcs) < value:  # keep the better repair
-        arcs, value = sorted(upper_arcs), problem.total(upper_arcs)
+    lower_units = whole if bound is None else min(whole, proved(bound))
+    optimal = answer.state == "optimal" and lower_units >= whole  # exact: the choice meets the bound
+    if upper_arcs is not None and in_units(upper_arcs, []) < whole:  # keep the better repair
+        arcs, added, whole = sorted(upper_arcs), [], in_units(upper_arcs, [])
+    value, lower = as_cost(whole), as_cost(lower_units)
     arcs = _drop_free(problem, replace(prop, leaders=L | frozenset(added)), arcs)
     return Outcome(status="optimal" if optimal else "unknown", arcs=arcs, lower=min(lower, value),
                    proof=(f"the solver ({milp_backend(backend)}) proved the order MILP's optimum {value:g}" if optimal

@@ -17,7 +17,7 @@ from .activation import exact_cegar, exact_order, greedy, greedy_arcs
 from .candidates import resolve_candidates
 from .outcome import Outcome
 from .pairs import repair_pairs
-from .problem import Problem, cost_value, with_arcs
+from .problem import Problem, cost_value, scale_costs, with_arcs
 from .result import Repair, number
 
 __all__ = ["repair", "METHODS", "EXACT_MAX_FOLLOWERS", "MASTERS"]
@@ -202,6 +202,8 @@ def repair(
         raise InvalidParameter("new leaders (leader_cost) need an exact method, not greedy")
     arcs, costs = resolve_candidates(D, candidates)
     problem = Problem(D, arcs, costs)
+    if lc:  # the order MILP scales arc and leader costs together: refuse a mix that cannot be, before any work
+        scale_costs([problem.arc_cost(a) for a in problem.arcs] + list(lc.values()) + [1.0])
     deadline = Deadline(time_limit)
     candidate_info: dict[str, Any] = {
         "given": "every arc not in the graph" if arcs is None else f"{len(arcs)} arcs not in the graph",

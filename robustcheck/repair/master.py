@@ -538,7 +538,7 @@ class MilpMaster(Master):
             self.model.get_constraint_by_name(self.cutoff).changeRHS(upper - 1)
 
     def solve(self, deadline: Deadline) -> MasterAnswer:
-        answer = solve_milp(self.model, self.backend, deadline)
+        answer = solve_milp(self.model, self.backend, deadline, integral=True)  # whole units
         if answer.state == "infeasible":
             return MasterAnswer("infeasible", 0)
         bound = answer.bound
