@@ -946,6 +946,9 @@ def repaired_graph(data: Mapping[str, Any], D: Digraph) -> Digraph:
             raise InvalidParameter(f"the added arc {D.labels[j]} -> {D.labels[i]} "
                                    f"is {'a self-loop' if i == j else 'already an arc of the graph'}: a repair adds "
                                    "only new arcs (the result was edited, or is of another graph)")
+        if (j, i) in added:  # two labels of the file (the text "1" and the number 1) naming one node
+            raise InvalidParameter(f"the added arc {D.labels[j]} -> {D.labels[i]} is listed twice (the result was "
+                                   "edited)")
         added.append((j, i))
     return with_arcs(D, added)
 

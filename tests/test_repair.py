@@ -682,6 +682,7 @@ def test_weighted_milp_master_matches_brute_force_on_tiny_costs(index):
     ("huge.json", '[["a", "c", 1e308], ["b", "c", 1e308]]', "larger than 1e+15"),
     ("long.json", '[["a", "c", ' + "9" * 400 + "]]", "larger than 1e+15"),
     ("text.json", '[["a", "c", "abc"]]', "not a number"),
+    ("ratio.txt", "a c 1000.0000000000001\nb c 5000\n", "cannot be scaled exactly"),
     ("null.json", '[["a", "c", null]]', "not a number"),
     ("huge.csv", "source,target,w\na,c,1e400\n", "finite"),
 ])
@@ -751,6 +752,8 @@ MIX_ARGS = ("--property", "strong", "-r", "5", "--leaders", "1,4,5", "--leader-c
 @pytest.mark.parametrize("args, edit, problem", [
     (PAIR_ARGS, lambda d: d["arcs"].append(dict(d["arcs"][0])) or d.update(size=3, cost=3, upper=3, lower=3),
      "arcs[2] repeats the arc"),
+    (PAIR_ARGS, lambda d: d["arcs"].append(dict(d["arcs"][0], source=str(d["arcs"][0]["source"])))
+     or d.update(size=3, cost=3, upper=3, lower=3), "is listed twice"),  # "1" and 1 name one node
     (MIX_ARGS, lambda d: d["before"]["params"].update(leaders=d["before"]["params"]["leaders"][:-1]),
      "before.params.leaders must be the repair's leaders"),
     (MIX_ARGS, lambda d: d["after"]["params"].update(leaders=d["params"]["leaders"]),

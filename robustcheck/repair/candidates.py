@@ -36,7 +36,7 @@ from typing import Any
 from ..errors import GraphInputError, InvalidParameter
 from ..graph import Digraph
 from ..io import parse_json
-from .problem import Arc, cost_value
+from .problem import Arc, cost_value, scale_costs
 
 __all__ = ["CandidateArcs", "read_candidates", "resolve_candidates"]
 
@@ -185,6 +185,11 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
             raise GraphInputError(path, f"{where}: the arc {a!r} -> {b!r} is listed twice with different costs "
                                         f"({costs[(a, b)]:g} and {c:g})")
         costs[(a, b)] = c
+    if cost is not None:
+        try:  # the exact scaling to whole units (repair.problem.scale_costs), refused here naming the file
+            scale_costs(costs.values())
+        except InvalidParameter as error:
+            raise GraphInputError(path, str(error)) from None
     notes = (f"{present} listed arc(s) are already in the graph and were dropped",) if present else ()
     return CandidateArcs(costs, weighted=cost is not None, path=path, already_present=present, notes=notes)
 
