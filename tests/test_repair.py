@@ -732,8 +732,10 @@ def test_a_saved_repair_headlines_claims_as_claims(cli, tmp_path):
     md = (tmp_path / "out" / "report.md").read_text()
     html = (tmp_path / "out" / "report.html").read_text()
     status_line = next(line for line in md.splitlines() if line.startswith("**Status"))
-    assert "claimed by the file, not re-proved here" in status_line
+    assert status_line.startswith("**Status: OPTIMAL (claimed by the file, not re-proved here).** As the result "
+                                  "file says, the repair is optimal: that adding 1 arc(s) (cost 1) makes the graph")
     assert "no cheaper repair exists are claimed" in status_line
+    assert 'class="verdict verdict-claimed" id="status">Status: OPTIMAL (claimed by the file' in html
     assert "Optimal: adding" not in md and "Optimal: adding" not in html
     assert md.startswith("# robustcheck repair: making the graph 5-robust\n")
     assert "<title>robustcheck repair: making the graph 5-robust</title>" in html

@@ -113,6 +113,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     if leaders is not None or new_leaders:
         roles["leaders"] = tuple(list(leaders or []) + list(new_leaders))
     headline = _headline(data, status, description, len(arcs), assessment)
+    headline_claimed = headline.startswith(_AS_CLAIMED)
     title = (f"{description}: " if len(description) <= 40 else "") + status.upper() + (
         f", {len(arcs)} arc(s) added" if arcs else "")
     figure, caption = graph_figure(repaired if arcs else D, roles, title=title, added=added)
@@ -138,6 +139,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
         "title": f"robustcheck repair: making the graph {description}",
         "status": status,
         "headline": headline,
+        "headline_claimed": headline_claimed,
         "graph_facts": _graph_facts(data, D, leaders),
         "question": question,
         "answer": answer,
@@ -169,6 +171,10 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     }
 
 
+#: How a headline that only repeats the file's claims begins (the status line then says it is claimed).
+_AS_CLAIMED = "As the result file says"
+
+
 def _headline(data: Mapping[str, Any], status: str, description: str, count: int,
               assessment: Assessment | None) -> str:
     """The report's first sentence, stating as fact only what a certificate or this run proved.
@@ -191,7 +197,7 @@ def _headline(data: Mapping[str, Any], status: str, description: str, count: int
     if status == "impossible":
         statement = f"no allowed set of arcs makes the graph {description}"
         if claimed("impossible") or claimed("before"):
-            return (f"The result file says that {statement}; this is {NOT_REPROVED}. "
+            return (f"{_AS_CLAIMED}, {statement}; this is {NOT_REPROVED}. "
                     f"{data.get('reason') or ''}").rstrip()
         return f"Impossible: {statement}. {data.get('reason') or ''}".rstrip()
     if status == "unknown":
@@ -208,8 +214,8 @@ def _headline(data: Mapping[str, Any], status: str, description: str, count: int
          "cost", "lower"),
         ("that the original graph fails", "before", "verdict")) if claimed(subject, side)]
     if unproved:
-        label = "Optimal" if status == "optimal" else "Upper bound only"
-        return (f"{label}, as the result file says: {' and '.join(unproved)} {'are' if len(unproved) > 1 else 'is'} {NOT_REPROVED} (see What this "
+        label = "optimal" if status == "optimal" else "an upper bound only"
+        return (f"{_AS_CLAIMED}, the repair is {label}: {' and '.join(unproved)} {'are' if len(unproved) > 1 else 'is'} {NOT_REPROVED} (see What this "
                 "report re-checked; robustcheck report --reprove decides the verdicts again, robustcheck repair "
                 "re-proves the bound).")
     if status == "optimal":
