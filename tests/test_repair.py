@@ -633,7 +633,7 @@ def test_tiny_and_huge_costs_give_the_brute_force_optimum(cli, tmp_path, master,
 
 
 def test_costs_are_scaled_exactly_to_small_integers():
-    """docs/definitions.md, *Repair*: costs become integers after one exact rational scaling, divided by
+    """docs/definitions.md, *Repair costs*: costs become integers after one exact rational scaling, divided by
     their common factor; a ratio needing more than 12 significant digits is refused, not rounded."""
     from fractions import Fraction
 
