@@ -85,6 +85,8 @@ _SHA256 = re.compile(r"[0-9a-f]{64}\Z")
 _MAX_TRAJECTORY = 100_000
 #: The largest magnitude of a number field: sums and products of a few such numbers stay finite floats.
 _NUMBER_MAX = 1e300
+#: The largest magnitude of an integer field (exact in a float).
+_INTEGER_MAX = 2**53
 
 
 def _shown(value: Any) -> str:
@@ -119,6 +121,8 @@ class _Checker:
     def integer(self, value: Any, field: str, low: int | None = None, high: int | None = None) -> int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.fail(field, f"must be an integer, got {_shown(value)}")
+        if abs(value) > _INTEGER_MAX:  # no count or step of a result is this large; a float could not hold it
+            raise self.fail(field, f"must be an integer of magnitude at most 2^53, got {_shown(value)}")
         if (low is not None and value < low) or (high is not None and value > high):
             bounds = f"between {low} and {high}" if low is not None and high is not None else (
                 f"at least {low}" if low is not None else f"at most {high}")

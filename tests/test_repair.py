@@ -761,6 +761,8 @@ MIX_ARGS = ("--property", "strong", "-r", "5", "--leaders", "1,4,5", "--leader-c
     (MIX_ARGS, lambda d: d["after"]["params"].update(leaders=d["params"]["leaders"]),
      "after.params.leaders must be the repair's leaders and the new ones"),
     (PAIR_ARGS, lambda d: d.update(seconds=10**400), "seconds must be a number of magnitude at most"),
+    (PAIR_ARGS, lambda d: d["graph"].update(nodes=10**400), "graph.nodes must be an integer of magnitude at most"),
+    (PAIR_ARGS, lambda d: d["proof"].update({"cut count": -(10**400)}), "cut count must be an integer of magnitude"),
     (PAIR_ARGS, lambda d: d["arcs"][0].update(cost=-(10**400)), "cost must be a number of magnitude at most"),
 ])
 def test_the_saved_repair_schema_refuses_duplicates_other_leaders_and_huge_numbers(cli, tmp_path, args, edit,
