@@ -516,7 +516,7 @@ def test_report_of_an_impossible_target(tmp_path, cli):
     res = cli("repair", PAPER, "--property", "tlf", "-F", "2", "--leaders", "1,4", "--report", out)
     assert res.code == 1
     md = (out / "report.md").read_text()
-    assert "Why no repair exists" in md and "|L| = 2 < F + 1 = 3" in md
+    assert "Why no repair exists" in md and r"\|L\| = 2 < F + 1 = 3" in md  # | escaped for Markdown tables
 
 
 def test_report_escapes_labels(tmp_path):
@@ -622,3 +622,331 @@ def test_every_repair_result_passes_the_saved_result_schema(name, params):
         assessment = resultfile.assess(data, D)
         assert assessment.of("before") is not None
         assert (assessment.of("after") is not None) == (data["after"] is not None)
+
+
+# -- exact costs (issue 18, item 1) -------------------------------------------------------------------
+
+TINY = [("2", "1", 5e-09), ("3", "1", 5e-09), ("4", "3", 3e-09), ("5", "3", 3e-09), ("5", "4", 1e-09),
+        ("6", "4", 1e-09)]
+
+
+def _paper_brute(scale: float) -> float:
+    D = Digraph.from_networkx(__import__("networkx").read_graphml(PAPER))
+    cands = [(D.index[u], D.index[v]) for u, v, _ in TINY]
+    return brute_minimum(D.n, list(D.in_masks), cands, [c * scale for *_, c in TINY], "r-robust", r=5)
+
+
+@pytest.mark.parametrize("master", ["auto", "highs", "sat"])
+@pytest.mark.parametrize("scale", [1.0, 1e9, 1e12])
+def test_tiny_and_huge_costs_give_the_brute_force_optimum(cli, tmp_path, master, scale):
+    """Costs of about 1e-9 are not lost in a solver's tolerance (HiGHS's mip_abs_gap is 1e-6): the
+    5-robust repair of the paper's example with these candidates is 5 -> 4 and 6 -> 4 (2e-09), the
+    brute-force minimum, not four arcs at 1.2e-08; the same costs times 1e9 and 1e12 (whole numbers,
+    scaled exactly to 5, 3, 1) give the same arcs, optimal, with no time limit and no 'limit reached'."""
+    path = tmp_path / "links.txt"
+    path.write_text("".join(f"{u} {v} {round(c * scale) if scale > 1 else c!r}\n" for u, v, c in TINY))
+    res = cli("repair", PAPER, "--property", "r-robust", "-r", "5", "--candidates", path, "--cost", "km",
+              "--master", master, "--json")
+    assert res.code == 0, res.err
+    data = res.json()
+    best = _paper_brute(scale)
+    assert data["status"] == "optimal" and data["cost"] == pytest.approx(best, rel=1e-12)
+    assert sorted((str(a["source"]), str(a["target"])) for a in data["arcs"]) == [("5", "4"), ("6", "4")]
+    assert data["lower"] == data["upper"] == data["cost"]
+    if master == "highs":
+        assert "re-proved in exact integer arithmetic" in data["proof"]["lower bound"]
+
+
+def test_costs_are_scaled_exactly_to_small_integers():
+    """docs/definitions.md, *Repair costs*: costs become integers after one exact rational scaling, divided by
+    their common factor; a ratio needing more than 12 significant digits is refused, not rounded."""
+    from fractions import Fraction
+
+    from robustcheck.repair.problem import scale_costs
+
+    unit, units = scale_costs([5e-09, 3e-09, 1e-09, 0.0])
+    assert unit == Fraction(1, 10**9) and units == {5e-09: 5, 3e-09: 3, 1e-09: 1, 0.0: 0}
+    unit, units = scale_costs([5000.0, 3000.0, 1000.0])
+    assert unit == 1000 and units == {5000.0: 5, 3000.0: 3, 1000.0: 1}
+    assert scale_costs([0.1, 0.2, 0.3]) == (Fraction(1, 10), {0.1: 1, 0.2: 2, 0.3: 3})
+    with pytest.raises(InvalidParameter, match="cannot be scaled exactly"):
+        scale_costs([5000.0, 1000.0000000000001])
+    D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
+    with pytest.raises(InvalidParameter, match="cannot be scaled exactly"):
+        repair(D, "r-robust", r=1, candidates={(0, 2): 1e-300, (1, 2): 1e14})
+
+
+@pytest.mark.parametrize("index", range(12))
+def test_weighted_milp_master_matches_brute_force_on_tiny_costs(index):
+    """The HiGHS master on costs spread over 1e-12 .. 1 (seeded): its optimum equals the brute-force
+    minimum over every candidate subset, or it is reported as an upper bound, never optimal above it."""
+    rng = random.Random(f"tiny-costs/{index}")
+    n = rng.choice([4, 5, 6])
+    D = random_digraph(n, 0.4, index)
+    missing = [(j, i) for i in range(n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
+    cands = rng.sample(missing, min(len(missing), 9))
+    weights = [rng.choice([1e-12, 3e-12, 2e-9, 7e-9, 1e-6, 0.25, 1.0]) for _ in cands]
+    best = brute_minimum(n, list(D.in_masks), cands, weights, "r-robust", r=2)
+    fix = repair(D, "r-robust", r=2, master="highs",
+                 candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
+    if best is None:
+        assert fix.status == "impossible"
+        return
+    assert fix.status in ("optimal", "upper-bound")
+    assert fix.lower <= best * (1 + 1e-12) and fix.cost >= best * (1 - 1e-12)
+    if fix.status == "optimal":
+        assert fix.cost == pytest.approx(best, rel=1e-12, abs=0)
+
+
+# -- hostile costs (issue 18, item 14) -------------------------------------------------------------------
+
+@pytest.mark.parametrize("name, text, problem", [
+    ("digits.json", '[["a", "c", ' + "9" * 5001 + "]]", "more than 4300 digits"),
+    ("deep.json", "[" * 100_000 + "]" * 100_000, "nested too deeply"),
+    ("inf.json", '[["a", "c", 1e400]]', "too large for a floating-point number"),
+    ("huge.json", '[["a", "c", 1e308], ["b", "c", 1e308]]', "larger than 1e+15"),
+    ("long.json", '[["a", "c", ' + "9" * 400 + "]]", "larger than 1e+15"),
+    ("text.json", '[["a", "c", "abc"]]', "not a number"),
+    ("ratio.txt", "a c 1000.0000000000001\nb c 5000\n", "cannot be scaled exactly"),
+    ("null.json", '[["a", "c", null]]', "not a number"),
+    ("huge.csv", "source,target,w\na,c,1e400\n", "finite"),
+])
+def test_candidate_json_files_keep_the_readers_limits(tmp_path, cli, name, text, problem):
+    """A candidates file goes through the graph readers' JSON limits (robustcheck.io.parse_json) and
+    the one cost check (repair.problem.cost_value): one line naming the file, exit 2, no traceback."""
+    D = Digraph.from_edges(["a", "b", "c"], [("a", "b")])
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(GraphInputError) as error:
+        read_candidates(path, D, "w")
+    assert str(path) in str(error.value) and problem in str(error.value) and "\n" not in str(error.value)
+    res = cli("repair", PAPER, "--property", "r-robust", "-r", "5", "--candidates", path, "--cost", "w")
+    assert res.code == 2 and res.out == "" and len(res.err.strip().splitlines()) == 1, res.err
+    assert "Traceback" not in res.err
+
+
+@pytest.mark.parametrize("cost, problem", [(10**400, "larger than 1e"), ("abc", "not a number"),
+                                           (None, "not a number"), (True, "not a number"),
+                                           (float("nan"), "finite"), (-1, "finite"), (1e300, "larger")])
+def test_api_costs_are_checked_once(cost, problem):
+    """The API's candidates and leader costs share the check of the files (cost_value)."""
+    D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
+    with pytest.raises(InvalidParameter, match=problem):
+        repair(D, "r-robust", r=1, candidates={(0, 2): cost})
+    with pytest.raises(InvalidParameter, match=problem):
+        repair(D, "r-robust", r=1, candidates=[(0, 2, cost)])
+    if cost is not None:  # leader_cost=None means no new leaders
+        with pytest.raises(InvalidParameter, match=problem):
+            repair(D, "strong", r=1, leaders=[0], leader_cost=cost)
+
+
+# -- saved repairs: the schema, the headline, Markdown (issue 18, items 3, 4, 15, 21) ---------------------
+
+def test_a_saved_repair_headlines_claims_as_claims(cli, tmp_path):
+    """One arc dropped and cost, lower and upper set to 1 still fits the schema, but nothing re-checks
+    that the remaining arc repairs the graph or that it is cheapest: the headline says the file claims
+    it (as a verify report does), never "no cheaper repair exists" as a fact; the title is the
+    property's own description, not the file's free-text description."""
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5")
+    assert data["status"] == "optimal" and len(data["arcs"]) == 2
+    data["arcs"].pop()
+    data.update(size=1, cost=1, lower=1, upper=1, description="# Forged <script>alert(1)</script>")
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 0, res.err
+    md = (tmp_path / "out" / "report.md").read_text()
+    html = (tmp_path / "out" / "report.html").read_text()
+    status_line = next(line for line in md.splitlines() if line.startswith("**Status"))
+    assert status_line.startswith("**Status: OPTIMAL (claimed by the file, not re-proved here).** As the result "
+                                  "file says, the repair is optimal: that adding 1 arc(s) (cost 1) makes the graph")
+    assert "no cheaper repair exists are claimed" in status_line
+    assert 'class="verdict verdict-claimed" id="status">Status: OPTIMAL (claimed by the file' in html
+    assert "Optimal: adding" not in md and "Optimal: adding" not in html
+    assert md.startswith("# robustcheck repair: making the graph 5-robust\n")
+    assert "<title>robustcheck repair: making the graph 5-robust</title>" in html
+    assert "<script>alert" not in md and "<script>alert" not in html
+    fresh = cli("repair", tmp_path / Path(PAPER).name, "--property", "r-robust", "-r", "5",
+                "--report", tmp_path / "fresh")
+    assert fresh.code == 0, fresh.err
+    assert "Optimal: adding 2 arc(s) (cost 2) makes the graph 5-robust, and no cheaper repair exists." in (
+        tmp_path / "fresh" / "report.md").read_text()
+
+
+PAIR_ARGS = ("--property", "r-robust", "-r", "5")
+MIX_ARGS = ("--property", "strong", "-r", "5", "--leaders", "1,4,5", "--leader-cost", "3")
+
+
+@pytest.mark.parametrize("args, edit, problem", [
+    (PAIR_ARGS, lambda d: d["arcs"].append(dict(d["arcs"][0])) or d.update(size=3, cost=3, upper=3, lower=3),
+     "arcs[2] repeats the arc"),
+    (PAIR_ARGS, lambda d: d["arcs"].append(dict(d["arcs"][0], source=str(d["arcs"][0]["source"])))
+     or d.update(size=3, cost=3, upper=3, lower=3), "is listed twice"),  # "1" and 1 name one node
+    (MIX_ARGS, lambda d: d["before"]["params"].update(leaders=d["before"]["params"]["leaders"][:-1]),
+     "before.params.leaders must be the repair's leaders"),
+    (MIX_ARGS, lambda d: d["after"]["params"].update(leaders=d["params"]["leaders"]),
+     "after.params.leaders must be the repair's leaders and the new ones"),
+    (PAIR_ARGS, lambda d: d.update(seconds=10**400), "seconds must be a number of magnitude at most"),
+    (PAIR_ARGS, lambda d: d["graph"].update(nodes=10**400), "graph.nodes must be an integer of magnitude at most"),
+    (PAIR_ARGS, lambda d: d["proof"].update({"cut count": -(10**400)}), "cut count must be an integer of magnitude"),
+    (PAIR_ARGS, lambda d: d["arcs"][0].update(cost=-(10**400)), "cost must be a number of magnitude at most"),
+])
+def test_the_saved_repair_schema_refuses_duplicates_other_leaders_and_huge_numbers(cli, tmp_path, args, edit,
+                                                                                   problem):
+    """resultfile.validate_result, the one schema: an arc listed twice, a before or after verdict on
+    other leaders than the repair's (after: the repair's and the new ones), and a 400-digit number are
+    one-line errors (exit 2), not an OverflowError or a silently wrong report."""
+    saved, data = _saved_repair(cli, tmp_path, *args)
+    assert data["status"] == "optimal"
+    edit(data)
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 2 and problem in res.err and len(res.err.strip().splitlines()) == 1, res.err
+    assert "Traceback" not in res.err and not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("how", ["missing", "null"])
+def test_a_saved_replay_without_a_trajectory_is_reported_without_a_figure(cli, tmp_path, how):
+    """The templates run with StrictUndefined behind the schema: every key they read is in the context,
+    so a replay with no trajectory (absent or null) gives a report without the trajectory figure."""
+    saved, data = _saved_repair(cli, tmp_path, "--property", "r-robust", "-r", "5", "--replay")
+    for side in ("before", "after"):
+        if how == "missing":
+            data["replay"][side].pop("trajectory", None)
+        else:
+            data["replay"][side]["trajectory"] = None
+    saved.write_text(json.dumps(data))
+    res = cli("report", saved, "--out", tmp_path / "out")
+    assert res.code == 0, res.err
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "## The attack, before and after the repair" in md and "trajectory" not in md.split("## The attack")[1]
+    assert not (tmp_path / "out" / "trajectory-before.png").exists()
+
+
+def test_repair_markdown_escapes_labels_file_names_and_forged_fields(cli, tmp_path):
+    """repair.md.j2 shows every value through the md filter and the command through mdcode: labels
+    cannot inject HTML into the cut list, a file name with a triple backtick cannot leave the command's
+    fence, and forged proof/description/command fields add no HTML and no headings."""
+    from robustcheck.report.render import render_report
+
+    bad = "<script>x</script>"
+    D = Digraph.from_edges([bad, "b", "c", "d"], [(bad, "b"), ("b", bad), ("c", "d"), ("d", "c")])
+    fix = repair(D, "r-robust", r=1)
+    data = json.loads(json.dumps(fix.to_dict()))
+    data["command"] = "robustcheck repair 'x```\n# Heading <b>bold</b>' --property r-robust -r 1"
+    data["proof"]["lower bound"] = "# Forged heading <img src=x onerror=alert(1)>"
+    data["proof"]["kind"] = "\n## also forged"
+    data["description"] = "<script>y</script>"
+    md = render_report(data, D, proved=False)["report.md"].decode()
+    fence = next(line for line in md.splitlines() if line.startswith("```"))
+    assert len(fence) > 3 and set(fence) == {"`"}  # longer than the file name's backtick run
+    before, body, after = md.split(fence)
+    assert "x```" in body and "# Heading <b>bold</b>" in body and "\n" not in body.strip()  # verbatim, one line
+    outside = before + after
+    assert "<script>" not in outside and "<img" not in outside and "&lt;script>x&lt;/script>" in outside
+    headings = [line for line in md.splitlines() if line.startswith("#")]
+    assert not any("orged" in h or "Heading" in h or "<script" in h for h in headings), headings
+
+
+@pytest.mark.parametrize("scale", ["tiny", "large"])
+@pytest.mark.parametrize("method", ["exact", "order", "greedy"])
+@pytest.mark.parametrize("index", range(6))
+def test_leader_repairs_on_tiny_costs_never_claim_optimal_above_brute_force(method, index, scale):
+    """Strong r-robustness with costs of about 1e-9, or whole numbers near 1000..5000 with no common
+    factor (docs/definitions.md, *Leaders*): the exact search, the order MILP (objective in whole units,
+    no relative gap) and the greedy (packing bound summed in units) each claim "optimal" only at the
+    brute-force minimum, never a lower bound above it, and the exact methods prove it with no limit."""
+    rng = random.Random(f"tiny-leaders/{index}")
+    n = rng.choice([5, 6])
+    D = random_digraph(n, 0.35, 50 + index)
+    leaders = (0, 1)
+    missing = [(j, i) for i in range(2, n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
+    cands = rng.sample(missing, min(len(missing), 10))
+    choices = [1e-9, 2e-9, 3e-9, 5e-9] if scale == "tiny" else [999, 1001, 2999, 3001, 4999, 5001]
+    weights = [rng.choice(choices) for _ in cands]
+    best = brute_minimum(n, list(D.in_masks), cands, weights, "strong", r=2, leaders=leaders)
+    fix = repair(D, "strong", r=2, leaders=[D.labels[k] for k in leaders], method=method,
+                 candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
+    if best is None:
+        assert fix.status == "impossible"
+        return
+    assert fix.lower <= best * (1 + 1e-12)
+    assert fix.cost >= best * (1 - 1e-12)
+    if fix.status == "optimal":
+        assert fix.cost == pytest.approx(best, rel=1e-12, abs=0)
+    if method != "greedy":
+        assert fix.status == "optimal"
+
+
+def test_weighted_at_most_is_exact_against_enumeration():
+    """The binary-adder encoding of sum(w_i x_i) <= k (repair.master.weighted_at_most) holds for
+    exactly the assignments whose weighted sum is at most k, for weights up to 10**12."""
+    from pysat.solvers import Solver
+
+    from robustcheck.repair.master import weighted_at_most
+
+    rng = random.Random("weighted-at-most")
+    for _ in range(120):
+        n = rng.randint(1, 5)
+        weights = [rng.choice([0, 1, 2, 3, 7, 8, 999, 2**40 + 3, rng.randint(0, 10**12)]) for _ in range(n)]
+        k = rng.choice([-1, 0, 1, 3, 8, 1000, sum(weights), sum(weights) - 1, rng.randint(0, max(1, sum(weights)))])
+        top = [n]
+
+        def fresh(top=top):
+            top[0] += 1
+            return top[0]
+
+        clauses: list[list[int]] = []
+        weighted_at_most(clauses.append, fresh, [(i + 1, w) for i, w in enumerate(weights)], k)
+        with Solver(name="cadical195", bootstrap_with=clauses) as solver:
+            for bits in itertools.product((0, 1), repeat=n):
+                assumptions = [i + 1 if b else -(i + 1) for i, b in enumerate(bits)]
+                expected = sum(w for w, b in zip(weights, bits) if b) <= k
+                assert solver.solve(assumptions=assumptions) == expected, (weights, k, bits)
+
+
+def test_large_integer_costs_are_optimal_by_highs_with_the_exact_re_proof(cli, tmp_path):
+    """Costs near 1000..5000 with no common factor: HiGHS's optimum is re-proved by the SAT solver over
+    the same cuts with the binary-adder bound (no unary objective), and equals brute force."""
+    costs = [4999, 5001, 3001, 2999, 1001, 999]
+    path = tmp_path / "links.txt"
+    path.write_text("".join(f"{u} {v} {c}\n" for (u, v, _), c in zip(TINY, costs)))
+    res = cli("repair", PAPER, "--property", "r-robust", "-r", "5", "--candidates", path, "--cost", "km", "--json")
+    assert res.code == 0, res.err
+    data = res.json()
+    D = Digraph.from_networkx(__import__("networkx").read_graphml(PAPER))
+    best = brute_minimum(D.n, list(D.in_masks), [(D.index[u], D.index[v]) for u, v, _ in TINY], costs,
+                         "r-robust", r=5)
+    assert data["status"] == "optimal" and data["cost"] == best == 2000 and data["master"] == "highs"
+    assert "re-proved in exact integer arithmetic" in data["proof"]["lower bound"]
+
+
+def test_a_milp_optimum_the_exact_re_proof_refutes_is_only_an_upper_bound(monkeypatch):
+    """A MILP master whose claim is wrong (here forced: 'infeasible below the best repair' at once, so
+    every candidate would be 'optimal') is caught by the exact re-proof: status upper-bound, with a
+    lower bound below the cost, never optimal (docs/definitions.md, *Verdicts*)."""
+    from robustcheck.repair import master as master_module
+
+    monkeypatch.setattr(master_module.MilpMaster, "solve",
+                        lambda self, deadline: master_module.MasterAnswer("infeasible", 0))
+    D = Digraph.from_edges(range(4), [(0, 1), (1, 0), (2, 3), (3, 2)])
+    fix = repair(D, "r-robust", r=1, master="highs", candidates={(0, 2): 10, (1, 2): 10, (0, 3): 3, (3, 1): 3})
+    assert fix.status == "upper-bound" and fix.cost == 26 and fix.lower < fix.cost
+    assert "refuted by the SAT master" in fix.proof["lower bound"]
+
+
+@pytest.mark.parametrize("index", range(4))
+def test_new_leaders_and_tiny_arc_costs_are_scaled_together(index):
+    """The leader mix (order MILP): arc costs of 1e-9 and a leader cost of 2.5e-9 are scaled to whole
+    units together, and the optimum is the brute-force minimum over new leader sets and arc sets."""
+    rng = random.Random(f"tiny-mix/{index}")
+    n = rng.choice([4, 5])
+    D = random_digraph(n, 0.3, 80 + index)
+    leaders = (0,)
+    missing = [(j, i) for i in range(1, n) for j in range(n) if j != i and j not in D.in_neighbors[i]]
+    cands = rng.sample(missing, min(len(missing), 8))
+    weights = [rng.choice([1e-9, 2e-9, 3e-9]) for _ in cands]
+    best = brute_mix(n, list(D.in_masks), cands, weights, "strong", 2.5e-9, 2, leaders)
+    fix = repair(D, "strong", r=2, leaders=[D.labels[0]], leader_cost=2.5e-9,
+                 candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
+    assert best is not None and fix.status == "optimal"
+    assert fix.cost == pytest.approx(best, rel=1e-9, abs=0) and fix.lower == fix.cost

@@ -66,7 +66,7 @@ from ..leaders.oracle import Oracle
 from ..properties import LeaderProperty
 from .master import MasterLoop, make_master
 from .outcome import Outcome
-from .problem import Arc, Problem, with_arcs
+from .problem import Arc, Problem, scale_costs, with_arcs
 
 __all__ = ["greedy", "exact_cegar", "exact_order", "packing_bound", "PRUNE_WORK"]
 
@@ -89,7 +89,8 @@ def _leader_degree(problem: Problem, prop: LeaderProperty, i: int) -> int:
 # -- the lower bound ----------------------------------------------------------------------
 
 def fix_cost(problem: Problem, prop: LeaderProperty, i: int, C: frozenset[int]) -> float:
-    """The cheapest arcs that stop C (containing i) being a counterexample through i (inf if none)."""
+    """The cost in whole units (problem.scale_costs) of the cheapest arcs that stop C (containing i)
+    being a counterexample through i (inf if none): exact integers, so the packing bound is exact."""
     t, f, base, L = prop.threshold, _fed_at(prop), problem.base, prop.leaders
     best = math.inf
     outside = len(base[i] - C)
@@ -104,16 +105,16 @@ def fix_cost(problem: Problem, prop: LeaderProperty, i: int, C: frozenset[int]) 
         return best
     found = problem.cheapest_into(i, t - outside, lambda j: j not in C)
     if found is not None:
-        best = found[0]
+        best = problem.total_units(found[1])
     if f is not None:
         found = problem.cheapest_into(i, f - len(base[i] & L), lambda j: j in L)
         if found is not None:
-            best = min(best, found[0])
+            best = min(best, problem.total_units(found[1]))
     return best
 
 
 def _cheapest_fix(problem: Problem, prop: LeaderProperty, C: frozenset[int]) -> float:
-    """min over the members i of C of fix_cost(i, C), stopping at 1 with unit costs (no fix is cheaper)."""
+    """min over the members i of C of fix_cost(i, C) (units), stopping at 1 with unit costs (no fix is cheaper)."""
     best = math.inf
     floor = 1.0 if problem.uniform else 0.0
     for i in C:
@@ -133,10 +134,11 @@ def packing_bound(problem: Problem, prop: LeaderProperty, largest: frozenset[int
     distinct, so the costs add up. Singletons {i} first (a follower with too
     few in-neighbours), then the largest counterexample of the rest, shrunk
     to a minimal one while small, repeatedly. ``largest`` (the before
-    verdict's counterexample, the largest of D) saves the first peel.
+    verdict's counterexample, the largest of D) saves the first peel. The
+    bound is summed in whole units (exact) and returned as a cost.
     """
     D, L, t, f = problem.D, prop.leaders, prop.threshold, _fed_at(prop)
-    total = 0.0
+    total: float = 0
     packed: list[frozenset[int]] = []
     taken: set[int] = set()
     for i in range(problem.n):
@@ -169,7 +171,7 @@ def packing_bound(problem: Problem, prop: LeaderProperty, largest: frozenset[int
         taken |= Cs
         if not small:
             break  # a large counterexample: one is all the bound gets at this size
-    return total, packed
+    return (total if math.isinf(total) else problem.cost_of_units(int(total))), packed
 
 
 # -- greedy -----------------------------------------------------------------------------------
@@ -400,9 +402,8 @@ def greedy(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, larges
     cost = problem.total(arcs)
     started = time.perf_counter()
     lower, packed = packing_bound(problem, prop, largest, deadline) if bound else (0.0, [])
-    lower = problem.round_lower(lower) if problem.integral else lower
     bound_seconds = time.perf_counter() - started
-    optimal = lower >= cost - 1e-9
+    optimal = lower >= cost  # both exact sums of whole units, as the nearest floats (monotone)
     proof = (f"a packing of {len(packed)} disjoint counterexample(s) of D, each needing its own arcs, proves "
              f"cost >= {lower:g}") if packed else "none (no packing computed)"
     return Outcome(status="optimal" if optimal else "upper-bound", arcs=arcs, lower=min(lower, cost), proof=proof,
@@ -463,7 +464,7 @@ def exact_cegar(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, u
     for i in range(n):  # singletons up front: a follower with too few in-neighbours
         if i not in L and len(problem.base[i]) < t and (f is None or _leader_degree(problem, prop, i) < f):
             cut(frozenset({i}))
-    loop = MasterLoop(master, upper_arcs, problem.total(upper_arcs))
+    loop = MasterLoop(master, upper_arcs)
     peel_seconds = 0.0
     try:
         for C in _counterexamples(problem, prop, [], deadline):
@@ -477,18 +478,19 @@ def exact_cegar(problem: Problem, prop: LeaderProperty, deadline: Deadline, *, u
             found = _counterexamples(problem, prop, current, deadline)
             peel_seconds += time.perf_counter() - started
             if not found:
-                loop.verified(current, problem.total(current), len(cut_sets))
-                break
+                if loop.verified(current, len(cut_sets)):
+                    break
+                continue
             for C in found:
                 cut(C)
             # Completion: the greedy from D + current gives a repair containing it (an upper bound).
             extra = greedy_arcs(Problem(with_arcs(problem.D, current), _rest(problem, current),
                                         _rest_costs(problem, current)), prop, deadline)
             trial = _prune(problem, prop, current + extra, deadline)
-            if loop.improve(trial, problem.total(trial)):
+            if loop.improve(trial):
                 break
     finally:
-        lower = loop.finish()
+        lower = loop.finish(deadline)
     for C in cut_sets:
         if not prop.is_counterexample(problem.D, {"C": C}):
             raise InternalError("a cut's set is not a counterexample of the original graph")
@@ -570,8 +572,21 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
     x = {a: var("x") for a in problem.arcs if a[1] in fset}
     lc = dict(leader_cost or {})
     y = {i: var("y") for i in followers if i in lc}
-    model += (pulp.lpSum(problem.arc_cost(a) * v for a, v in x.items())
-              + pulp.lpSum(lc[i] * v for i, v in y.items()))
+    # The objective is in whole units, the arcs' and the new leaders' costs scaled together exactly
+    # (problem.scale_costs), so no solver tolerance exceeds the difference between two repairs.
+    unit, units = scale_costs([problem.arc_cost(a) for a in x] + list(lc.values()) + [1.0])
+
+    def weight(a: Arc) -> int:
+        return units[problem.arc_cost(a)]
+
+    def in_units(arcs: list[Arc], new: list[int]) -> int:
+        return sum(weight(a) for a in arcs) + sum(units[lc[i]] for i in new)
+
+    def as_cost(whole: int) -> float:
+        return float(whole * unit)
+
+    model += (pulp.lpSum(weight(a) * v for a, v in x.items())
+              + pulp.lpSum(units[lc[i]] * v for i, v in y.items()))
     if y:
         row(pulp.lpSum(y.values()) >= min(n, t if f is None else f) - len(L))
     p = {i: var("p", "Continuous", M) for i in followers}
@@ -622,12 +637,11 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
                 exempt.append(z)
         total = const + pulp.lpSum(counted)
         row(total >= t * (1 - pulp.lpSum(exempt)) if exempt else total >= t)
-    integral = problem.integral and all(float(c).is_integer() for c in lc.values())
-    if upper_arcs is not None and integral:
-        row(pulp.lpSum(problem.arc_cost(a) * v for a, v in x.items())
-            + pulp.lpSum(lc[i] * v for i, v in y.items()) <= problem.total(upper_arcs))
+    if upper_arcs is not None:
+        row(pulp.lpSum(weight(a) * v for a, v in x.items())
+            + pulp.lpSum(units[lc[i]] * v for i, v in y.items()) <= in_units(upper_arcs, []))
     started = time.perf_counter()
-    answer = solve_milp(model, milp_backend(backend), deadline)
+    answer = solve_milp(model, milp_backend(backend), deadline, integral=True)
     seconds = time.perf_counter() - started
     stats = {"variables": len(model.variables()), "constraints": model.numConstraints(),
              "solver seconds": round(seconds, 3)}
@@ -637,21 +651,26 @@ def exact_order(problem: Problem, prop: LeaderProperty, deadline: Deadline, *,
                        proof_kind="solver proof of infeasibility", method=method, master=milp_backend(backend),
                        reason="the solver proved that no order, arcs and new leaders meet the requirements",
                        stats=stats)
+    def proved(bound: float | None) -> int:
+        """The solver's bound on the objective, as the whole number of units it proves."""
+        if bound is None or not math.isfinite(bound):
+            return 0
+        return max(0, math.ceil(bound - 1e-6))
+
     if not answer.has_point:
-        lower = 0.0 if answer.bound is None else max(0.0, answer.bound)
-        lower = problem.round_lower(lower) if integral else lower
+        lower = as_cost(proved(answer.bound))
         return Outcome(status="unknown", arcs=None if upper_arcs is None else list(upper_arcs), lower=lower,
                        proof="the solver's dual bound when the limit stopped it", proof_kind="MILP dual bound",
                        method=method, master=milp_backend(backend), stats=stats)
     arcs = sorted(a for a, v in x.items() if (v.value() or 0) > 0.5)
     added = sorted(i for i, v in y.items() if (v.value() or 0) > 0.5)
-    value = problem.total(arcs) + sum(lc[i] for i in added)
+    whole = in_units(arcs, added)
     bound = answer.objective if answer.state == "optimal" and answer.bound is None else answer.bound
-    lower = value if bound is None else min(value, bound)
-    lower = problem.round_lower(lower) if integral else lower
-    optimal = answer.state == "optimal" and lower >= value - 1e-6 * max(1.0, value)
-    if upper_arcs is not None and not y and problem.total(upper_arcs) < value:  # keep the better repair
-        arcs, value = sorted(upper_arcs), problem.total(upper_arcs)
+    lower_units = whole if bound is None else min(whole, proved(bound))
+    optimal = answer.state == "optimal" and lower_units >= whole  # exact: the choice meets the bound
+    if upper_arcs is not None and in_units(upper_arcs, []) < whole:  # keep the better repair
+        arcs, added, whole = sorted(upper_arcs), [], in_units(upper_arcs, [])
+    value, lower = as_cost(whole), as_cost(lower_units)
     arcs = _drop_free(problem, replace(prop, leaders=L | frozenset(added)), arcs)
     return Outcome(status="optimal" if optimal else "unknown", arcs=arcs, lower=min(lower, value),
                    proof=(f"the solver ({milp_backend(backend)}) proved the order MILP's optimum {value:g}" if optimal

@@ -31,8 +31,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
-import math
 import os
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -40,7 +38,8 @@ from typing import Any
 
 from ..errors import GraphInputError, InvalidParameter
 from ..graph import Digraph
-from .problem import Arc
+from ..io import parse_json
+from .problem import Arc, cost_value, scale_costs
 
 __all__ = ["CandidateArcs", "read_candidates", "resolve_candidates"]
 
@@ -63,15 +62,10 @@ class CandidateArcs:
 
 
 def _number(path: str, where: str, value: Any, attribute: str) -> float:
-    if isinstance(value, bool):
-        raise GraphInputError(path, f"{where}: the cost {attribute!r} is {value!r}, not a number")
     try:
-        cost = float(value)
-    except (TypeError, ValueError):
-        raise GraphInputError(path, f"{where}: the cost {attribute!r} is {value!r}, not a number") from None
-    if not math.isfinite(cost) or cost < 0:
-        raise GraphInputError(path, f"{where}: the cost {attribute!r} is {value!r}; costs must be finite and >= 0")
-    return cost
+        return cost_value(value)
+    except InvalidParameter as error:
+        raise GraphInputError(path, f"{where}: {attribute!r}: {error}") from None
 
 
 def _rows_edgelist(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
@@ -133,10 +127,7 @@ def _rows_csv(path: str, text: str, attribute: str | None) -> Iterable[tuple[str
 
 
 def _rows_json(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise GraphInputError(path, f"malformed JSON: {error.msg} at line {error.lineno}") from None
+    data = parse_json(path, text)  # the readers' limits: digits, nesting, NaN and overflowing numbers
     if isinstance(data, dict):
         key = next((k for k in ("edges", "links", "arcs") if k in data), None)
         if key is None:
@@ -200,7 +191,7 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
         if a == b:
             raise GraphInputError(path, f"{where}: the self-loop {a!r} -> {b!r} cannot be a candidate (W-MSR "
                                         "ignores self-loops)")
-        c = 1.0 if value is None else _number(path, where, value, cost or "cost")
+        c = 1.0 if cost is None else _number(path, where, value, cost)
         if D.index[a] in D.in_neighbors[D.index[b]]:
             present += 1
             continue
@@ -208,6 +199,11 @@ def read_candidates(path: str | os.PathLike, D: Digraph, cost: str | None = None
             raise GraphInputError(path, f"{where}: the arc {a!r} -> {b!r} is listed twice with different costs "
                                         f"({costs[(a, b)]:g} and {c:g})")
         costs[(a, b)] = c
+    if cost is not None:
+        try:  # the exact scaling to whole units (repair.problem.scale_costs), refused here naming the file
+            scale_costs(costs.values())
+        except InvalidParameter as error:
+            raise GraphInputError(path, str(error)) from None
     notes = (f"{present} listed arc(s) are already in the graph and were dropped",) if present else ()
     return CandidateArcs(costs, weighted=cost is not None, path=path, already_present=present, notes=notes)
 
@@ -252,9 +248,10 @@ def resolve_candidates(D: Digraph, candidates: Any, *, undirected: bool = False
         j, i = D.resolve_each([u, v], "a candidate arc")
         if i == j:
             raise InvalidParameter(f"candidate {item!r} is a self-loop, which W-MSR ignores")
-        c = float(rest[0]) if rest else 1.0
-        if not math.isfinite(c) or c < 0:
-            raise InvalidParameter(f"candidate {item!r} has cost {c}; costs must be finite and >= 0")
+        try:
+            c = cost_value(rest[0]) if rest else 1.0
+        except InvalidParameter as error:
+            raise InvalidParameter(f"candidate ({u!r}, {v!r}): {error}") from None
         if j in D.in_neighbors[i]:
             continue
         if undirected and (i, j) in costs:

@@ -17,7 +17,7 @@ from .activation import exact_cegar, exact_order, greedy, greedy_arcs
 from .candidates import resolve_candidates
 from .outcome import Outcome
 from .pairs import repair_pairs
-from .problem import Problem, with_arcs
+from .problem import Problem, cost_value, scale_costs, with_arcs
 from .result import Repair, number
 
 __all__ = ["repair", "METHODS", "EXACT_MAX_FOLLOWERS", "MASTERS"]
@@ -83,14 +83,15 @@ def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidate
         raise InvalidParameter(f"new leaders (leader_cost) apply to strong and tlf, not {prop.name}")
     allowed = (frozenset(range(D.n)) if leader_candidates is None
                else D.resolve(leader_candidates, "--leader-candidates"))
-    if isinstance(leader_cost, Mapping):
-        costs = {i: float(c) for i, c in zip(D.resolve_each(leader_cost, "leader_cost"), leader_cost.values())}
-    else:
-        costs = {i: float(leader_cost) for i in range(D.n)}
-    out = {i: c for i, c in costs.items() if i in allowed and i not in prop.leaders}
-    if any(not (c >= 0 and c < float("inf")) for c in out.values()):
-        raise InvalidParameter("leader costs must be finite and nonnegative")
-    return out
+    try:
+        if isinstance(leader_cost, Mapping):
+            costs = {i: cost_value(c) for i, c in zip(D.resolve_each(leader_cost, "leader_cost"),
+                                                      leader_cost.values())}
+        else:
+            costs = {i: cost_value(leader_cost) for i in range(D.n)}
+    except InvalidParameter as error:
+        raise InvalidParameter(f"leader_cost: {error}") from None
+    return {i: c for i, c in costs.items() if i in allowed and i not in prop.leaders}
 
 
 def _symmetric(D: Digraph) -> bool:
@@ -214,6 +215,8 @@ def repair(
         raise InvalidParameter("an undirected repair needs an undirected graph (every arc u -> v with its v -> u)")
     arcs, costs = resolve_candidates(D, candidates, undirected=undirected)
     problem = Problem(D, arcs, costs, undirected=undirected)
+    if lc:  # the order MILP scales arc and leader costs together: refuse a mix that cannot be, before any work
+        scale_costs([problem.arc_cost(a) for a in problem.arcs] + list(lc.values()) + [1.0])
     deadline = Deadline(time_limit)
     kind = "edge" if undirected else "arc"
     listed = None if arcs is None else (len([a for a in problem.arcs if a[0] < a[1]]) if undirected else len(arcs))

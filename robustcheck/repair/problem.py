@@ -24,11 +24,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Mapping
+from fractions import Fraction
 
 from ..errors import InvalidParameter
 from ..graph import Digraph
 
-__all__ = ["Arc", "Problem", "with_arcs"]
+__all__ = ["Arc", "Problem", "with_arcs", "cost_value", "exact_cost", "scale_costs", "UNITS_MAX", "COST_MAX"]
+
+#: The largest cost an arc or a leader may have: sums of many such costs stay far from overflow, and
+#: whole-number costs up to it are exact in a double.
+COST_MAX = 1e15
+
+#: The largest cost in units after exact scaling (:func:`scale_costs`); far below 2**53, so that
+#: sums of up to millions of such integers stay exact in a double and a solver sees moderate numbers.
+UNITS_MAX = 10**12
 
 #: An arc by index: (j, i) is j -> i.
 Arc = tuple[int, int]
@@ -54,6 +63,84 @@ def with_arcs(D: Digraph, arcs: Iterable[Arc], *, undirected: bool = False) -> D
     for i, sources in added.items():
         incoming[i] = incoming[i] | sources
     return Digraph(labels=D.labels, in_neighbors=tuple(incoming), directed=not (undirected and not D.directed))
+
+
+def cost_value(value: object) -> float:
+    """A cost as a float: a number (not a bool), finite, at least 0 and at most :data:`COST_MAX`.
+
+    The one check of every cost (candidate files, the API's candidates and
+    leader costs, :class:`Problem`); the message says what is wrong with it
+    (the caller names where it came from).
+
+    Raises
+    ------
+    InvalidParameter
+        For anything else: text, None, a bool, NaN, an infinity, a negative
+        number, or one too large (``10**400`` included).
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, Fraction, str)):
+        raise InvalidParameter(f"the cost {_shown(value)} is not a number")
+    try:
+        cost = float(value)
+    except OverflowError:
+        raise InvalidParameter(f"the cost {_shown(value)} is larger than {COST_MAX:g}, the most allowed") from None
+    except ValueError:
+        raise InvalidParameter(f"the cost {_shown(value)} is not a number") from None
+    if not math.isfinite(cost) or cost < 0:
+        raise InvalidParameter(f"the cost {_shown(value)} is not allowed: costs must be finite and >= 0")
+    if cost > COST_MAX:
+        raise InvalidParameter(f"the cost {_shown(value)} is larger than {COST_MAX:g}, the most allowed")
+    return cost
+
+
+def _shown(value: object, limit: int = 24) -> str:
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of {value.bit_length()} bits"
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit]}… ({len(text)} characters)"
+
+
+def exact_cost(value: float) -> Fraction:
+    """The cost as an exact fraction: the decimal that ``repr`` writes for the float (``5e-09`` is
+    5/10**9, not the binary fraction nearest to it), which is the number the user wrote."""
+    return Fraction(repr(float(value)))
+
+
+def scale_costs(costs: Iterable[float]) -> tuple[Fraction, dict[float, int]]:
+    """``(unit, units)``: every cost c is exactly ``units[c] * unit``, the units are integers with no
+    common factor, and the largest is at most :data:`UNITS_MAX`.
+
+    The common denominator of the exact fractions (:func:`exact_cost`) makes
+    them integers; dividing by their greatest common divisor makes them as
+    small as exact scaling allows (``5e-09, 3e-09, 1e-09`` become 5, 3, 1, and
+    so do ``5000, 3000, 1000``). Solvers then see only these integers, so no
+    tolerance of theirs (HiGHS's ``mip_abs_gap`` is 1e-6) can be larger than
+    the difference between two repairs.
+
+    Raises
+    ------
+    InvalidParameter
+        When the largest unit exceeds :data:`UNITS_MAX` (costs whose ratio
+        needs more than 12 significant digits).
+    """
+    values = sorted(set(costs))
+    fractions = {c: exact_cost(c) for c in values}
+    denominator = 1
+    for q in fractions.values():
+        denominator = denominator * q.denominator // math.gcd(denominator, q.denominator)
+    numerators = {c: int(q * denominator) for c, q in fractions.items()}
+    common = 0
+    for v in numerators.values():
+        common = math.gcd(common, v)
+    common = common or 1
+    units = {c: v // common for c, v in numerators.items()}
+    largest = max(units.values(), default=0)
+    if largest > UNITS_MAX:
+        low = min((c for c in values if c > 0), default=0.0)
+        raise InvalidParameter(f"the arc costs cannot be scaled exactly to integers of at most 10^12 (the costs "
+                               f"{low!r} and {max(values)!r} need {largest} units); give costs with fewer "
+                               "significant digits")
+    return Fraction(common, denominator), units
 
 
 class Problem:
@@ -90,19 +177,20 @@ class Problem:
             if undirected:
                 wanted = {a for j, i in wanted for a in ((j, i), (i, j)) if a[0] not in self.base[a[1]]}
             self._arcs = sorted(wanted)
-        given = {a: float(c) for a, c in (cost or {}).items()}
+        given = {a: cost_value(c) for a, c in (cost or {}).items()}
         if undirected:  # an edge's cost on its arc (min, max); its twin costs 0
             given = {(min(a), max(a)): c for a, c in given.items()}
             given.update({(i, j): 0.0 for j, i in list(given) if i != j})
-        if any(not math.isfinite(c) or c < 0 for c in given.values()):
-            raise InvalidParameter("arc costs must be finite and nonnegative")
         self._given = given
         self._cost: dict[Arc, float] | None = None
         self._cand_in: list[list[tuple[float, int]]] | None = None
         values = [self.arc_cost(a) for a in (given if self._arcs is None else self._arcs)
                   if not (undirected and a[0] > a[1])]
+        if self._arcs is None or not values:
+            values.append(1.0)  # the default cost of arcs not named
         self.uniform = all(c == 1.0 for c in values)
-        self.integral = all(float(c).is_integer() for c in values)
+        #: Every cost is ``units * unit`` exactly, the units whole numbers (:func:`scale_costs`).
+        self.unit, self._units = scale_costs(values + [0.0] if undirected else values)  # (a twin costs 0)
 
     @property
     def arcs(self) -> list[Arc]:
@@ -162,10 +250,24 @@ class Problem:
         twin = self.twin(arc)
         return {a for a in arcs if a != arc and a != twin}
 
+    def arc_units(self, arc: Arc) -> int:
+        """The arc's cost in units (:func:`scale_costs`): ``arc_cost = arc_units * unit`` exactly (in an
+        undirected problem the edge's units on its arc (min, max), 0 on its twin)."""
+        return self._units[self.arc_cost(arc)]
+
+    def total_units(self, arcs: Iterable[Arc]) -> int:
+        """The exact cost of ``arcs`` in units: each edge of an undirected problem once."""
+        units, cost = self._units, self.arc_cost
+        return sum(units[cost(a)] for a in (self.close(arcs) if self.undirected else arcs))
+
+    def cost_of_units(self, units: int) -> float:
+        """A cost in units as a number (exact arithmetic, then the nearest float)."""
+        return float(units * self.unit)
+
     def total(self, arcs: Iterable[Arc]) -> float:
-        """The cost of the arcs: each edge of an undirected problem once."""
-        cost = self.arc_cost
-        return float(sum(cost(a) for a in (self.close(arcs) if self.undirected else arcs)))
+        """The cost of ``arcs``: the exact sum (in units), as the nearest float; each edge of an
+        undirected problem once."""
+        return self.cost_of_units(self.total_units(arcs))
 
     def cheapest_into(self, i: int, need: int, allowed: Callable[[int], bool],
                       exclude: set[Arc] | frozenset[Arc] = frozenset()) -> tuple[float, list[Arc]] | None:
@@ -184,9 +286,3 @@ class Problem:
                 if len(chosen) == need:
                     return total, chosen
         return None
-
-    def round_lower(self, value: float) -> float:
-        """A solver's proved lower bound, rounded up when every cost is an integer."""
-        if self.integral:
-            return float(max(0, math.ceil(value - 1e-6)))
-        return max(0.0, value - 1e-6 * max(1.0, abs(value)))
