@@ -162,7 +162,7 @@ def test_cubes_on_a_loopback_dask_cluster():
     distributed = pytest.importorskip("distributed")
     D = random_digraph(14, 0.5, 5)
     r = optimize(D, "r", engine="exhaustive").lower
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                   host="127.0.0.1") as cluster:
         for t, want in ((r - 1, "none"), (r, "violation")):
             got = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(120),

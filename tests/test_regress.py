@@ -123,7 +123,7 @@ def dask_address():
     distributed = pytest.importorskip("distributed")
     # loopback only; threads in this process keep the test fast
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         yield cluster.scheduler_address
 
 
