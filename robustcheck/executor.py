@@ -59,7 +59,7 @@ def open_executor(workers: int | None = None, dask: str | None = None,
         try:
             from distributed import Client
         except ImportError:
-            raise InvalidParameter("--dask needs dask.distributed: pip install 'robustcheck[dask]'") from None
+            raise InvalidParameter("--dask needs dask.distributed: pip install 'robustcheck-verifier[dask]'") from None
         try:
             client = Client(dask, timeout=f"{connect_timeout}s")
         except (OSError, TimeoutError) as error:

@@ -2,7 +2,7 @@
 
 Exact (https://gitlab.com/nonfiction-software/exact, PyPI ``exact``) is a
 cutting-planes pseudo-Boolean solver. It is licensed under the AGPL-3.0, so
-it is an optional extra (``pip install 'robustcheck[pb]'``), imported only
+it is an optional extra (``pip install 'robustcheck-verifier[pb]'``), imported only
 inside :mod:`robustcheck.engines.solvers`; without it this engine is
 unavailable and nothing else changes.
 
@@ -98,7 +98,7 @@ from .solvers import PB_OPTIONS, pb_solver, solve_pb
 __all__ = ["ENGINE", "Options", "DEFAULTS", "PairModel", "RSModel", "decide_r_robust", "decide_rs_robust",
            "decide_level", "finish_level", "robustness", "s_star", "uses_cubes", "CUBE_DENSITY", "CUBE_MIN_NODES", "PROBE_S"]
 
-ENGINE = define_engine("pb", "pseudo-Boolean search (Exact, AGPL-3.0, optional: pip install 'robustcheck[pb]'), "
+ENGINE = define_engine("pb", "pseudo-Boolean search (Exact, AGPL-3.0, optional: pip install 'robustcheck-verifier[pb]'), "
                              "any size", requires=("exact",))
 
 #: Cubes are used for the final proof of graphs at least this dense (arcs / (n(n-1)))...

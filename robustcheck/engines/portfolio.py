@@ -267,7 +267,7 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     if not pb_available():
         if parallel is not None and parallel.splits:
             raise EngineUnavailable("--workers/--dask split the proof into cubes, which needs the pb engine: "
-                                    "pip install 'robustcheck[pb]'")
+                                    "pip install 'robustcheck-verifier[pb]'")
         return _answer(sat_pairs.decide_r_robust(D, prop, deadline), "sat", {})
     from . import pb
 
@@ -295,7 +295,7 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
     if parallel is not None and parallel.splits:
         if not pb_available():
             raise EngineUnavailable("--workers/--dask split the proof into cubes, which needs the pb engine: "
-                                    "pip install 'robustcheck[pb]'")
+                                    "pip install 'robustcheck-verifier[pb]'")
         from . import pb
 
         return _answer(pb.decide_rs_robust(D, prop, deadline, parallel=parallel), "pb", {"split": True})

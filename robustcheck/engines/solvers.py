@@ -285,7 +285,7 @@ def milp_solver(backend: str, time_limit: float | None, log_path: str | None = N
         return coin
     legacy = getattr(pulp, "PULP_CBC_CMD", None)  # PuLP 3's bundled CBC, gone in PuLP 4
     if legacy is None:
-        raise EngineUnavailable("no CBC solver found: install it with pip install 'robustcheck[cbc]'")
+        raise EngineUnavailable("no CBC solver found: install it with pip install 'robustcheck-verifier[cbc]'")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         return legacy(msg=False, timeLimit=limit, logPath=log_path)

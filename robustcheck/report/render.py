@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from .._version import __version__
 from ..cli._common import printable
 from ..errors import InvalidParameter
 from ..files import OutputDirectory
@@ -451,12 +452,7 @@ def render_report(data: Mapping[str, Any] | Any, D: Digraph, *, assessment: Asse
             context = _result_context(data, D, files, assessment, fresh)
     context["not_reproved"] = NOT_REPROVED
     context["result_json"] = _json_bytes(data).decode("utf-8")
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        context["version"] = version("robustcheck")
-    except PackageNotFoundError:
-        context["version"] = "development copy"
+    context["version"] = __version__
     environment = _environment()
     files["report.html"] = environment.get_template(f"{template}.html.j2").render(context).encode("utf-8")
     files["report.md"] = environment.get_template(f"{template}.md.j2").render(context).encode("utf-8")
