@@ -12,6 +12,7 @@ collapse.
 
 from __future__ import annotations
 
+import difflib
 import gc
 import hashlib
 import json
@@ -27,6 +28,21 @@ import numpy as np
 from .errors import InvalidParameter
 
 __all__ = ["Digraph", "as_digraph"]
+
+
+def did_you_mean(text: str, choices: Iterable[str]) -> str:
+    """``"; did you mean 'X'?"`` for the closest of ``choices`` to a mistyped ``text``, or ``""``.
+
+    >>> did_you_mean("Strozi", ["Medici", "Strozzi", "Peruzzi"])
+    "; did you mean 'Strozzi'?"
+    >>> did_you_mean("zz", ["a", "b"])
+    ''
+    """
+    close = difflib.get_close_matches(text, list(islice(choices, 100_000)), n=3, cutoff=0.75)
+    close = [c for c in close if c != text]
+    if not close:
+        return ""
+    return "; did you mean " + " or ".join(repr(c) for c in close) + "?"
 
 
 @dataclass(frozen=True, eq=False)
@@ -312,7 +328,8 @@ class Digraph:
                 if match is not None:
                     out.append(match)
                     continue
-            raise InvalidParameter(f"{what} names {label!r}, which is not a node of the graph")
+            raise InvalidParameter(f"{what} names {label!r}, which is not a node of the graph"
+                                   + did_you_mean(str(label), map(str, self.labels)))
         return out
 
     def label_list(self, nodes: Iterable[int]) -> list[Hashable]:

@@ -101,12 +101,15 @@ class Property(ABC):
             A missing or superfluous parameter, a value out of range, or a
             label that is not a node.
         """
-        for key in FLAGS:
-            if key in cls.parameters and given.get(key) is None:
-                raise InvalidParameter(f"property {cls.name} needs {FLAGS[key]} ({key})")
-            if key not in cls.parameters and given.get(key) is not None:
-                takes = ", ".join(FLAGS[k] for k in cls.parameters)
-                raise InvalidParameter(f"property {cls.name} does not take {FLAGS[key]}; it takes {takes}")
+        # A flag that does not apply is named first: "-F 1" on r-robust is a wrong flag, not a missing -r.
+        extra = [FLAGS[key] for key in FLAGS if key not in cls.parameters and given.get(key) is not None]
+        missing = [key for key in FLAGS if key in cls.parameters and given.get(key) is None]
+        if extra:
+            takes = ", ".join(FLAGS[k] for k in cls.parameters)
+            raise InvalidParameter(f"property {cls.name} does not take {' or '.join(extra)}; it takes {takes}")
+        if missing:
+            key = missing[0]
+            raise InvalidParameter(f"property {cls.name} needs {FLAGS[key]} ({key})")
         unknown = set(given) - set(FLAGS)
         if unknown:
             raise InvalidParameter(f"property {cls.name} has no parameter {', '.join(sorted(unknown))}")

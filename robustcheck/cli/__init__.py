@@ -21,6 +21,7 @@ import importlib
 import os
 import sys
 
+from .._version import __version__
 from ..errors import InternalError, RobustcheckError
 from ._common import ArgumentParser, emit_json, printable
 
@@ -49,10 +50,19 @@ def build_parser() -> ArgumentParser:
         description="Decide r-robustness, (r,s)-robustness, strong r-robustness and TLF robustness of a digraph, "
                     "with re-checked counterexamples.",
     )
+    parser.add_argument("--version", action="version", version=f"robustcheck {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
     sub.required = True
     for module in COMMANDS.values():
         importlib.import_module(f"{__name__}.{module}").add_parser(sub)
+    return parser
+
+
+def _subparser(parser: ArgumentParser, command: str) -> ArgumentParser:
+    """The parser of one command, for its own error messages."""
+    for action in parser._subparsers._group_actions if parser._subparsers else ():
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices[command]
     return parser
 
 
@@ -64,7 +74,11 @@ def late_error(args: argparse.Namespace, error: RobustcheckError) -> None:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extras = parser.parse_known_args(argv)
+    if extras:
+        # argparse would blame the top-level parser; the arguments belong to the command.
+        subparser = _subparser(parser, args.command)
+        subparser.error(f"unrecognized arguments: {' '.join(extras)} (not an option of {subparser.prog})")
     module = importlib.import_module(f"{__name__}.{COMMANDS[args.command]}")
     try:
         status = module.run(args, argv)

@@ -33,7 +33,7 @@ from __future__ import annotations
 from collections.abc import Hashable
 
 from ..errors import InvalidParameter
-from ..graph import Digraph
+from ..graph import Digraph, did_you_mean
 from ..io._common import INTEGER, read_text_file
 
 __all__ = ["parse_node_list", "split_node_list", "read_node_file"]
@@ -112,7 +112,8 @@ class _Labels:
     def get(self, member: str, what: str, hint: bool = True) -> Hashable:
         if member not in self.by_text:
             raise InvalidParameter(f"{what} names {member!r}, which is not a node of the graph"
-                                   + (self._hint(member) if hint else ""))
+                                   + (self._hint(member) if hint else "")
+                                   + did_you_mean(member, self.by_text))
         if member in self.ambiguous:
             raise InvalidParameter(f"{what}: {member!r} matches more than one node label "
                                    "(for example the number and the string)")
