@@ -62,7 +62,13 @@ def _html_table(caption: str, rows: list[tuple[str, Any]]) -> str:
     return f"<table><caption style='text-align:left'><b>{html.escape(caption)}</b></caption>{body}</table>"
 
 
-@dataclass(frozen=True)
+def _short(value: Any, limit: int = 60) -> str:
+    """``value_text`` cut to ``limit`` characters, for a one-line repr."""
+    text = value_text(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+@dataclass(frozen=True, repr=False)
 class Result:
     """The outcome of deciding one property on one graph.
 
@@ -112,6 +118,28 @@ class Result:
         """True when a re-checked counterexample refutes the property."""
         return self.verdict is Verdict.FAILS
 
+    def with_graph(self, D: Any) -> Result:
+        """This result, remembering the digraph it was decided on, so :func:`str` shows the certificate node by node.
+
+        The graph is not a field: it is not compared, saved or pickled.
+        """
+        object.__setattr__(self, "_digraph", D)
+        return self
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k != "_digraph"}
+
+    def __str__(self) -> str:
+        """The words of ``robustcheck verify`` (:func:`robustcheck.text.format_result`)."""
+        from .text import format_result  # text imports this module
+
+        return format_result(self, self.__dict__.get("_digraph")).rstrip("\n")
+
+    def __repr__(self) -> str:
+        params = ", ".join(f"{k}={_short(v, 30)}" for k, v in self.params.items())
+        cert = f", certificate {_short(self.certificate)}" if self.certificate is not None else ""
+        return f"<Result {self.property}({params}): {self.verdict.value}{cert}; {self.engine}, {self.seconds:.3g} s>"
+
     def _repr_html_(self) -> str:
         params = ", ".join(f"{k} = {value_text(v)}" for k, v in self.params.items())
         rows: list[tuple[str, Any]] = [("verdict", self.verdict.value.upper()), ("parameters", params)]
@@ -145,7 +173,7 @@ class Result:
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Bound:
     """A measured quantity: proved ``lower <= value <= upper``.
 
@@ -177,6 +205,17 @@ class Bound:
     def value(self) -> int | None:
         return self.lower if self.exact else None
 
+    def __str__(self) -> str:
+        """The lines of this value in ``robustcheck measure`` (:func:`robustcheck.text.format_bound`)."""
+        from .text import format_bound  # text imports this module
+
+        return format_bound(self).rstrip("\n")
+
+    def __repr__(self) -> str:
+        shown = str(self.lower) if self.exact else f"{self.lower}..{self.upper}"
+        witness = f", not higher: {_short(self.witness)}" if self.witness is not None else ""
+        return f"<Bound {self.name} = {shown}{witness}; {self.engine or '-'}, {self.seconds:.3g} s>"
+
     def _repr_html_(self) -> str:
         shown = str(self.value) if self.exact else f"between {self.lower} and {self.upper}"
         rows: list[tuple[str, Any]] = [("value", shown)]
@@ -205,7 +244,7 @@ class Bound:
         return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Measurement:
     """The values ``robustcheck measure`` reports, each a :class:`Bound`.
 
@@ -221,6 +260,16 @@ class Measurement:
     time_limit: float | None = None
 
     __bool__ = _no_bool
+
+    def __str__(self) -> str:
+        """The words of ``robustcheck measure`` (:func:`robustcheck.text.format_measurement`)."""
+        from .text import format_measurement  # text imports this module
+
+        return format_measurement(self).rstrip("\n")
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{name}={b.lower if b.exact else f'{b.lower}..{b.upper}'}" for name, b in self.values.items())
+        return f"<Measurement of {self.graph.get('nodes')} nodes: {shown}>"
 
     def _repr_html_(self) -> str:
         rows: list[tuple[str, Any]] = []

@@ -69,3 +69,101 @@ def test_a_flag_that_does_not_apply_is_named_before_a_missing_one(cli, tmp_path)
     res = cli("verify", path, "--undirected", "--property", "r-robust", "-F", "1")
     assert res.code == 2
     assert "property r-robust does not take -F; it takes -r" in res.err
+
+
+# -- item 6: str() of a result is the command's text; repr() is one short line -----------------------------
+
+
+def _same_graph_and_text(cli, tmp_path, G, *argv):
+    """The graph as the command reads it (same labels, same node order) and the command's stdout."""
+    path = _edgelist(tmp_path, G)
+    res = cli(*argv[:1], path, "--undirected", *argv[1:])
+    assert res.code in (0, 1, 3), res.err
+    return rc.read_graph(path, undirected=True), res.out
+
+
+def _without_timings(text: str) -> str:
+    """The text with every printed time replaced, since two runs take different times."""
+    import re
+
+    return re.sub(r"\d+\.\d+ s\b", "T s", text)
+
+
+@pytest.mark.parametrize("args", [("r-robust", {"r": 2}), ("rs-robust", {"r": 1, "s": 3}),
+                                  ("strong", {"r": 2, "leaders": [0, 1]}), ("tlf", {"F": 1, "leaders": [0, 1, 2]})])
+def test_str_of_a_result_is_the_text_of_verify(cli, tmp_path, args):
+    """Petersen (undirected): each property's verdict and certificate in the same words as `verify`."""
+    name, params = args
+    flags = []
+    for key, value in params.items():
+        flags += ["--leaders", ",".join(map(str, value))] if key == "leaders" else [f"-{key}", str(value)]
+    D, out = _same_graph_and_text(cli, tmp_path, nx.petersen_graph(), "verify", "--property", name, *flags)
+    result = rc.verify(D, name, **params)
+    # the file line differs (the CLI names the file); every other line is the same
+    assert _without_timings(str(result)).splitlines()[1:] == _without_timings(out).splitlines()[1:]
+    assert str(result).splitlines()[0] == "graph: <memory> (10 nodes, 15 edges, undirected)"
+
+
+def test_str_of_a_failing_result_shows_the_counterexample_node_by_node():
+    result = rc.is_r_robust(nx.petersen_graph(), 2)
+    text = str(result)
+    assert "verdict: FAILS" in text
+    assert "in-neighbours outside S1" in text
+    assert "sha256" not in text and "stats" not in text
+
+
+def test_str_of_a_result_read_back_from_json_lists_its_certificate():
+    """A result rebuilt from its JSON has no graph: the certificate is listed without the per-node lines."""
+    result = rc.Result.from_dict(rc.is_r_robust(nx.petersen_graph(), 2).to_dict())
+    text = str(result)
+    assert "verdict: FAILS" in text
+    assert "S1 = {" in text and "S2 = {" in text
+
+
+def test_str_of_a_measurement_and_a_bound_are_the_text_of_measure(cli, tmp_path):
+    D, out = _same_graph_and_text(cli, tmp_path, nx.circulant_graph(8, [1, 2]), "measure", "--quiet")
+    m = rc.measure(D)
+    assert _without_timings(str(m)).splitlines()[1:] == _without_timings(out).splitlines()[1:]
+    b = rc.r_robustness(D)
+    assert b.value == 2
+    bound_text = _without_timings(str(b)).splitlines()
+    assert bound_text[0].startswith("r        = 2   exact")
+    assert bound_text[0] in _without_timings(out).splitlines()
+
+
+def test_str_of_a_leader_design_is_the_text_of_leaders(cli, tmp_path):
+    D, out = _same_graph_and_text(cli, tmp_path, nx.petersen_graph(), "leaders", "--property", "strong", "-r", "2")
+    design = rc.minimum_leaders(D, "strong", r=2)
+    assert _without_timings(str(design)).splitlines()[1:] == _without_timings(out).splitlines()[1:]
+
+
+def test_str_of_a_repair_is_the_text_of_repair():
+    from robustcheck.repair.result import format_repair
+
+    fixed = rc.repair(nx.path_graph(4), "r-robust", r=2)
+    assert str(fixed) == format_repair(fixed.to_dict()).rstrip("\n")
+    assert "status: OPTIMAL" in str(fixed)
+
+
+def test_reprs_are_one_short_line():
+    G = nx.petersen_graph()
+    values = [rc.is_r_robust(G, 2), rc.is_strongly_robust(G, 1, [0, 1, 2]), rc.r_robustness(G), rc.measure(G),
+              rc.minimum_leaders(G, "strong", r=2), rc.repair(nx.path_graph(4), "r-robust", r=2)]
+    for value in values:
+        text = repr(value)
+        assert "\n" not in text and len(text) <= 200, text
+        assert text.startswith(f"<{type(value).__name__} "), text
+    assert "fails" in repr(values[0]) and "sha256" not in repr(values[0])
+
+
+def test_a_result_pickles_without_its_graph():
+    import pickle
+
+    result = rc.is_r_robust(nx.petersen_graph(), 2)
+    again = pickle.loads(pickle.dumps(result))
+    assert again == result
+    assert "_digraph" not in again.__dict__
+
+
+def test_notebook_tables_are_unchanged():
+    assert rc.is_r_robust(nx.petersen_graph(), 2)._repr_html_().startswith("<table>")

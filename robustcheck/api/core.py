@@ -78,7 +78,7 @@ def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float |
         seconds=seconds,
         graph=D.summary(),
         stats=dict(search.stats),
-    )
+    ).with_graph(D)
 
 
 def verify(

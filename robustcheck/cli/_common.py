@@ -10,73 +10,23 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import re
 import shlex
 import sys
-import unicodedata
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any, TypeVar
 
 from ..errors import EngineUnavailable, InvalidParameter
 
+# The escaping of labels and file names lives below the command line (robustcheck/text.py), so
+# library results print the same words as the commands; re-exported here for every command.
+from ..text import printable, printable_set, printable_text
+
 __all__ = ["ArgumentParser", "add_graph_arguments", "add_quiet_argument", "load_from_args", "emit_json", "warn",
            "hint", "printable", "printable_set", "printable_text", "command_line", "parse_labels", "time_limit", "delimiter",
            "about_file", "stamp"]
 
 T = TypeVar("T")
-
-
-#: Characters that are never printed as they are: C0 and C1 controls and DEL (escape sequences that
-#: clear the screen or set the window title), format characters such as the bidirectional overrides,
-#: line and paragraph separators, and lone surrogates.
-_HIDDEN_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp", "Cs"})
-_MAYBE_HIDDEN = re.compile(r"[^\x20-\x7e\xa0-\xac\xae-\u05ff]")
-
-
-def _escape(char: str) -> str:
-    code = ord(char)
-    if code <= 0xFF:
-        return f"\\x{code:02x}"
-    return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
-
-
-def printable(value: object, *, newlines: bool = False) -> str:
-    """``str(value)`` with every control or invisible formatting character shown as an escape.
-
-    The one function through which every label, file name and message from a
-    file reaches a terminal or a text report: ``\\x1b`` (ESC), ``\\x07``,
-    ``\\n`` and the like appear as those four characters, so a node label
-    cannot clear the screen, set the window title, reorder the text with a
-    bidirectional override, or start a line that looks like robustcheck's own
-    (``verdict: HOLDS``). With ``newlines`` a line break is kept (for a
-    multi-line text robustcheck wrote itself).
-
-    Examples
-    --------
-    >>> printable("\\x1b[2J\\x1b]0;pwned\\x07X")
-    '\\\\x1b[2J\\\\x1b]0;pwned\\\\x07X'
-    >>> printable("a\\nb"), printable("a\\nb", newlines=True), printable(22), printable("Zürich")
-    ('a\\\\x0ab', 'a\\nb', '22', 'Zürich')
-    """
-    try:
-        text = value if isinstance(value, str) else str(value)
-    except ValueError:  # an int too long for str() (CPython's digit limit)
-        text = f"<an integer of {value.bit_length()} bits>" if isinstance(value, int) else "<unprintable>"
-    if not _MAYBE_HIDDEN.search(text):
-        return text  # the common case: nothing to look at twice
-    out = []
-    for char in text:
-        if (char == "\n" and newlines) or unicodedata.category(char) not in _HIDDEN_CATEGORIES:
-            out.append(char)
-        else:
-            out.append(_escape(char))
-    return "".join(out)
-
-
-def printable_text(text: str) -> str:
-    """A multi-line text robustcheck wrote (its line breaks kept), with any other hidden character escaped."""
-    return printable(text, newlines=True)
 
 
 class ArgumentParser(argparse.ArgumentParser):
@@ -102,11 +52,6 @@ class ArgumentParser(argparse.ArgumentParser):
             # Same shape as the error object of robustcheck.cli.main.
             emit_json({"error": problem, "exit": 2})
         self.exit(2, f"{self.prog}: error: {problem}\n")
-
-
-def printable_set(labels: Any) -> str:
-    """``{a, b}`` with every label made printable: how the text outputs write a set."""
-    return "{" + ", ".join(printable(x) for x in labels) + "}"
 
 
 def warn(message: str) -> None:

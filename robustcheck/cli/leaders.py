@@ -6,15 +6,14 @@ import argparse
 import sys
 
 from ..errors import InvalidParameter
-from ..leaders import LeaderDesign, minimum_leaders
+from ..leaders import minimum_leaders
+from ..leaders.design import format_design
 from ..properties import PROPERTIES
 from ._common import (
     add_graph_arguments,
     emit_json,
     load_from_args,
     parse_labels,
-    printable,
-    printable_set,
     stamp,
     time_limit,
     warn,
@@ -44,38 +43,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report proved bounds after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
 
-
-
-def format_design(design: LeaderDesign) -> str:
-    """The text report of a leader design."""
-    g = design.graph
-    p = design.params
-    what = (f"strongly {p['r']}-robust" if design.property == "strong" else f"TLF robust with F = {p['F']}")
-    lines = [
-        f"graph: {printable(g.get('file', '<memory>'))} ({g['nodes']} nodes, {g['edges']} edges, "
-        f"{'directed' if g['directed'] else 'undirected'})",
-        f"goal: smallest leader set making the graph {what}"
-        + (f", fixed {printable_set(p['fixed'])}" if p.get("fixed") else "")
-        + (f", candidates {printable_set(p['candidates'])}" if p.get("candidates") is not None else ""),
-    ]
-    if design.status == "infeasible":
-        lines.append("status: INFEASIBLE  (no allowed leader set works)")
-        lines.append(f"proof: with every allowed node a leader, C = {printable_set(design.counterexample)} is still a "
-                     "counterexample, and fewer leaders only make it worse")
-        return "\n".join(lines) + "\n"
-    assert design.leaders is not None and design.certificate is not None  # only infeasible has none
-    size = len(design.leaders)
-    if design.status == "optimal":
-        lines.append(f"status: OPTIMAL  minimum size {size}  ({design.backend}, {design.seconds:.3f} s)")
-    else:
-        lines.append(f"status: UNKNOWN  minimum size between {design.lower} and {design.upper}  "
-                     f"(limit reached; {design.backend}, {design.seconds:.3f} s)")
-    lines.append(f"leaders: {printable_set(design.leaders)}")
-    lines.append("certificate: order [" + ", ".join(printable(x) for x in design.certificate['order']) + "]")
-    lines.append(f"lower bound: {design.stats.get('lower bound proof')}")
-    if design.greedy is not None:
-        lines.append(f"greedy: {printable_set(design.greedy['leaders'])} (size {design.greedy['size']}; an upper bound only)")
-    return "\n".join(lines) + "\n"
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:

@@ -8,14 +8,13 @@ from typing import Any
 
 from ..errors import InvalidParameter
 from ..properties import PROPERTIES
-from ..repair.result import EXIT_STATUS, STATUSES, Repair
+from ..repair.result import EXIT_STATUS, STATUSES, Repair, format_repair
 from ._common import (
     about_file,
     add_graph_arguments,
     emit_json,
     load_from_args,
     parse_labels,
-    printable_set,
     stamp,
     time_limit,
     warn,
@@ -65,73 +64,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_replay_arguments(p, plot=False)
     add_report_arguments(p)
 
-
-
-def _cost(value: Any) -> str:
-    return "—" if value is None else f"{value:g}" if isinstance(value, float) else str(value)
-
-
-def _certificate(cert: Any) -> str:
-    if isinstance(cert, dict):
-        return "; ".join(f"{key} = {printable_set(value)}" for key, value in cert.items())
-    return str(cert)
-
-
-def format_repair(data: dict[str, Any]) -> str:
-    """The text report of a repair (the JSON object of ``repair --json``)."""
-    g = data["graph"]
-    weighted = data["candidates"].get("weighted") or "leader costs" in data["candidates"]
-    lines = [
-        f"graph: {g.get('file', '<memory>')} ({g['nodes']} nodes, {g['edges']} edges, "
-        f"{'directed' if g['directed'] else 'undirected'})",
-        f"goal: {'cheapest' if weighted else 'fewest'} arcs making the graph {data['description']}",
-        f"candidates: {data['candidates'].get('given')}"
-        + (f" from {data['candidates']['file']}" if data["candidates"].get("file") else ""),
-    ]
-    before = data["before"]
-    line = f"before: {before['verdict'].upper()} (engine {before['engine']})"
-    if before["verdict"] == "fails":
-        line += f": counterexample {_certificate(before['certificate'])}"
-    lines.append(line)
-    status = data["status"]
-    seconds = f"{data['seconds']:.3f} s"
-    if status == "impossible":
-        lines.append(f"status: IMPOSSIBLE  no allowed set of arcs works ({seconds})")
-        lines.append(f"reason: {data['reason']}")
-        if data.get("counterexample"):
-            lines.append(f"surviving counterexample: {_certificate(data['counterexample'])}")
-        return "\n".join(lines) + "\n"
-    if status == "optimal":
-        lines.append(f"status: OPTIMAL  minimum {'cost' if weighted else 'number of arcs'} {_cost(data['cost'])}  "
-                     f"({data['method']}, {seconds})")
-    elif status == "upper-bound":
-        lines.append(f"status: UPPER BOUND ONLY  a repair of cost {_cost(data['cost'])}; the minimum is at least "
-                     f"{_cost(data['lower'])}  ({data['method']}, {seconds})")
-    else:
-        shown = "" if data["upper"] is None else f" and {_cost(data['upper'])}"
-        lines.append(f"status: UNKNOWN  the minimum is between {_cost(data['lower'])}{shown}  (limit reached: "
-                     f"optimality unknown; {data['method']}, {seconds})")
-    if data["arcs"] is not None:
-        lines.append(f"arcs added ({len(data['arcs'])}):")
-        for arc in data["arcs"]:
-            cost = f"  (cost {_cost(arc['cost'])})" if weighted else ""
-            lines.append(f"  {arc['source']} -> {arc['target']}{cost}")
-    if data.get("leaders_added"):
-        lines.append(f"leaders added: {printable_set(data['leaders_added'])}")
-    proof = data["proof"]
-    lines.append(f"lower bound {_cost(data['lower'])}: {proof.get('lower bound')}"
-                 + ("" if data["exact"] or status == "optimal" else " (the greedy's repair is an upper bound only)"))
-    if proof.get("upper bound"):
-        lines.append(f"upper bound {_cost(data['upper'])}: {proof['upper bound']}")
-    after = data.get("after")
-    if after is not None:
-        line = f"after: {after['verdict'].upper()} (engine {after['engine']})"
-        if isinstance(after.get("certificate"), dict) and "order" in after["certificate"]:
-            order = after["certificate"]["order"]
-            shown = ", ".join(str(x) for x in order[:30]) + (", ..." if len(order) > 30 else "")
-            line += f": order certificate [{shown}]"
-        lines.append(line)
-    return "\n".join(lines) + "\n"
 
 
 def format_replay(replayed: dict[str, Any]) -> str:

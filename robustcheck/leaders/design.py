@@ -44,14 +44,16 @@ from ..engines.solvers import milp_backend
 from ..errors import InternalError, InvalidParameter
 from ..graph import as_digraph
 from ..properties import LeaderProperty, make_property
+from ..result import _short
+from ..text import printable, printable_set
 from .greedy import greedy_leaders
 from .model import LeaderModel
 from .oracle import Oracle
 
-__all__ = ["LeaderDesign", "minimum_leaders"]
+__all__ = ["LeaderDesign", "minimum_leaders", "format_design"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class LeaderDesign:
     """The answer of :func:`minimum_leaders` (labels throughout).
 
@@ -95,6 +97,16 @@ class LeaderDesign:
     def __bool__(self) -> bool:
         raise TypeError("LeaderDesign has no truth value; look at its status")
 
+    def __str__(self) -> str:
+        """The words of ``robustcheck leaders`` (:func:`format_design`)."""
+        return format_design(self).rstrip("\n")
+
+    def __repr__(self) -> str:
+        level = ", ".join(f"{k}={v}" for k, v in self.params.items() if k in ("r", "F"))
+        leaders = "" if self.leaders is None else f", leaders {_short(self.leaders)}"
+        size = self.lower if self.status == "optimal" else f"{self.lower}..{self.upper}"
+        return f"<LeaderDesign {self.property}({level}): {self.status}, size {size}{leaders}; {self.seconds:.3g} s>"
+
     def _repr_html_(self) -> str:
         from ..result import _html_table
 
@@ -133,6 +145,38 @@ class LeaderDesign:
         if self.command is not None:
             out["command"] = self.command
         return out
+
+
+def format_design(design: LeaderDesign) -> str:
+    """The text report of a leader design."""
+    g = design.graph
+    p = design.params
+    what = (f"strongly {p['r']}-robust" if design.property == "strong" else f"TLF robust with F = {p['F']}")
+    lines = [
+        f"graph: {printable(g.get('file', '<memory>'))} ({g['nodes']} nodes, {g['edges']} edges, "
+        f"{'directed' if g['directed'] else 'undirected'})",
+        f"goal: smallest leader set making the graph {what}"
+        + (f", fixed {printable_set(p['fixed'])}" if p.get("fixed") else "")
+        + (f", candidates {printable_set(p['candidates'])}" if p.get("candidates") is not None else ""),
+    ]
+    if design.status == "infeasible":
+        lines.append("status: INFEASIBLE  (no allowed leader set works)")
+        lines.append(f"proof: with every allowed node a leader, C = {printable_set(design.counterexample)} is still a "
+                     "counterexample, and fewer leaders only make it worse")
+        return "\n".join(lines) + "\n"
+    assert design.leaders is not None and design.certificate is not None  # only infeasible has none
+    size = len(design.leaders)
+    if design.status == "optimal":
+        lines.append(f"status: OPTIMAL  minimum size {size}  ({design.backend}, {design.seconds:.3f} s)")
+    else:
+        lines.append(f"status: UNKNOWN  minimum size between {design.lower} and {design.upper}  "
+                     f"(limit reached; {design.backend}, {design.seconds:.3f} s)")
+    lines.append(f"leaders: {printable_set(design.leaders)}")
+    lines.append("certificate: order [" + ", ".join(printable(x) for x in design.certificate['order']) + "]")
+    lines.append(f"lower bound: {design.stats.get('lower bound proof')}")
+    if design.greedy is not None:
+        lines.append(f"greedy: {printable_set(design.greedy['leaders'])} (size {design.greedy['size']}; an upper bound only)")
+    return "\n".join(lines) + "\n"
 
 
 class _CuttingPlanes:
