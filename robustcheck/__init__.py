@@ -32,6 +32,8 @@ formats), :mod:`robustcheck.families` (graph families),
 :mod:`robustcheck.theorems` (circulant windows of Theorems 3 and 4).
 """
 
+from typing import TYPE_CHECKING, Any
+
 from ._version import __version__
 from .api import (
     decide,
@@ -51,10 +53,38 @@ from .api import (
 from .errors import EngineUnavailable, GraphInputError, InternalError, InvalidParameter, RobustcheckError
 from .graph import Digraph, as_digraph
 from .io import load_graph, read_graph
-from .leaders import LeaderDesign, minimum_leaders
+
+# Eager: importing the subpackage robustcheck.repair binds the name "repair" in this
+# package to the module, so the function must be bound after it, here.
 from .repair import Repair, repair
 from .result import Bound, Measurement, Result, Verdict
-from .simulate import simulate_wmsr
+
+#: Public names whose subpackage is imported on first use (PEP 562), so that
+#: ``import robustcheck`` and a ``verify`` do not load leader design and
+#: the simulator: name -> submodule.
+_LAZY = {
+    "LeaderDesign": "leaders", "minimum_leaders": "leaders",
+    "simulate_wmsr": "simulate",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+        globals()[name] = value  # the next look-up is an ordinary attribute
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
+
+if TYPE_CHECKING:
+    from .leaders import LeaderDesign, minimum_leaders
+    from .simulate import simulate_wmsr
 
 __all__ = [
     "__version__",

@@ -167,3 +167,54 @@ def test_a_result_pickles_without_its_graph():
 
 def test_notebook_tables_are_unchanged():
     assert rc.is_r_robust(nx.petersen_graph(), 2)._repr_html_().startswith("<table>")
+
+
+# -- item 10: start-up imports only what the command needs ----------------------------------------------
+
+#: Heavy optional or third-party packages that neither `import robustcheck` nor a small `verify` needs.
+HEAVY = ("matplotlib", "jinja2", "pulp", "highspy", "exact", "dask", "distributed", "tqdm")
+
+
+def _imported_after(code: str, *argv: str) -> list[str]:
+    """The heavy top-level packages in sys.modules after running ``code`` in a fresh interpreter."""
+    import json
+    import subprocess
+    import sys
+
+    probe = (f"import sys, json\nsys.argv = {['robustcheck', *argv]!r}\n{code}\n"
+             f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({list(HEAVY)!r}))))")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def test_import_robustcheck_loads_no_heavy_package():
+    assert _imported_after("import robustcheck") == []
+
+
+def test_a_small_verify_on_the_command_line_loads_no_heavy_package(tmp_path):
+    """`python -m robustcheck verify` on a 10-node file: the exhaustive engine, no solver, plot or template."""
+    path = _edgelist(tmp_path, nx.circulant_graph(10, [1, 2, 3]))
+    run = ("import runpy\ntry:\n    runpy.run_module('robustcheck', run_name='__main__')\n"
+           "except SystemExit as e:\n    assert e.code == 0, e.code")
+    assert _imported_after(run, "verify", str(path), "--undirected", "--property", "r-robust", "-r", "2") == []
+
+
+def test_the_probe_sees_a_heavy_import():
+    """The check above can fail: building the report templates does load jinja2."""
+    assert _imported_after("import robustcheck.report.render as r\nr._environment()") == ["jinja2"]
+
+
+def test_every_public_name_resolves():
+    """The lazily imported names (PEP 562) are the same objects as their modules'."""
+    import robustcheck.leaders
+    import robustcheck.simulate
+
+    for name in rc.__all__:
+        assert getattr(rc, name) is not None, name
+    assert rc.minimum_leaders is robustcheck.leaders.minimum_leaders
+    assert rc.simulate_wmsr is robustcheck.simulate.simulate_wmsr
+    assert callable(rc.repair) and rc.Repair.__name__ == "Repair"
+    assert set(rc.__all__) <= set(dir(rc))
+    with pytest.raises(AttributeError):
+        rc.no_such_name  # noqa: B018

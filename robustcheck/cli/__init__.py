@@ -44,7 +44,13 @@ COMMANDS = {
 }
 
 
-def build_parser() -> ArgumentParser:
+def build_parser(only: str | None = None) -> ArgumentParser:
+    """The parser of every command, or with ``only`` of that command alone.
+
+    A run of one command (``robustcheck verify ...``) builds only its parser, so it
+    does not import the modules of the other eleven; ``--help`` and a mistyped
+    command build them all.
+    """
     parser = ArgumentParser(
         prog="robustcheck",
         description="Decide r-robustness, (r,s)-robustness, strong r-robustness and TLF robustness of a digraph, "
@@ -53,8 +59,9 @@ def build_parser() -> ArgumentParser:
     parser.add_argument("--version", action="version", version=f"robustcheck {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
     sub.required = True
-    for module in COMMANDS.values():
-        importlib.import_module(f"{__name__}.{module}").add_parser(sub)
+    for name, module in COMMANDS.items():
+        if only is None or name == only:
+            importlib.import_module(f"{__name__}.{module}").add_parser(sub)
     return parser
 
 
@@ -73,7 +80,7 @@ def late_error(args: argparse.Namespace, error: RobustcheckError) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser()
+    parser = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
     args, extras = parser.parse_known_args(argv)
     if extras:
         # argparse would blame the top-level parser; the arguments belong to the command.
