@@ -61,8 +61,8 @@ def _kwargs(name, level):
 
 
 @pytest.mark.parametrize("batch", range(CASES // BATCH))
-@pytest.mark.parametrize("backend,compact", [("highs", True), ("cbc", True), ("highs", False)],
-                         ids=["highs-order", "cbc-order", "highs-cuts-only"])
+@pytest.mark.parametrize("backend,compact", [("highs", True), ("cbc", True), ("highs", False), ("auto", True)],
+                         ids=["highs-order", "cbc-order", "highs-cuts-only", "auto-sat-for-strong"])
 def test_minimum_matches_brute_force(batch, backend, compact):
     """The size is the brute-force minimum, the set is valid and within the rules, and its
     order certificate checks against the definitions."""
@@ -88,6 +88,8 @@ def test_minimum_matches_brute_force(batch, backend, compact):
         check = defs.is_strong_order if name == "strong" else defs.is_tlf_order
         assert check(D, level, L, order)
         assert design.greedy["size"] >= expected  # the greedy set is only an upper bound
+        if backend == "auto":
+            assert design.backend == ("sat" if name == "strong" else "highs")
 
 
 def test_every_cut_is_a_counterexample_every_valid_set_defuses():
@@ -160,3 +162,35 @@ def test_time_limit_reports_proved_bounds(cli, tmp_path):
         assert data["lower"] < data["upper"]
     L = D.indices(data["leaders"])
     assert defs.is_strong_order(D, 8, L, [D.index[v] for v in data["certificate"]["order"]])
+
+
+def test_sat_backend_refuses_tlf():
+    D = random_digraph(5, 0.8, 1)
+    with pytest.raises(InvalidParameter, match="strong r-robustness only"):
+        minimum_leaders(D, "tlf", F=1, backend="sat")
+
+
+def test_sat_search_on_the_4_cube():
+    """Q4 at r = 2 needs 3 leaders (brute force over the 136 sets of at most 2 nodes), and 3 suffice."""
+    import networkx as nx
+
+    from robustcheck.graph import as_digraph
+
+    D = as_digraph(nx.hypercube_graph(4))
+    assert not any(_valid(D, "strong", 2, frozenset(L)) for size in range(3)
+                   for L in itertools.combinations(range(D.n), size))
+    design = minimum_leaders(D, "strong", r=2, backend="sat")
+    assert design.status == "optimal" and len(design.leaders) == design.lower == 3
+    assert _valid(D, "strong", 2, D.indices(design.leaders))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_sat_and_integer_program_agree_on_larger_graphs(seed):
+    """n = 12..14 (past the brute force): both exact searches prove the same minimum."""
+    rng = random.Random(seed)
+    D = random_digraph(rng.randint(12, 14), rng.choice((0.4, 0.6)), seed)
+    r = rng.randint(2, 4)
+    a = minimum_leaders(D, "strong", r=r, backend="sat")
+    b = minimum_leaders(D, "strong", r=r, backend="highs")
+    assert a.status == b.status == "optimal"
+    assert len(a.leaders) == len(b.leaders) == a.lower == b.lower

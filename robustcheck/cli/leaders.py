@@ -38,8 +38,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-F", type=int, help="F (tlf)")
     p.add_argument("--fixed", metavar="LIST", help="labels that must be leaders (a,b or ranges 22..28)")
     p.add_argument("--candidates", metavar="LIST", help="labels allowed as leaders (default: every node)")
-    p.add_argument("--solver", default="auto", choices=["auto", "highs", "cbc"],
-                   help="ILP solver (default: HiGHS if installed, else CBC)")
+    p.add_argument("--solver", default="auto", choices=["auto", "sat", "highs", "cbc"],
+                   help="sat: the SAT hitting-set search (strong only); highs, cbc: the integer program with that solver; auto (default): sat for strong, the integer program (HiGHS if installed, else CBC) for tlf")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report proved bounds after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
 

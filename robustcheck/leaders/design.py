@@ -49,6 +49,7 @@ from ..text import printable, printable_set
 from .greedy import greedy_leaders
 from .model import LeaderModel
 from .oracle import Oracle
+from .sat import SatLeaderSearch
 
 __all__ = ["LeaderDesign", "minimum_leaders", "format_design"]
 
@@ -267,9 +268,12 @@ def minimum_leaders(
     time_limit
         Seconds; when it runs out, the best proved bounds are reported.
     backend
-        ``auto``, ``highs`` or ``cbc`` (the MILP solver).
+        ``sat`` (strong only: the implicit hitting-set search of
+        :mod:`robustcheck.leaders.sat`), ``highs`` or ``cbc`` (the integer
+        program, with that MILP solver), or ``auto``: ``sat`` for strong, the
+        integer program for tlf.
     compact
-        Add the order rows (:meth:`LeaderModel._add_order_rows`), which make
+        (integer program only) Add the order rows (:meth:`LeaderModel._add_order_rows`), which make
         the program exact by itself; without them only lazily added cuts
         constrain it (kept for cross-checking, slow on symmetric graphs).
 
@@ -298,7 +302,13 @@ def minimum_leaders(
     allowed = frozenset(range(D.n)) if candidates is None else D.resolve(candidates, "--candidates")
     oracle = Oracle(D, template)
     deadline = Deadline(time_limit)
-    backend = milp_backend(backend)
+    if backend not in ("auto", "sat", "highs", "cbc"):
+        raise InvalidParameter(f"leader design backend must be auto, sat, highs or cbc, not {backend!r}")
+    if backend == "sat" and template.fed_at is not None:
+        raise InvalidParameter("the sat backend designs leaders for strong r-robustness only; use highs or cbc for tlf")
+    # auto: the SAT hitting-set search for strong (reports/leaders.md), the integer program for tlf
+    use_sat = backend == "sat" or (backend == "auto" and template.fed_at is None)
+    backend = "sat" if use_sat else milp_backend(backend)
     level_key = template.parameters[0]
     params = {level_key: getattr(template, level_key), "fixed": D.label_list(fixed_set),
               "candidates": None if candidates is None else D.label_list(allowed)}
@@ -324,15 +334,23 @@ def minimum_leaders(
     if greedy is not None:
         greedy_info = {"leaders": D.label_list(greedy), "size": len(greedy), "note": "greedy: an upper bound only"}
     # Everyone works, so only the deadline stops the greedy; the full set is then the upper bound.
-    search = _CuttingPlanes(oracle, fixed_set, allowed, deadline, backend, compact)
-    best, lower, proof, model, iterations = search.run(greedy if greedy is not None else everyone)
+    start = greedy if greedy is not None else everyone
+    if use_sat:
+        sat = SatLeaderSearch(oracle, fixed_set, allowed, deadline)
+        best, lower, proof, iterations = sat.run(start)
+        cuts = sat.cuts
+        method = "SAT implicit hitting sets (cuts and the peel's first rounds)"
+    else:
+        search = _CuttingPlanes(oracle, fixed_set, allowed, deadline, backend, compact)
+        best, lower, proof, model, iterations = search.run(start)
+        cuts = model.cuts
+        method = "ILP (order formulation and cuts)" if compact else "ILP with lazily added cuts"
     order, C = oracle.holds(best)
     if C or not oracle.is_order(best, order):
         raise InternalError("the designed leader set has no valid order certificate")
     upper = len(best)
     if lower > upper:
         raise InternalError(f"leader design proved a lower bound {lower} above a valid set of size {upper}")
-    stats = {"iterations": iterations, "cuts": len(model.cuts), "lower bound proof": proof,
-             "method": "ILP (order formulation and cuts)" if compact else "ILP with lazily added cuts"}
+    stats = {"iterations": iterations, "cuts": len(cuts), "lower bound proof": proof, "method": method}
     return finish("optimal" if lower == upper else "unknown", best, lower, upper,
-                  {"order": [D.labels[i] for i in order]}, greedy_info, model.cuts, None, stats)
+                  {"order": [D.labels[i] for i in order]}, greedy_info, cuts, None, stats)
