@@ -218,3 +218,46 @@ def test_every_public_name_resolves():
     assert set(rc.__all__) <= set(dir(rc))
     with pytest.raises(AttributeError):
         rc.no_such_name  # noqa: B018
+
+
+# -- item 9: verify and leaders show a progress line; measure's line has one clock ------------------------
+
+
+@pytest.mark.parametrize("argv", [("verify", "--property", "r-robust", "-r", "2"),
+                                  ("leaders", "--property", "strong", "-r", "2")])
+def test_verify_and_leaders_draw_a_progress_line_on_stderr(cli, tmp_path, argv):
+    path = _edgelist(tmp_path, nx.circulant_graph(10, [1, 2, 3]))
+    res = cli(argv[0], path, "--undirected", *argv[1:], "--progress")
+    assert res.code == 0
+    assert f"{argv[0]}: 00:0" in res.err  # the label and tqdm's elapsed time, the one clock
+    assert "step" not in res.err  # no counter of steps that never come
+    assert "graph: " in res.out and f"{argv[0]}: 00:0" not in res.out
+    quiet = cli(argv[0], path, "--undirected", *argv[1:], "--progress", "--quiet")
+    assert quiet.err == ""
+    as_json = cli(argv[0], path, "--undirected", *argv[1:], "--progress", "--json")
+    assert as_json.json()  # stdout is one JSON object, the line went to stderr
+
+
+def test_ticking_redraws_the_line_during_a_silent_call():
+    """The clock moves while one long call runs (verify reports nothing until it ends)."""
+    import time
+
+    from robustcheck.cli.progress import Progress
+
+    with Progress("verify", enabled=True, clock_only=True) as bar:
+        redraws = []
+        original = bar._bar.refresh
+        bar._bar.refresh = lambda *a, **k: (redraws.append(1), original(*a, **k))
+        with bar.ticking("r-robust r 13", every=0.02):
+            time.sleep(0.3)
+        after = len(redraws)
+        time.sleep(0.1)
+    assert after >= 3
+    assert len(redraws) == after  # the ticker stopped with the block
+
+
+def test_measure_line_has_no_clock_of_its_own():
+    from robustcheck.cli.measure import _bounds_text
+
+    text = _bounds_text({"elapsed": 23.3, "activity": "r: sat at 4", "bounds": {"r": (3, 5), "s": (1, 1)}})
+    assert text == "r 3..5  s 1  [r: sat at 4]"

@@ -18,6 +18,7 @@ from ._common import (
     time_limit,
     warn,
 )
+from .progress import progress_for
 
 __all__ = ["add_parser", "run", "format_design", "EXIT_STATUS"]
 
@@ -42,6 +43,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="sat: the SAT hitting-set search (strong only); highs, cbc: the integer program with that solver; auto (default): sat for strong, the integer program (HiGHS if installed, else CBC) for tlf")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="report proved bounds after this long")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--progress", action="store_true",
+                   help="draw the progress line (elapsed time) even when stderr is not a terminal; --quiet hides it")
 
 
 
@@ -56,8 +59,10 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         warn(f"-{ignored} is ignored for --property {args.property}")
     fixed = parse_labels(D, args.fixed, "--fixed") if args.fixed is not None else []
     candidates = parse_labels(D, args.candidates, "--candidates") if args.candidates is not None else None
-    design = minimum_leaders(D, args.property, **{level: getattr(args, level)}, fixed=fixed, candidates=candidates,
-                             time_limit=args.time_limit, backend=args.solver)
+    with progress_for(args, "leaders", clock_only=True) as bar, \
+            bar.ticking(f"{args.property} {level} {getattr(args, level)}  [solver {args.solver}]"):
+        design = minimum_leaders(D, args.property, **{level: getattr(args, level)}, fixed=fixed,
+                                 candidates=candidates, time_limit=args.time_limit, backend=args.solver)
     design = stamp(design, args, loaded, argv)
     if args.json:
         emit_json(design.to_dict())

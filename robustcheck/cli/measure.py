@@ -36,10 +36,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _bounds_text(state: dict[str, Any]) -> str:
-    """``12.3 s  r 3..5  s 1  F_total 1..2  [activity]``: the live text after the progress counter."""
+    """``r 3..5  s 1  F_total 1..2  [activity]``: the live text after the progress counter.
+
+    No time of its own: the counter already shows tqdm's elapsed time, the one clock of the line.
+    """
     bounds = "  ".join(f"{name} {lo}" if lo == hi else f"{name} {lo}..{hi}"
                        for name, (lo, hi) in state["bounds"].items())
-    return f"{state['elapsed']:.1f} s  {bounds}  [{state['activity']}]"
+    return f"{bounds}  [{state['activity']}]"
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:

@@ -1,4 +1,4 @@
-"""Progress bars for long commands (``regress``, ``sweep``, ``measure``), on stderr, through tqdm.
+"""Progress bars for long commands (``regress``, ``sweep``, ``measure``, ``verify``, ``leaders``), on stderr, through tqdm.
 
 tqdm draws the bar, its rate and ETA, redraws at most a few times a second,
 adapts to the terminal width and keeps nested bars apart. The command line
@@ -11,7 +11,10 @@ behaves the same:
   and CI output get no carriage returns;
 * :meth:`Progress.status` shows live text after the bar (``measure``'s
   current bounds, such as ``r in [2, 5]``), and :meth:`Progress.write`
-  prints a line above it without tearing it.
+  prints a line above it without tearing it;
+* :meth:`Progress.ticking` keeps the clock of a line moving during one long
+  call that reports nothing (``verify``, ``leaders``): tqdm's elapsed time is
+  the one clock every line shows.
 
 Example (a command's ``run``)::
 
@@ -27,6 +30,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from types import TracebackType
 from typing import Any
 
@@ -59,14 +65,22 @@ class Progress:
     """
 
     def __init__(self, label: str, *, total: int | None = None, unit: str = "task",
-                 enabled: bool | None = None) -> None:
+                 enabled: bool | None = None, clock_only: bool = False) -> None:
+        self.enabled = bool(sys.stderr.isatty()) if enabled is None else enabled
+        self._bar: Any = None
+        if not self.enabled:
+            return  # nothing to draw, so tqdm is not even imported (a short verify stays light)
         from tqdm import tqdm
 
-        self.enabled = bool(sys.stderr.isatty()) if enabled is None else enabled
+        # clock_only: one long call with no steps to count (verify, leaders): the label, the
+        # elapsed time and the status text, without a counter that would read "0 steps".
+        extra = {"bar_format": "{desc}: {elapsed}{postfix}"} if clock_only else {}
+
         # On a terminal a run shorter than half a second shows no bar at all;
         # a bar that was asked for (--progress) is drawn from the start.
-        self._bar = tqdm(total=total, desc=label, unit=f" {unit}", file=sys.stderr, disable=not self.enabled,
-                         dynamic_ncols=True, mininterval=0.2, leave=True, delay=0.5 if enabled is None else 0)
+        self._bar = tqdm(total=total, desc=label, unit=f" {unit}", file=sys.stderr, disable=False,
+                         dynamic_ncols=True, mininterval=0.2, leave=True, delay=0.5 if enabled is None else 0,
+                         **extra)
 
     def __call__(self, done: int, total: int | None = None) -> None:
         """The callback of :func:`robustcheck.catalogue.executor.run_tasks`: ``done`` of ``total`` finished."""
@@ -93,8 +107,30 @@ class Progress:
         else:
             print(message, file=sys.stderr)
 
+    @contextmanager
+    def ticking(self, text: str, every: float = 0.5) -> Iterator[None]:
+        """Show ``text`` and redraw the line (its elapsed time) every ``every`` seconds until the block ends."""
+        if not self.enabled:
+            yield
+            return
+        self.status(text)
+        stop = threading.Event()
+
+        def tick() -> None:
+            while not stop.wait(every):
+                self._bar.refresh()
+
+        thread = threading.Thread(target=tick, name="robustcheck-progress", daemon=True)
+        thread.start()
+        try:
+            yield
+        finally:
+            stop.set()
+            thread.join()
+
     def close(self) -> None:
-        self._bar.close()
+        if self._bar is not None:
+            self._bar.close()
 
     def __enter__(self) -> Progress:
         return self

@@ -11,6 +11,7 @@ from ..errors import InvalidParameter
 from ..properties import PROPERTIES
 from ..result import EXIT_CODES
 from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, stamp, time_limit, warn
+from .progress import progress_for
 from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
@@ -32,6 +33,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--dask", metavar="ADDRESS", help="split the proof into cubes on a dask.distributed scheduler, "
                    "e.g. tcp://host:8786 (robustcheck and the pb extra must be installed on the workers)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--progress", action="store_true",
+                   help="draw the progress line (elapsed time) even when stderr is not a terminal; --quiet hides it")
     p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
                    "(see robustcheck replay); JSON gets the key 'replay'")
     add_replay_arguments(p)
@@ -53,8 +56,12 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         elif leaders is None:
             raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
                                    "or mark nodes with the boolean attribute 'leader' in the file")
-        result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
-                        engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask)
+        question = " ".join(f"{key} {value}" for key, value in (("r", args.r), ("s", args.s), ("F", args.F))
+                            if value is not None)
+        with progress_for(args, "verify", clock_only=True) as bar, \
+                bar.ticking(f"{args.property} {question}  [engine {args.engine}]"):
+            result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
+                            engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask)
     result = stamp(result, args, loaded, argv)
     replayed = replay_if_asked(args, D, result)
     data = result.to_dict() | ({"replay": replayed.to_dict()} if replayed is not None else {})
