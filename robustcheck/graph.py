@@ -12,6 +12,7 @@ collapse.
 
 from __future__ import annotations
 
+import difflib
 import gc
 import hashlib
 import json
@@ -31,6 +32,21 @@ __all__ = ["Digraph", "as_digraph", "EMPTY_GRAPH"]
 #: The one message for a graph with no nodes (docs/definitions.md, *Graphs*: n >= 1), file or networkx graph.
 EMPTY_GRAPH = "the graph is empty: it has no nodes"
 
+
+
+def did_you_mean(text: str, choices: Iterable[str]) -> str:
+    """``"; did you mean 'X'?"`` for the closest of ``choices`` to a mistyped ``text``, or ``""``.
+
+    >>> did_you_mean("Strozi", ["Medici", "Strozzi", "Peruzzi"])
+    "; did you mean 'Strozzi'?"
+    >>> did_you_mean("zz", ["a", "b"])
+    ''
+    """
+    close = difflib.get_close_matches(text, list(islice(choices, 100_000)), n=3, cutoff=0.75)
+    close = [c for c in close if c != text]
+    if not close:
+        return ""
+    return "; did you mean " + " or ".join(repr(c) for c in close) + "?"
 
 
 @dataclass(frozen=True, eq=False)
@@ -327,7 +343,8 @@ class Digraph:
                 if match is not None:
                     out.append(match)
                     continue
-            raise InvalidParameter(f"{what} names {brief(label, 200)}, which is not a node of the graph")
+            raise InvalidParameter(f"{what} names {brief(label, 200)}, which is not a node of the graph"
+                                   + did_you_mean(brief(label, 200), map(str, self.labels)))
         return out
 
     def label_list(self, nodes: Iterable[int]) -> list[Hashable]:

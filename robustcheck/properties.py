@@ -104,11 +104,14 @@ class Property(ABC):
             A missing or superfluous parameter, a value out of range, or a
             label that is not a node.
         """
-        for key in PARAMETERS:
-            if key in cls.parameters and given.get(key) is None:
-                raise InvalidParameter(f"property {cls.name} needs {key}")
-            if key not in cls.parameters and given.get(key) is not None:
-                raise InvalidParameter(f"property {cls.name} does not take {key}; it takes {', '.join(cls.parameters)}")
+        # A parameter that does not apply is named first: F on r-robust is a wrong parameter, not a missing r.
+        extra = [key for key in PARAMETERS if key not in cls.parameters and given.get(key) is not None]
+        missing = [key for key in PARAMETERS if key in cls.parameters and given.get(key) is None]
+        if extra:
+            raise InvalidParameter(f"property {cls.name} does not take {' or '.join(extra)}; "
+                                   f"it takes {', '.join(cls.parameters)}")
+        if missing:
+            raise InvalidParameter(f"property {cls.name} needs {missing[0]}")
         unknown = set(given) - set(PARAMETERS)
         if unknown:
             raise InvalidParameter(f"property {cls.name} has no parameter {', '.join(sorted(unknown))}")

@@ -34,7 +34,7 @@ __all__ = ["SolveOutcome", "CheckOutcome", "solve", "drat_text", "check", "requi
            "Hashing", "CHUNK"]
 
 CHUNK = 1 << 20
-INSTALL = "pip install -e '.[certify]' (or pip install dratify cdclkit-native)"
+INSTALL = "pip install 'robustcheck-verifier[certify]' (from a checkout: pip install -e '.[certify]')"
 
 
 def require_checker() -> None:

@@ -21,6 +21,7 @@ from ._common import (
     warn,
     write_text,
 )
+from .progress import progress_for
 from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
@@ -42,6 +43,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--dask", metavar="ADDRESS", help="split the proof into cubes on a dask.distributed scheduler, "
                    "e.g. tcp://host:8786 (robustcheck and the pb extra must be installed on the workers)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
+    p.add_argument("--progress", action="store_true",
+                   help="draw the progress line (elapsed time) even when stderr is not a terminal; --quiet hides it")
     p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "
                    "(see robustcheck replay); JSON gets the key 'replay'")
     add_certify_arguments(p)
@@ -58,11 +61,13 @@ def check_flags(args: argparse.Namespace) -> None:
     parameters = PROPERTIES[args.property].parameters
     given = {"r": args.r, "s": args.s, "F": args.F, "S": args.set}
     takes = ", ".join(FLAGS.get(k, "--leaders") for k in parameters)
+    # A flag that does not apply is named first: "-F 1" on r-robust is a wrong flag, not a missing -r.
+    extra = [flag for key, flag in FLAGS.items() if key not in parameters and given[key] is not None]
+    if extra:
+        raise InvalidParameter(f"property {args.property} does not take {' or '.join(extra)}; it takes {takes}")
     for key, flag in FLAGS.items():
         if key in parameters and given[key] is None:
             raise InvalidParameter(f"property {args.property} needs {flag} ({key})")
-        if key not in parameters and given[key] is not None:
-            raise InvalidParameter(f"property {args.property} does not take {flag}; it takes {takes}")
     if args.workers is not None and args.workers < 1:
         raise InvalidParameter(f"--workers must be at least 1 (got {args.workers})")
 def add_certify_arguments(p: argparse.ArgumentParser) -> None:
@@ -89,10 +94,14 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         elif leaders is None:
             raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
                                    "or mark nodes with the boolean attribute 'leader' in the file")
-        result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
-                        engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask,
-                        certify=args.certify if args.certify is not None else False,
-                        certify_time_limit=args.certify_time_limit, graph_name=Path(loaded.path).stem)
+        question = " ".join(f"{key} {value}" for key, value in (("r", args.r), ("s", args.s), ("F", args.F))
+                            if value is not None)
+        with progress_for(args, "verify", clock_only=True) as bar, \
+                bar.ticking(f"{args.property} {question}  [engine {args.engine}]"):
+            result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
+                            engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask,
+                            certify=args.certify if args.certify is not None else False,
+                            certify_time_limit=args.certify_time_limit, graph_name=Path(loaded.path).stem)
     if result.certification is not None and result.certification.get("note"):
         warn(str(result.certification["note"]))
     result = stamp(result, args, loaded, argv)

@@ -44,14 +44,17 @@ from ..engines.solvers import milp_backend
 from ..errors import InternalError, InvalidParameter
 from ..graph import as_digraph
 from ..properties import LeaderProperty, make_property
+from ..result import _short
+from ..text import joined_lines, printable, printable_set
 from .greedy import greedy_leaders
 from .model import LeaderModel
 from .oracle import Oracle
+from .sat import SatLeaderSearch
 
-__all__ = ["LeaderDesign", "minimum_leaders"]
+__all__ = ["LeaderDesign", "minimum_leaders", "format_design"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class LeaderDesign:
     """The answer of :func:`minimum_leaders` (labels throughout).
 
@@ -95,6 +98,16 @@ class LeaderDesign:
     def __bool__(self) -> bool:
         raise TypeError("LeaderDesign has no truth value; look at its status")
 
+    def __str__(self) -> str:
+        """The words of ``robustcheck leaders`` (:func:`format_design`)."""
+        return format_design(self).rstrip("\n")
+
+    def __repr__(self) -> str:
+        level = ", ".join(f"{k}={v}" for k, v in self.params.items() if k in ("r", "F"))
+        leaders = "" if self.leaders is None else f", leaders {_short(self.leaders)}"
+        size = self.lower if self.status == "optimal" else f"{self.lower}..{self.upper}"
+        return f"<LeaderDesign {self.property}({level}): {self.status}, size {size}{leaders}; {self.seconds:.3g} s>"
+
     def _repr_html_(self) -> str:
         from ..result import _html_table
 
@@ -133,6 +146,38 @@ class LeaderDesign:
         if self.command is not None:
             out["command"] = self.command
         return out
+
+
+def format_design(design: LeaderDesign) -> str:
+    """The text report of a leader design."""
+    g = design.graph
+    p = design.params
+    what = (f"strongly {p['r']}-robust" if design.property == "strong" else f"TLF robust with F = {p['F']}")
+    lines = [
+        f"graph: {printable(g.get('file', '<memory>'))} ({g['nodes']} nodes, {g['edges']} edges, "
+        f"{'directed' if g['directed'] else 'undirected'})",
+        f"goal: smallest leader set making the graph {what}"
+        + (f", fixed {printable_set(p['fixed'])}" if p.get("fixed") else "")
+        + (f", candidates {printable_set(p['candidates'])}" if p.get("candidates") is not None else ""),
+    ]
+    if design.status == "infeasible":
+        lines.append("status: INFEASIBLE  (no allowed leader set works)")
+        lines.append(f"proof: with every allowed node a leader, C = {printable_set(design.counterexample)} is still a "
+                     "counterexample, and fewer leaders only make it worse")
+        return joined_lines(lines)
+    assert design.leaders is not None and design.certificate is not None  # only infeasible has none
+    size = len(design.leaders)
+    if design.status == "optimal":
+        lines.append(f"status: OPTIMAL  minimum size {size}  ({design.backend}, {design.seconds:.3f} s)")
+    else:
+        lines.append(f"status: UNKNOWN  minimum size between {design.lower} and {design.upper}  "
+                     f"(limit reached; {design.backend}, {design.seconds:.3f} s)")
+    lines.append(f"leaders: {printable_set(design.leaders)}")
+    lines.append("certificate: order [" + ", ".join(printable(x) for x in design.certificate['order']) + "]")
+    lines.append(f"lower bound: {design.stats.get('lower bound proof')}")
+    if design.greedy is not None:
+        lines.append(f"greedy: {printable_set(design.greedy['leaders'])} (size {design.greedy['size']}; an upper bound only)")
+    return joined_lines(lines)
 
 
 class _CuttingPlanes:
@@ -223,9 +268,12 @@ def minimum_leaders(
     time_limit
         Seconds; when it runs out, the best proved bounds are reported.
     backend
-        ``auto``, ``highs`` or ``cbc`` (the MILP solver).
+        ``sat`` (strong only: the implicit hitting-set search of
+        :mod:`robustcheck.leaders.sat`), ``highs`` or ``cbc`` (the integer
+        program, with that MILP solver), or ``auto``: ``sat`` for strong, the
+        integer program for tlf.
     compact
-        Add the order rows (:meth:`LeaderModel._add_order_rows`), which make
+        (integer program only) Add the order rows (:meth:`LeaderModel._add_order_rows`), which make
         the program exact by itself; without them only lazily added cuts
         constrain it (kept for cross-checking, slow on symmetric graphs).
 
@@ -254,7 +302,13 @@ def minimum_leaders(
     allowed = frozenset(range(D.n)) if candidates is None else D.resolve(candidates, "--candidates")
     oracle = Oracle(D, template)
     deadline = Deadline(time_limit)
-    backend = milp_backend(backend)
+    if backend not in ("auto", "sat", "highs", "cbc"):
+        raise InvalidParameter(f"leader design backend must be auto, sat, highs or cbc, not {backend!r}")
+    if backend == "sat" and template.fed_at is not None:
+        raise InvalidParameter("the sat backend designs leaders for strong r-robustness only; use highs or cbc for tlf")
+    # auto: the SAT hitting-set search for strong (reports/leaders.md), the integer program for tlf
+    use_sat = backend == "sat" or (backend == "auto" and template.fed_at is None)
+    backend = "sat" if use_sat else milp_backend(backend)
     level_key = template.parameters[0]
     params = {level_key: getattr(template, level_key), "fixed": D.label_list(fixed_set),
               "candidates": None if candidates is None else D.label_list(allowed)}
@@ -280,15 +334,23 @@ def minimum_leaders(
     if greedy is not None:
         greedy_info = {"leaders": D.label_list(greedy), "size": len(greedy), "note": "greedy: an upper bound only"}
     # Everyone works, so only the deadline stops the greedy; the full set is then the upper bound.
-    search = _CuttingPlanes(oracle, fixed_set, allowed, deadline, backend, compact)
-    best, lower, proof, model, iterations = search.run(greedy if greedy is not None else everyone)
+    start = greedy if greedy is not None else everyone
+    if use_sat:
+        sat = SatLeaderSearch(oracle, fixed_set, allowed, deadline)
+        best, lower, proof, iterations = sat.run(start)
+        cuts = sat.cuts
+        method = "SAT implicit hitting sets (cuts and the peel's first rounds)"
+    else:
+        search = _CuttingPlanes(oracle, fixed_set, allowed, deadline, backend, compact)
+        best, lower, proof, model, iterations = search.run(start)
+        cuts = model.cuts
+        method = "ILP (order formulation and cuts)" if compact else "ILP with lazily added cuts"
     order, C = oracle.holds(best)
     if C or not oracle.is_order(best, order):
         raise InternalError("the designed leader set has no valid order certificate")
     upper = len(best)
     if lower > upper:
         raise InternalError(f"leader design proved a lower bound {lower} above a valid set of size {upper}")
-    stats = {"iterations": iterations, "cuts": len(model.cuts), "lower bound proof": proof,
-             "method": "ILP (order formulation and cuts)" if compact else "ILP with lazily added cuts"}
+    stats = {"iterations": iterations, "cuts": len(cuts), "lower bound proof": proof, "method": method}
     return finish("optimal" if lower == upper else "unknown", best, lower, upper,
-                  {"order": [D.labels[i] for i in order]}, greedy_info, model.cuts, None, stats)
+                  {"order": [D.labels[i] for i in order]}, greedy_info, cuts, None, stats)
