@@ -15,7 +15,11 @@ split of :mod:`robustcheck.engines.cubes`) use the same one;
 
 from __future__ import annotations
 
+import ctypes
 import os
+import re
+import signal
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from contextlib import contextmanager
@@ -23,7 +27,11 @@ from typing import Any
 
 from .errors import InvalidParameter
 
-__all__ = ["open_executor", "run_tasks", "default_workers"]
+__all__ = ["open_executor", "run_tasks", "default_workers", "worker_count", "die_with_parent", "start_child",
+           "quiet_interrupts", "interrupts_blocked", "connect_dask", "check_dask_address"]
+
+#: prctl(2) option: the signal this process gets when the thread that made it ends.
+PR_SET_PDEATHSIG = 1
 
 
 def default_workers() -> int:
@@ -34,6 +42,78 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def worker_count(workers: object) -> int:
+    """``workers`` local processes, checked, and capped at :func:`default_workers`.
+
+    More processes than cores only slow one another (and a huge count would
+    start thousands of them), so a larger request gets the cores there are;
+    the callers report the count they used.
+
+    Raises
+    ------
+    InvalidParameter
+        When ``workers`` is not a whole number of at least 1.
+    """
+    if isinstance(workers, bool) or not isinstance(workers, int):
+        raise InvalidParameter(f"workers must be a whole number of processes, got {workers!r}")
+    if workers < 1:
+        raise InvalidParameter(f"workers must be at least 1 (got {workers})")
+    return min(workers, default_workers())
+
+
+def die_with_parent(parent: int) -> None:
+    """Call first thing in a child process: it is killed (SIGKILL) when its parent dies.
+
+    On Linux this is ``prctl(PR_SET_PDEATHSIG, SIGKILL)``; then, as the
+    parent may have died before that call, the child checks that its parent
+    is still ``parent`` (the pid recorded before the fork) and exits at once
+    if not. The kernel sends the signal when the *thread* that forked the
+    child ends, so children must be started from a thread that outlives them
+    (the race and the process pools start them from the waiting thread).
+    Elsewhere only the check is made.
+    """
+    if sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no libc prctl
+            pass
+    if os.getppid() != parent:
+        os._exit(1)
+
+
+def quiet_interrupts() -> None:
+    """In a child: Ctrl-C is the parent's to handle (it stops the children), so the child ignores it
+    and never prints a KeyboardInterrupt traceback; SIGTERM ends it at once."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def start_child(parent: int | None) -> None:
+    """A pool's initializer: :func:`die_with_parent`, then :func:`quiet_interrupts`, then unblock SIGINT
+    (:func:`interrupts_blocked` blocked it in the parent across the fork, so no Ctrl-C reaches a child
+    before it ignores it)."""
+    if parent is not None:
+        die_with_parent(parent)
+    quiet_interrupts()
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextmanager
+def interrupts_blocked() -> Iterator[None]:
+    """SIGINT blocked in this thread while children are forked (they inherit the mask and unblock it
+    once they ignore SIGINT); a Ctrl-C that comes meanwhile is delivered when the block ends."""
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 @contextmanager
 def open_executor(workers: int | None = None, dask: str | None = None,
                   connect_timeout: float = 10.0) -> Iterator[Executor]:
@@ -42,13 +122,17 @@ def open_executor(workers: int | None = None, dask: str | None = None,
     Parameters
     ----------
     workers
-        Local processes (default: all cores). 1 runs the tasks in a single
+        Local processes (default, and at most: the cores this process may
+        use, :func:`worker_count`). They die with this process (killed by
+        SIGKILL when it dies, :func:`die_with_parent`) and ignore Ctrl-C,
+        which is this process's to handle. 1 runs the tasks in a single
         thread of this process, which keeps tracebacks and debuggers simple.
         Ignored with ``dask``.
     dask
         A scheduler address such as ``tcp://10.0.0.5:8786``.
     connect_timeout
-        Seconds to wait for the scheduler.
+        Seconds to wait for the scheduler (:func:`connect_dask`), and for it
+        to close the connection at the end.
 
     Raises
     ------
@@ -56,28 +140,117 @@ def open_executor(workers: int | None = None, dask: str | None = None,
         When dask.distributed is not installed or the scheduler cannot be reached.
     """
     if dask is not None:
-        try:
-            from distributed import Client
-        except ImportError:
-            raise InvalidParameter("--dask needs dask.distributed: pip install 'robustcheck[dask]'") from None
-        try:
-            client = Client(dask, timeout=f"{connect_timeout}s")
-        except (OSError, TimeoutError) as error:
-            raise InvalidParameter(f"cannot reach the Dask scheduler at {dask}: {error}") from None
+        client = connect_dask(dask, connect_timeout)
         try:
             # pure=False: the same task twice is two runs, never a cached result.
             yield client.get_executor(pure=False)
         finally:
-            client.close()
+            _close_quietly(client, connect_timeout)
         return
-    if workers is not None and workers < 1:
-        raise InvalidParameter(f"--workers must be at least 1 (got {workers})")
-    count = workers or default_workers()
-    pool: Executor = ThreadPoolExecutor(1) if count == 1 else ProcessPoolExecutor(count)
+    count = default_workers() if workers is None else worker_count(workers)
+    pool: Executor = ThreadPoolExecutor(1) if count == 1 else _Pool(count)
     try:
         yield pool
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+#: A Dask scheduler address: PROTOCOL://HOST:PORT or HOST:PORT (IPv6 hosts in brackets).
+_DASK_ADDRESS = re.compile(r"((tcp|tls|ws|wss|ucx)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):[0-9]{1,5}")
+
+
+def check_dask_address(address: object) -> str:
+    """``address`` if it is a Dask scheduler address (``tcp://host:8786``, ``host:8786``).
+
+    Raises
+    ------
+    InvalidParameter
+        Otherwise, naming the address.
+    """
+    if not isinstance(address, str) or not _DASK_ADDRESS.fullmatch(address) or int(address.rsplit(":", 1)[1]) > 65535:
+        raise InvalidParameter(f"{address!r} is not a Dask scheduler address (PROTOCOL://HOST:PORT, such as "
+                               "tcp://10.0.0.5:8786, with PROTOCOL tcp, tls, ws, wss or ucx)")
+    return address
+
+
+def connect_dask(address: str, timeout: float) -> Any:
+    """A ``distributed.Client`` of the scheduler at ``address``, connected within ``timeout`` seconds.
+
+    The Client's own ``timeout`` does not cover a scheduler that accepts the
+    connection and never answers (it waits forever), so the Client is made
+    in a daemon thread that this thread waits for at most ``timeout``; a
+    client that connects after that is closed by that thread.
+
+    Raises
+    ------
+    InvalidParameter
+        When dask.distributed is missing, the address is malformed, or the
+        scheduler cannot be reached or does not answer in time.
+    """
+    import threading
+
+    check_dask_address(address)
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InvalidParameter("Dask needs dask.distributed: pip install 'robustcheck[dask]'") from None
+    timeout = max(0.01, min(timeout, threading.TIMEOUT_MAX))
+    box: dict[str, Any] = {}
+    lock = threading.Lock()
+
+    def connect() -> None:
+        try:
+            client = Client(address, timeout=f"{timeout}s", set_as_default=False)
+        except Exception as error:  # reported by the waiting thread
+            box["error"] = error
+            return
+        with lock:
+            box["client"] = client
+            abandoned = "abandoned" in box
+        if abandoned:
+            _close_quietly(client, timeout)
+
+    thread = threading.Thread(target=connect, name="robustcheck-dask-connect", daemon=True)
+    thread.start()
+    thread.join(timeout + 1.0)
+    with lock:
+        if "client" not in box and "error" not in box:
+            box["abandoned"] = True
+    if "abandoned" in box:
+        raise InvalidParameter(f"the Dask scheduler at {address} did not answer within {timeout:g} s")
+    if "error" in box:
+        raise InvalidParameter(f"cannot reach the Dask scheduler at {address}: "
+                               f"{str(box['error']).splitlines()[0] if str(box['error']) else type(box['error']).__name__}")
+    return box["client"]
+
+
+def _close_quietly(client: Any, timeout: float) -> None:
+    try:
+        client.close(timeout=timeout)
+    except Exception:  # a scheduler gone away: nothing to close
+        pass
+
+
+class _Pool(ProcessPoolExecutor):
+    """A process pool whose workers are forked from this process and die with it (:func:`start_child`).
+
+    With the fork start method (Linux) a worker's parent is this process, so
+    it checks that; elsewhere the workers come from a server process and only
+    ignore Ctrl-C. ``submit`` blocks SIGINT while it may fork workers.
+    """
+
+    def __init__(self, workers: int) -> None:
+        import multiprocessing
+
+        if "fork" in multiprocessing.get_all_start_methods():
+            super().__init__(workers, mp_context=multiprocessing.get_context("fork"),
+                             initializer=start_child, initargs=(os.getpid(),))
+        else:  # pragma: no cover - not Linux
+            super().__init__(workers, initializer=start_child, initargs=(None,))
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        with interrupts_blocked():
+            return super().submit(fn, *args, **kwargs)
 
 
 def run_tasks(executor: Executor, function: Callable[..., Any], tasks: Sequence[tuple],

@@ -119,10 +119,8 @@ def sleeper(dl: Deadline) -> Search:
 
 
 def stubborn(dl: Deadline) -> Search:
-    """Ignores SIGTERM, writes a temporary file, and sleeps."""
+    """Ignores SIGTERM and sleeps."""
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    handle, _ = tempfile.mkstemp(prefix="stubborn-")
-    os.close(handle)
     time.sleep(60)
     return Search("none")
 
@@ -137,12 +135,17 @@ def can_race():
         pytest.skip("this process cannot start racers")
 
 
-def _race_folders() -> set[str]:
-    return {p.name for p in Path(tempfile.gettempdir()).glob("robustcheck-race-*")}
+@pytest.fixture
+def own_tmpdir(tmp_path, monkeypatch):
+    """TMPDIR (and tempfile's cached folder) is a fresh folder of this test's own."""
+    folder = tmp_path / "tmp"
+    folder.mkdir()
+    monkeypatch.setenv("TMPDIR", str(folder))
+    monkeypatch.setattr(tempfile, "tempdir", str(folder))
+    return folder
 
 
-def test_first_answer_wins_and_losers_are_stopped(can_race):
-    before = _race_folders()
+def test_first_answer_wins_and_losers_are_stopped(can_race, own_tmpdir):
     started = time.perf_counter()
     search, info = portfolio.race([portfolio.Racer("sleeper", sleeper), portfolio.Racer("stubborn", stubborn),
                                    portfolio.Racer("quick", quick)], Deadline(30))
@@ -150,7 +153,7 @@ def test_first_answer_wins_and_losers_are_stopped(can_race):
     assert info["winner"] == "quick"
     assert time.perf_counter() - started < 20  # not the sleepers' 60 s: they were stopped
     no_children_left()
-    assert _race_folders() == before  # the stubborn racer's temporary file went with its folder
+    assert list(own_tmpdir.iterdir()) == []  # the race makes no temporary files or folders
 
 
 def test_a_time_limit_stops_every_racer(can_race):

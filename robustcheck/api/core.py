@@ -141,9 +141,18 @@ def verify(
 
 
 def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
-    """The :class:`~robustcheck.engines.base.Parallel` of ``--workers``/``--dask``, or None for neither."""
-    if workers is not None and workers < 1:
-        raise InvalidParameter(f"--workers must be at least 1 (got {workers})")
+    """The :class:`~robustcheck.engines.base.Parallel` of ``workers``/``dask``, or None for neither.
+
+    ``workers`` is capped at the cores this process may use
+    (:func:`robustcheck.executor.worker_count`); ``dask`` must be a scheduler
+    address (:func:`robustcheck.executor.check_dask_address`).
+    """
+    from ..executor import check_dask_address, worker_count
+
+    if workers is not None:
+        workers = worker_count(workers)
+    if dask is not None:
+        check_dask_address(dask)
     if dask is None and (workers is None or workers == 1):
         return None
     return Parallel(workers or 1, dask)

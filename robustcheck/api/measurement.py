@@ -148,8 +148,8 @@ class Budget:
     """
 
     def __init__(self, seconds: float | None) -> None:
-        self.limit = seconds
         self._deadline = Deadline(seconds)
+        self.limit = self._deadline.seconds  # checked: a limit past MAX_TIME_LIMIT_S is none
 
     def now(self) -> float:
         """Seconds since the measurement began."""

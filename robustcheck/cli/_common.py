@@ -21,7 +21,7 @@ from typing import Any, TypeVar
 from ..errors import EngineUnavailable, InvalidParameter
 
 __all__ = ["ArgumentParser", "add_graph_arguments", "add_quiet_argument", "load_from_args", "emit_json", "warn",
-           "hint", "printable", "printable_set", "printable_text", "command_line", "parse_labels", "time_limit", "delimiter",
+           "hint", "printable", "printable_set", "printable_text", "command_line", "parse_labels", "time_limit", "workers", "dask_address", "delimiter",
            "about_file", "stamp"]
 
 T = TypeVar("T")
@@ -122,14 +122,43 @@ def command_line(argv: list[str]) -> str:
     return "robustcheck " + " ".join(shlex.quote(a) for a in argv)
 
 
-def time_limit(text: str) -> float:
+def time_limit(text: str) -> float | None:
+    """--time-limit: positive seconds; :func:`~robustcheck.engines.base.check_time_limit` decides (beyond
+    MAX_TIME_LIMIT_S, ``inf`` included, it is no limit: None)."""
+    from ..engines.base import check_time_limit
+
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"time limit must be a number of seconds, got {text!r}") from None
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"time limit must be positive, got {text!r}")
-    return value
+    try:
+        return check_time_limit(value, "time limit", positive=True)
+    except InvalidParameter as error:
+        raise argparse.ArgumentTypeError(str(error).replace(repr(value), repr(text))) from None
+
+
+def workers(text: str) -> int:
+    """--workers: a whole number of at least 1, capped (with a warning) at the cores this process may use."""
+    from ..executor import worker_count
+
+    try:
+        value = int(text)
+        count = worker_count(value)
+    except (ValueError, InvalidParameter):
+        raise argparse.ArgumentTypeError(f"workers must be a whole number of at least 1, got {text!r}") from None
+    if count < value:
+        warn(f"--workers {value} is more than the {count} cores this process may use: using {count}")
+    return count
+
+
+def dask_address(text: str) -> str:
+    """--dask: a scheduler address (:func:`robustcheck.executor.check_dask_address`)."""
+    from ..executor import check_dask_address
+
+    try:
+        return check_dask_address(text)
+    except InvalidParameter as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 #: Names a shell user can type for delimiters that are awkward to quote.

@@ -14,7 +14,7 @@ import os
 import sys
 
 from ..engines import ENGINE_NAMES
-from ._common import add_quiet_argument, command_line, emit_json, printable, time_limit, warn
+from ._common import add_quiet_argument, command_line, dask_address, emit_json, printable, time_limit, warn, workers
 from .progress import progress_for
 
 __all__ = ["add_parser", "run", "format_table", "add_executor_arguments", "not_instances_note"]
@@ -22,8 +22,9 @@ __all__ = ["add_parser", "run", "format_table", "add_executor_arguments", "not_i
 
 def add_executor_arguments(p: argparse.ArgumentParser) -> None:
     """--workers, --dask, --engine, --time-limit, --progress, --quiet (shared with sweep)."""
-    p.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
-    p.add_argument("--dask", metavar="ADDRESS", help="run the tasks on a dask.distributed scheduler, e.g. "
+    p.add_argument("--workers", type=workers, metavar="N",
+                   help="local worker processes (default and at most: all cores)")
+    p.add_argument("--dask", type=dask_address, metavar="ADDRESS", help="run the tasks on a dask.distributed scheduler, e.g. "
                                                       "tcp://host:8786 (robustcheck must be installed on the workers)")
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES),
                    help="engine for every check (default: auto, which falls back to naive for n <= 14 when no "

@@ -10,7 +10,18 @@ from ..engines import ENGINE_NAMES
 from ..errors import InvalidParameter
 from ..properties import PROPERTIES
 from ..result import EXIT_CODES
-from ._common import about_file, add_graph_arguments, emit_json, load_from_args, parse_labels, stamp, time_limit, warn
+from ._common import (
+    about_file,
+    add_graph_arguments,
+    dask_address,
+    emit_json,
+    load_from_args,
+    parse_labels,
+    stamp,
+    time_limit,
+    warn,
+    workers,
+)
 from .replay import add_replay_arguments, check_replay_arguments, format_replay, replay_if_asked
 from .report import add_report_arguments, check_report_target, write_cli_report
 from .text import format_result
@@ -27,9 +38,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", metavar="LIST", help="the set S for r-reachable, as labels a,b,c")
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
-    p.add_argument("--workers", type=int, metavar="N", help="split the proof into independent cubes on N local "
-                   "processes (engines pb and auto; needs the pb extra)")
-    p.add_argument("--dask", metavar="ADDRESS", help="split the proof into cubes on a dask.distributed scheduler, "
+    p.add_argument("--workers", type=workers, metavar="N", help="split the proof into independent cubes on N local "
+                   "processes (at most the cores there are; engines pb and auto; needs the pb extra)")
+    p.add_argument("--dask", type=dask_address, metavar="ADDRESS", help="split the proof into cubes on a dask.distributed scheduler, "
                    "e.g. tcp://host:8786 (robustcheck and the pb extra must be installed on the workers)")
     p.add_argument("--json", action="store_true", help="print one JSON object and nothing else")
     p.add_argument("--replay", action="store_true", help="replay a 'fails' certificate as a W-MSR attack "

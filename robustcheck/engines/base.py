@@ -14,28 +14,65 @@ engine's own module; :mod:`robustcheck.engines` keeps the registry.
 from __future__ import annotations
 
 import importlib
+import math
+import numbers
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from ..errors import EngineUnavailable
+from ..errors import EngineUnavailable, InvalidParameter
 from ..graph import Digraph
 from ..properties import QUANTITIES, Property
 
-__all__ = ["Deadline", "Search", "Extremum", "Engine", "Decider", "Optimizer", "Status", "Parallel"]
+__all__ = ["MAX_TIME_LIMIT_S", "check_time_limit", "Deadline", "Search", "Extremum", "Engine", "Decider", "Optimizer", "Status", "Parallel"]
+
+
+#: A time limit above this many seconds (about 11.6 days) means no limit: the waits that a limit
+#: bounds (poll(2) in the race, the solvers' own timers) take at most 2**31 - 1 ms (about 24.8 days),
+#: and a limit past that cannot be waited for (``inf``, ``1e308`` and ``1e400`` are no limit too).
+MAX_TIME_LIMIT_S = 1_000_000.0
+
+
+def check_time_limit(value: object, name: str = "time_limit", *, positive: bool = False) -> float | None:
+    """The one check of every time limit, API and command line: seconds as a float, or None for none.
+
+    None stays None; a real number (not a bool) of at least 0 (above 0 with
+    ``positive``) is taken, and one above :data:`MAX_TIME_LIMIT_S` is None.
+    ``name`` is how the message names the value.
+
+    Raises
+    ------
+    InvalidParameter
+        For anything else: a string, a bool, nan, a negative number.
+    """
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidParameter(f"{name} must be a number of seconds or None, got {value!r}")
+    try:
+        seconds = float(value)
+    except OverflowError:  # an int too large for a float: far beyond the largest limit
+        seconds = math.inf
+    if math.isnan(seconds):
+        raise InvalidParameter(f"{name} must be a number of seconds, got nan")
+    if seconds < 0 or (positive and seconds == 0):
+        raise InvalidParameter(f"{name} must be {'positive' if positive else 'at least 0'}, got {value!r}")
+    return None if seconds > MAX_TIME_LIMIT_S else seconds
 
 
 class Deadline:
     """A wall-clock budget. ``Deadline(None)`` never expires.
 
-    Engines poll :meth:`expired` (or pass :meth:`remaining` to a solver) and
-    answer ``limit`` when it runs out; they never guess.
+    ``seconds`` goes through :func:`check_time_limit` (so a limit above
+    :data:`MAX_TIME_LIMIT_S` is none, and nan, a negative number or a
+    non-number is an :class:`~robustcheck.errors.InvalidParameter` naming
+    ``time_limit``). Engines poll :meth:`expired` (or pass :meth:`remaining`
+    to a solver) and answer ``limit`` when it runs out; they never guess.
     """
 
     def __init__(self, seconds: float | None) -> None:
-        if seconds is not None and seconds < 0:
-            raise ValueError("a time limit cannot be negative")
+        seconds = check_time_limit(seconds)
         self.seconds = seconds
         self.start = time.monotonic()
         self._end = None if seconds is None else self.start + seconds

@@ -68,6 +68,8 @@ Cube = tuple[tuple[str, int], ...]
 
 #: Seconds a cube may run on a worker before it is split (doubling at each split).
 SLICE_S = 2.0
+#: Seconds to wait for a Dask scheduler to answer (less when the deadline is nearer).
+CONNECT_S = 10.0
 
 
 @dataclass(frozen=True)
@@ -208,13 +210,19 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
 def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts: Options, parallel: Parallel,
                        queue: deque, n: int, slice_s: float, stats: dict[str, Any], started: float,
                        task: Callable[..., dict[str, Any]]) -> Search:
-    from ..executor import default_workers, open_executor
+    from ..executor import default_workers, open_executor, worker_count
 
     slices = dict.fromkeys(queue, slice_s)
     per_worker: dict[str, float] = {}
     status, pair = "none", None
-    with open_executor(parallel.workers, parallel.dask) as executor:
-        capacity = parallel.workers if parallel.dask is None else _dask_threads(executor, default_workers())
+    remaining = deadline.remaining()
+    # every Dask call waits at most the time left (and the connection at most CONNECT_S)
+    connect_s = CONNECT_S if remaining is None else min(CONNECT_S, remaining)
+    with open_executor(parallel.workers, parallel.dask, connect_timeout=connect_s) as executor:
+        if parallel.dask is None:
+            capacity = worker_count(parallel.workers)  # at most the cores there are
+        else:
+            capacity = _dask_threads(executor, default_workers(), connect_s)
         stats["workers"] = capacity
         running: dict[Future, Any] = {}
         try:
@@ -262,10 +270,10 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
     return _answer(status, pair, stats)
 
 
-def _dask_threads(executor: Any, fallback: int) -> int:
-    """How many tasks a Dask cluster runs at once (its total threads)."""
+def _dask_threads(executor: Any, fallback: int, timeout: float) -> int:
+    """How many tasks a Dask cluster runs at once (its total threads), asked within ``timeout`` seconds."""
     client = getattr(executor, "_client", None)
     try:
-        return max(1, sum(client.nthreads().values()))  # type: ignore[union-attr]
+        return max(1, sum(client.nthreads(callback_timeout=max(0.01, timeout)).values()))  # type: ignore[union-attr]
     except Exception:
         return fallback

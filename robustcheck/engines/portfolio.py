@@ -11,9 +11,10 @@ probe is *raced*: the racers of :data:`RACERS` run in separate processes
 loaded modules and even the probe's solver, which it continues where the
 probe stopped), at most as many as this process may use cores. The first
 proof or counterexample wins; the others get SIGTERM, then SIGKILL after
-:data:`GRACE_S`, and are joined, so no process is left behind, and each
-racer runs with its own temporary folder, removed afterwards, so none of
-their files is either.
+:data:`GRACE_S`, and are joined, so no process is left behind. A racer
+also dies (SIGKILL) when this process dies, even by SIGKILL
+(:func:`robustcheck.executor.die_with_parent`), and the race makes no
+temporary files or folders, so a killed run leaves none behind.
 
 Racers
 ------
@@ -57,9 +58,6 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import shutil
-import signal
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -67,6 +65,7 @@ from multiprocessing.connection import wait
 from typing import Any
 
 from ..errors import EngineUnavailable, InternalError
+from ..executor import interrupts_blocked, start_child
 from ..graph import Digraph
 from ..properties import RRobust, RSRobust
 from ..theorems import recognise_circulant
@@ -137,12 +136,10 @@ def can_race() -> bool:
     return not multiprocessing.current_process().daemon and default_workers() >= 2
 
 
-def _child(conn: Any, racer: Racer, deadline: Deadline, folder: str) -> None:
-    """The racer's process: answer, send one message, exit (multiprocessing then calls os._exit)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle: it stops us
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    tempfile.tempdir = folder
-    os.environ["TMPDIR"] = folder
+def _child(conn: Any, racer: Racer, deadline: Deadline, parent: int) -> None:
+    """The racer's process: die with the parent, answer, send one message, exit (multiprocessing then
+    calls os._exit). SIGINT was blocked across the fork; it is ignored before it is unblocked."""
+    start_child(parent)
     began, cpu = time.perf_counter(), time.process_time()
     try:
         search = racer.run(deadline)
@@ -173,8 +170,13 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
 
     Returns (the winning Search, or ``limit`` when the deadline passed
     first, and ``info``: ``winner`` and per racer its status, seconds and CPU
-    seconds). Every child is stopped and joined, and its temporary folder
-    removed, before this returns, also on an exception or Ctrl-C.
+    seconds). Every child is stopped and joined before this returns, also on
+    an exception or Ctrl-C; a child dies with this process if it is killed
+    (:func:`robustcheck.executor.die_with_parent`), and never prints a
+    KeyboardInterrupt (it ignores SIGINT from its first instruction on). The
+    race makes no files or folders (the racers, pb and sat, need none), so a
+    killed run leaves none behind, and a race needs no writable temporary
+    folder.
 
     Raises
     ------
@@ -185,16 +187,20 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
     started = time.perf_counter()
     info: dict[str, Any] = {"winner": None, "racers": {}}
     readers: dict[Any, tuple[Racer, Any]] = {}
-    folders: list[str] = []
     result = Search("limit")
     try:
         for racer in racers:
-            folders.append(tempfile.mkdtemp(prefix="robustcheck-race-"))
             reader, writer = context.Pipe(duplex=False)
-            process = context.Process(target=_child, args=(writer, racer, deadline, folders[-1]),
+            process = context.Process(target=_child, args=(writer, racer, deadline, os.getpid()),
                                       name=f"robustcheck-{racer.name}", daemon=True)
-            process.start()
-            writer.close()
+            try:
+                with interrupts_blocked():
+                    process.start()
+            except BaseException:
+                reader.close()
+                raise
+            finally:
+                writer.close()
             readers[reader] = (racer, process)
         pending = dict(readers)
         readers_of = {id(reader): reader for reader in readers}  # wait() returns them untyped
@@ -224,8 +230,6 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
         _stop([process for _, process in readers.values()], grace_s)
         for reader in readers:
             reader.close()
-        for folder in folders:
-            shutil.rmtree(folder, ignore_errors=True)
         info["stop_s"] = round(time.perf_counter() - stopping, 4)
         info["wall_s"] = round(time.perf_counter() - started, 4)
     for name, entry in info["racers"].items():

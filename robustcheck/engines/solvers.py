@@ -353,6 +353,27 @@ def _highs_bound(problem: Any) -> float | None:
     return value if math.isfinite(value) and abs(value) < _NO_BOUND else None
 
 
+@contextmanager
+def _log_folder(backend: str) -> Iterator[str | None]:
+    """A temporary folder for CBC's log (its lower bound is read from it), removed afterwards; HiGHS,
+    which reports its bound through its API, needs none (and so runs with no writable TMPDIR).
+
+    Raises
+    ------
+    EngineUnavailable
+        When CBC is asked for and no temporary folder can be made.
+    """
+    if backend != "cbc":
+        yield None
+        return
+    try:
+        folder = tempfile.TemporaryDirectory(prefix="robustcheck-milp-")
+    except OSError as error:
+        raise EngineUnavailable(f"the cbc solver needs a writable temporary folder (TMPDIR): {error}") from None
+    with folder as path:
+        yield path
+
+
 def solve_milp(problem: Any, backend: str, deadline: Deadline) -> MilpAnswer:
     """Solve a PuLP problem with ``backend`` ("highs" or "cbc") within the deadline, quietly.
 
@@ -363,8 +384,8 @@ def solve_milp(problem: Any, backend: str, deadline: Deadline) -> MilpAnswer:
     remaining = deadline.remaining()
     if remaining is not None and remaining <= 0:
         return MilpAnswer("unknown")
-    with tempfile.TemporaryDirectory(prefix="robustcheck-milp-") as folder:
-        log_path = os.path.join(folder, "cbc.log") if backend == "cbc" else None
+    with _log_folder(backend) as folder:
+        log_path = os.path.join(folder, "cbc.log") if folder is not None else None
         solver = milp_solver(backend, remaining, log_path)
         started = time.monotonic()
         with quiet_stdout():

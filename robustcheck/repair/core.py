@@ -8,7 +8,7 @@ from dataclasses import replace
 from typing import Any
 
 from ..api import decide
-from ..engines.base import Deadline
+from ..engines.base import Deadline, check_time_limit
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
 from ..properties import LeaderProperty, PairProperty, Property, StrongRobust, make_property
@@ -190,8 +190,7 @@ def repair(
         raise InvalidParameter(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     if master not in MASTERS:
         raise InvalidParameter(f"unknown master {master!r}; choose one of {', '.join(MASTERS)}")
-    if time_limit is not None and not time_limit > 0:
-        raise InvalidParameter(f"the time limit must be positive, got {time_limit!r}")
+    time_limit = check_time_limit(time_limit, positive=True)
     prop = make_property(D, property, r=r, s=s, F=F, leaders=leaders)
     if isinstance(prop, PairProperty) and method in ("order", "greedy"):
         raise InvalidParameter(f"{property} repairs are exact (counterexample-guided search); method {method!r} "

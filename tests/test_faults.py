@@ -1,0 +1,228 @@
+"""Fault injection: killed parents and children, no temporary folder, a scheduler that never answers.
+
+Each test starts its own small driver process (``python -c``) with TMPDIR
+pointed at a folder of its own, learns its children's pids from files the
+children write into ``tmp_path``, injects the fault, and then checks the
+state: every child it started is gone, its TMPDIR is empty, and nothing was
+printed that should not be (issue 18, items 5, 7, 8 and 9).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import pytest
+from conftest import ROOT, random_digraph
+
+from robustcheck.engines import Deadline, Search, portfolio
+from robustcheck.errors import InvalidParameter
+
+pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="parent-death signals are Linux's")
+
+#: The racers of the drivers: each writes its pid into PIDS, then spins (100% CPU) forever.
+SPIN = """
+import os, sys, time
+PIDS = sys.argv[1]
+def spin(*args):
+    open(os.path.join(PIDS, str(os.getpid())), "w").close()
+    while True:
+        pass
+"""
+
+RACE_DRIVER = SPIN + """
+from robustcheck.engines import Deadline, portfolio
+try:
+    portfolio.race([portfolio.Racer("a", spin), portfolio.Racer("b", spin)], Deadline(None))
+except KeyboardInterrupt:
+    sys.exit(130)
+"""
+
+POOL_DRIVER = SPIN + """
+from robustcheck.executor import open_executor
+with open_executor(2) as pool:
+    for future in [pool.submit(spin) for _ in range(2)]:
+        future.result()
+"""
+
+
+def alive(pid: int) -> bool:
+    """Whether ``pid`` is a live process (a zombie, dead but not yet reaped, is not)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state not in ("Z", "X")
+
+
+def wait_for(condition, seconds: float) -> bool:
+    """Poll ``condition`` until it holds or ``seconds`` pass (a bound that only stops a hang)."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if condition():
+            return True
+        time.sleep(0.02)
+    return condition()
+
+
+def start_driver(script: str, tmp_path: Path, children: int) -> tuple[subprocess.Popen, list[int], Path]:
+    """The driver, its TMPDIR (empty) and the pids of its ``children`` once each is running."""
+    pids, tmpdir = tmp_path / "pids", tmp_path / "tmp"
+    pids.mkdir()
+    tmpdir.mkdir()
+    driver = subprocess.Popen([sys.executable, "-c", script, str(pids)], cwd=ROOT, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True, env={**os.environ, "TMPDIR": str(tmpdir)})
+    try:
+        assert wait_for(lambda: len(list(pids.iterdir())) >= children, 60), driver.stderr
+    except BaseException:
+        driver.kill()
+        driver.communicate()
+        raise
+    return driver, [int(p.name) for p in pids.iterdir()], tmpdir
+
+
+@pytest.mark.parametrize("script", (RACE_DRIVER, POOL_DRIVER), ids=("racers", "pool-workers"))
+@pytest.mark.parametrize("fault", (signal.SIGKILL, signal.SIGTERM, signal.SIGHUP), ids=("KILL", "TERM", "HUP"))
+def test_children_die_with_their_killed_parent(script, fault, tmp_path):
+    """Items 5 and 9: racers and pool workers die with their parent, however it dies, and leave no folder."""
+    driver, pids, tmpdir = start_driver(script, tmp_path, 2)
+    try:
+        assert all(alive(pid) for pid in pids)
+        driver.send_signal(fault)
+        driver.communicate(timeout=30)
+        assert wait_for(lambda: not any(alive(pid) for pid in pids), 2), [p for p in pids if alive(p)]
+        assert list(tmpdir.iterdir()) == []
+    finally:
+        for pid in pids:  # never leave a spinner behind, even when the test fails
+            if alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def test_ctrl_c_stops_the_racers_and_no_child_prints_a_traceback(tmp_path):
+    """Item 8: SIGINT is the parent's; the children ignore it from their first instruction and are stopped."""
+    driver, pids, tmpdir = start_driver(RACE_DRIVER, tmp_path, 2)
+    try:
+        driver.send_signal(signal.SIGINT)
+        _, err = driver.communicate(timeout=30)
+        assert driver.returncode == 130
+        assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+        assert not any(alive(pid) for pid in pids)
+        assert list(tmpdir.iterdir()) == []
+    finally:
+        for pid in pids:
+            if alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def suicide(dl: Deadline) -> Search:
+    os.kill(os.getpid(), signal.SIGKILL)
+    return Search("none")
+
+
+def answer(dl: Deadline) -> Search:
+    time.sleep(0.2)
+    return Search("violation", {"S1": {0}, "S2": {1}})
+
+
+def test_a_racer_killed_by_sigkill_loses_and_leaves_nothing(tmp_path, monkeypatch):
+    """kill -9 of a racer: the race reports its death and the other racer wins."""
+    if not portfolio.can_race():
+        pytest.skip("this process cannot start racers")
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    search, info = portfolio.race([portfolio.Racer("killed", suicide), portfolio.Racer("answer", answer)],
+                                  Deadline(60))
+    assert info["winner"] == "answer" and search.status == "violation"
+    assert "died" in info["racers"]["killed"]["error"]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_race_needs_no_temporary_folder(tmp_path, monkeypatch):
+    """Item 9: with no temporary folder at all, a raced question is still answered."""
+    if not (portfolio.can_race() and portfolio.pb_available()):
+        pytest.skip("no race here (one core, a daemon, or no pb extra)")
+    from robustcheck.api import verify
+
+    missing = tmp_path / "missing"
+    monkeypatch.setattr(tempfile, "tempdir", str(missing))  # what gettempdir() answers: a folder that is not there
+    monkeypatch.setenv("TMPDIR", str(missing))
+    monkeypatch.setattr(portfolio, "PROBE_S", 0.0)  # every question goes to a race
+    D = random_digraph(24, 0.5, 3)
+    result = verify(D, "r-robust", r=3, engine="portfolio")
+    assert result.stats["raced"] is True
+    assert result.verdict is verify(D, "r-robust", r=3, engine="pb").verdict
+    assert not missing.exists()
+
+
+@pytest.fixture
+def silent_scheduler():
+    """A local socket that accepts connections and never answers (a hung Dask scheduler)."""
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(8)
+    accepted: list[socket.socket] = []
+    stop = threading.Event()
+
+    def accept() -> None:
+        server.settimeout(0.1)
+        while not stop.is_set():
+            try:
+                accepted.append(server.accept()[0])
+            except OSError:
+                continue
+
+    thread = threading.Thread(target=accept, daemon=True)
+    thread.start()
+    yield f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    stop.set()
+    thread.join(5)
+    for conn in accepted:
+        conn.close()
+    server.close()
+
+
+def test_a_scheduler_that_never_answers_gives_an_error_within_the_deadline(silent_scheduler):
+    """Item 7: every Dask call runs under the deadline; a hung scheduler is a one-line error."""
+    pytest.importorskip("distributed")
+    if not portfolio.pb_available():
+        pytest.skip("the cube split needs the pb extra")
+    from robustcheck.engines import Parallel, cubes
+
+    D = random_digraph(12, 0.5, 1)
+    box: dict = {}
+
+    def run() -> None:
+        try:  # the cube split itself (verify's probe would answer this small question first)
+            cubes.solve_cubes(D, cubes.Question("r", 2), Deadline(1), parallel=Parallel(dask=silent_scheduler))
+        except Exception as error:
+            box["error"] = error
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    thread.join(30)  # only stops a hang: the state is what is asserted
+    assert not thread.is_alive(), "verify hung on a scheduler that never answers"
+    assert isinstance(box.get("error"), InvalidParameter)
+    assert "did not answer" in str(box["error"]) and "\n" not in str(box["error"])
+
+
+@pytest.mark.parametrize("address", ("bogus", "", "http://x", "tcp://host:99999"))
+def test_a_malformed_dask_address_is_a_one_line_error(address, tmp_path):
+    """Item 7: --dask bogus, '' and http://x are usage errors (exit 2, no traceback), in the API too."""
+    from robustcheck.api import verify
+
+    with pytest.raises(InvalidParameter, match="not a Dask scheduler address"):
+        verify(random_digraph(6, 0.5, 1), "r-robust", r=1, dask=address)
+    graph = tmp_path / "g.txt"
+    graph.write_text("a b\nb a\n")
+    done = subprocess.run([sys.executable, "-m", "robustcheck", "verify", str(graph), "--property", "r-robust",
+                           "-r", "1", "--dask", address], cwd=ROOT, capture_output=True, text=True, timeout=60,
+                          env={**os.environ, "TMPDIR": str(tmp_path)})
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "not a Dask scheduler address" in done.stderr and done.stdout == ""
+
