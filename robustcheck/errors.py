@@ -15,6 +15,7 @@ __all__ = [
     "EngineUnavailable",
     "InternalError",
     "OutputError",
+    "Interrupted",
 ]
 
 
@@ -56,3 +57,16 @@ class InternalError(RobustcheckError, RuntimeError):
 
     This is a bug in robustcheck, never a verdict about the user's graph.
     """
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C stopped an anytime computation (:func:`robustcheck.api.measure`).
+
+    A KeyboardInterrupt, so a caller that does not look for it still stops;
+    ``partial`` is what had been proved by then (a result marked
+    ``interrupted``), for a caller that wants to show it.
+    """
+
+    def __init__(self, partial: object) -> None:
+        super().__init__("interrupted")
+        self.partial = partial

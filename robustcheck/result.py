@@ -210,7 +210,8 @@ class Measurement:
     """The values ``robustcheck measure`` reports, each a :class:`Bound`.
 
     ``seconds`` is the wall time of the whole measurement and ``time_limit``
-    the limit it ran under (None: none), when known.
+    the limit it ran under (None: none), when known. ``interrupted``: Ctrl-C
+    stopped it, and the values are the bounds proved by then.
     """
 
     graph: Mapping[str, Any]
@@ -219,6 +220,7 @@ class Measurement:
     command: str | None = None
     seconds: float | None = None
     time_limit: float | None = None
+    interrupted: bool = False
 
     __bool__ = _no_bool
 
@@ -245,6 +247,8 @@ class Measurement:
             out["seconds"] = round(self.seconds, 6)
         if self.time_limit is not None:
             out["time_limit"] = self.time_limit
+        if self.interrupted:
+            out["interrupted"] = True
         if self.command is not None:
             out["command"] = self.command
         return out

@@ -555,7 +555,8 @@ def test_regress_records_a_file_with_a_huge_number_and_goes_on(cli, tmp_path):
 
 def test_ctrl_c_in_the_sat_solver_is_interrupted_exit_130(cli, monkeypatch):
     """python-sat's solvers report SIGINT as pysolvers.error("Caught keyboard interrupt"); the command
-    says 'interrupted', exits 130, and with --json prints an error object."""
+    says 'interrupted', exits 130, and with --json prints an error object; measure, an anytime command,
+    prints the bounds it proved by then, marked as interrupted (issue 18, item 8)."""
     import pysolvers
 
     import robustcheck.engines.solvers as solvers
@@ -567,7 +568,7 @@ def test_ctrl_c_in_the_sat_solver_is_interrupted_exit_130(cli, monkeypatch):
     res = cli("verify", EXAMPLE, "--property", "r-robust", "-r", "3", "--engine", "sat", "--json")
     assert res.code == 130 and res.json() == {"error": "interrupted", "exit": 130}
     res = cli("measure", EXAMPLE, "--engine", "sat")
-    assert res.code == 130 and "interrupted" in res.err and res.out == ""
+    assert res.code == 130 and "interrupted" in res.err and "interrupted" in res.out and "r " in res.out
 
 
 def test_a_real_sigint_stops_cadical(tmp_path):

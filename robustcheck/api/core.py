@@ -36,11 +36,12 @@ __all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for"]
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
 
-def _shrunk(D: Digraph, prop: Property, witness: Any) -> Any:
-    """A re-checked counterexample to ``prop`` no larger than ``witness`` (pairs only; others unchanged)."""
+def _shrunk(D: Digraph, prop: Property, witness: Any, deadline: Deadline | None = None) -> Any:
+    """A re-checked counterexample to ``prop`` no larger than ``witness`` (pairs only; others unchanged),
+    shrunk within ``deadline`` (not at all once it passed)."""
     if not isinstance(prop, PairProperty) or not witness or "S1" not in witness or "S2" not in witness:
         return witness
-    S1, S2 = shrink_pair(D, prop, witness["S1"], witness["S2"])
+    S1, S2 = shrink_pair(D, prop, witness["S1"], witness["S2"], deadline=deadline)
     smaller = {**witness, "S1": S1, "S2": S2}
     prop.check(D, "violation", smaller)
     return smaller
@@ -68,7 +69,7 @@ def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float |
     prop.check(D, search.status, search.witness)
     witness = search.witness
     if search.status == "violation" and shrink:
-        witness = _shrunk(D, prop, witness)
+        witness = _shrunk(D, prop, witness, deadline)
     return Result(
         property=prop.name,
         params=prop.params(D),
@@ -211,7 +212,7 @@ def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: D
         # The level above may exceed the range make_property allows; the definitions do not care.
         above = q.at(ext.upper + 1, **fixed)
         above.check(D, "violation", ext.witness)
-        found = _shrunk(D, above, ext.witness) if shrink else ext.witness
+        found = _shrunk(D, above, ext.witness, deadline) if shrink else ext.witness
         witness, witness_params = above.certificate(D, "violation", found), above.params(D)
     elif ext.lower == ext.upper and ext.upper < maximum:
         raise InternalError(f"engine {chosen.name} claimed {q.name} = {ext.upper} without a witness one level up")

@@ -112,9 +112,9 @@ import networkx as nx
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import PairCounts, robust_core, rs_pairs, shrink_pair
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
-from ..errors import InternalError, InvalidParameter
+from ..errors import InternalError, Interrupted, InvalidParameter
 from ..graph import Digraph, as_digraph
-from ..properties import Property, RRobust, RSRobust, StrongRobust, TLFRobust
+from ..properties import QUANTITIES, Property, RRobust, RSRobust, StrongRobust, TLFRobust
 from ..result import Bound, Measurement, Verdict
 from .core import decide, optimize_indices
 
@@ -393,6 +393,9 @@ class _Search:
         self.overrun = 0.0
         self.activity = ""
         self.snapshot: Callable[[], dict[str, Any]] = dict
+        #: Ctrl-C ended the search; the deadline of the final shrinking of the witnesses.
+        self.interrupted = False
+        self.finishing: Deadline | None = None
 
     def engine_of(self, name: str) -> str:
         """The engine that searched ``name``, or the one that would have (no search was needed)."""
@@ -766,6 +769,13 @@ def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
         A :class:`Budget` in place of ``time_limit`` (tests use one that
         counts calls).
 
+    Raises
+    ------
+    Interrupted
+        On Ctrl-C (a KeyboardInterrupt): its ``partial`` is the measurement
+        of the bounds proved by then, marked ``interrupted`` (witnesses
+        re-checked, not shrunk).
+
     Examples
     --------
     >>> import networkx as nx
@@ -797,25 +807,32 @@ def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
             assert L is not None
             workers[name] = _LeaderQuantity(search, name, L)
     search.snapshot = lambda: _snapshot(search, workers, wanted)
-    search.report("cheap bounds")
-
-    while not budget.expired():
-        calls = 0
-        for name, worker in workers.items():
-            # Readiness is checked at each turn: s*(r(D)) can start as soon as r(D) became exact.
-            if budget.expired() or not worker.ready() or worker.exact():
-                continue
-            remaining = budget.remaining()
-            later = list(workers)[list(workers).index(name):]
-            weights = [WEIGHTS[q] for q in later if workers[q].ready() and not workers[q].exact()]
-            share = None if remaining is None else remaining * WEIGHTS[name] / sum(weights)
-            calls += worker.run(share)
-        if calls == 0 or budget.remaining() is None:
-            break  # without a limit every quantity ran to the end in one round
+    try:
+        search.report("cheap bounds")
+        while not budget.expired():
+            calls = 0
+            for name, worker in workers.items():
+                # Readiness is checked at each turn: s*(r(D)) can start as soon as r(D) became exact.
+                if budget.expired() or not worker.ready() or worker.exact():
+                    continue
+                remaining = budget.remaining()
+                later = list(workers)[list(workers).index(name):]
+                weights = [WEIGHTS[q] for q in later if workers[q].ready() and not workers[q].exact()]
+                share = None if remaining is None else remaining * WEIGHTS[name] / sum(weights)
+                calls += worker.run(share)
+            if calls == 0 or budget.remaining() is None:
+                break  # without a limit every quantity ran to the end in one round
+    except KeyboardInterrupt:  # Ctrl-C: what the ledger proved so far is still proved
+        search.interrupted = True
+    # the witnesses are shrunk within the time left (not at all after Ctrl-C)
+    search.finishing = Deadline(0) if search.interrupted else budget.call(None)
     values = {name: _final(search, workers, name) for name in wanted}
     _leader_relations(D, values, L)
-    return Measurement(graph=D.summary(), values=values, leaders=D.label_list(L) if L is not None else None,
-                       seconds=budget.now(), time_limit=budget.limit)
+    result = Measurement(graph=D.summary(), values=values, leaders=D.label_list(L) if L is not None else None,
+                         seconds=budget.now(), time_limit=budget.limit, interrupted=search.interrupted)
+    if search.interrupted:
+        raise Interrupted(result)
+    return result
 
 
 def _snapshot(search: _Search, workers: dict[str, Any], wanted: Sequence[str]) -> dict[str, tuple[int, int]]:
@@ -839,14 +856,15 @@ def _snapshot(search: _Search, workers: dict[str, Any], wanted: Sequence[str]) -
     return out
 
 
-def _witness(D: Digraph, b: _Bounds, above: Property | None = None) -> tuple[Any, Any]:
-    """The smallest re-checked (shrunk) pair among those refuting the level above, by label."""
+def _witness(D: Digraph, b: _Bounds, above: Property | None = None,
+             deadline: Deadline | None = None) -> tuple[Any, Any]:
+    """The smallest re-checked pair (shrunk within ``deadline``) among those refuting the level above, by label."""
     above = above or b.above
     if above is None or not b.pairs:
         return None, None
     best = None
     for entry in b.pairs[:6]:
-        S1, S2 = shrink_pair(D, above, *entry.pair)
+        S1, S2 = shrink_pair(D, above, *entry.pair, deadline=deadline)
         if best is None or len(S1) + len(S2) < len(best[0]) + len(best[1]):
             best = (S1, S2)
     assert best is not None
@@ -859,7 +877,14 @@ def _final(search: _Search, workers: dict[str, Any], name: str) -> Bound:
     D, L = search.D, search.ledger
     if name in ("strong_r", "tlf_F"):
         bound = workers[name].bound
-        assert bound is not None
+        if bound is None:  # Ctrl-C came before it was searched: the bounds that hold by definition
+            assert search.interrupted
+            q = QUANTITIES[name]
+            low, high = q.minimum, q.maximum(D.n)
+            return _bound(name, low, high, None, None, search.engine, 0.0,
+                          {"lower": f"{name} >= {low} by definition",
+                           "upper": f"{name} <= {high}, the largest value it can take"},
+                          "interrupted: proved bounds only")
         return bound
     if name == "F_local":
         r = _r_bounds(L)
@@ -867,7 +892,7 @@ def _final(search: _Search, workers: dict[str, Any], name: str) -> Bound:
         how = f"F_local = ⌊(r(D)-1)/2⌋ ({_DEFS}, *Extremal values*, 3)"
         witness = params = None
         if r.pairs and D.n >= 2:
-            witness, params = _witness(D, r, RRobust(r=2 * high + 3))
+            witness, params = _witness(D, r, RRobust(r=2 * high + 3), search.finishing)
         return _bound("F_local", low, high, witness, params, search.engine_of("r"), 0.0,
                       {"lower": f"r(D) >= {r.lower}; {how}", "upper": f"r(D) <= {r.upper}; {how}"},
                       "from r(D): the largest F with D (2F+1)-robust")
@@ -879,8 +904,9 @@ def _final(search: _Search, workers: dict[str, Any], name: str) -> Bound:
         b = _f_total_bounds(L)
     if b.lower > b.upper:
         raise InternalError(f"measure proved contradictory bounds {b.lower} > {b.upper} on {name}")
-    witness, params = _witness(D, b)
-    note = None if b.lower == b.upper else "limit reached: proved bounds only"
+    witness, params = _witness(D, b, deadline=search.finishing)
+    note = None if b.lower == b.upper else \
+        "interrupted: proved bounds only" if search.interrupted else "limit reached: proved bounds only"
     if name == "s" and workers["s"].R() is None and b.lower != b.upper:
         note = "r(D) is not known exactly: these bounds hold for every value it can take"
     return _bound(name, b.lower, b.upper, witness, params, search.engine_of(name),

@@ -9,7 +9,8 @@ from typing import Any
 from ..api import measure
 from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
-from ..errors import InvalidParameter
+from ..errors import Interrupted, InvalidParameter
+from ..result import Measurement
 from ._common import about_file, add_graph_arguments, emit_json, load_from_args, stamp, time_limit
 from .progress import progress_for
 from .report import add_report_arguments, check_report_target, write_cli_report
@@ -58,14 +59,23 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
                 bar.update()
             bar.status(_bounds_text(state))
 
-        with about_file(loaded.path):
-            result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
-                             progress=shown)
+        try:
+            with about_file(loaded.path):
+                result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
+                                 progress=shown)
+        except Interrupted as stop:  # Ctrl-C: print what was proved, marked as interrupted
+            assert isinstance(stop.partial, Measurement)
+            result = stop.partial
     result = stamp(result, args, loaded, argv)
-    write_cli_report(args, result.to_dict(), D)
+    if result.interrupted:
+        print("robustcheck: interrupted; the bounds proved by then follow", file=sys.stderr)
+    else:  # an interrupted search has no report (it would read as the answer)
+        write_cli_report(args, result.to_dict(), D)
     if args.json:
         emit_json(result.to_dict())
     else:
         sys.stdout.write(format_measurement(result))
+    if result.interrupted:
+        return 130
     # 3, as for verify, when a limit left any value as bounds only.
     return 0 if all(b.exact for b in result.values.values()) else 3

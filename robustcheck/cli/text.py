@@ -142,6 +142,8 @@ def format_measurement(m: Measurement) -> str:
     timing = f"{m.seconds:.1f} s" if m.seconds is not None else "time not recorded"
     if m.time_limit is not None:
         timing += f" (time limit {m.time_limit:g} s)"
+    if m.interrupted:
+        timing += " (interrupted: the bounds proved by then)"
     exact = ", ".join(f"{name} {'yes' if b.exact else 'no'}" for name, b in m.values.items())
     lines.append(f"engine: {', '.join(engines) or '-'}; {timing}; exact: {exact}")
     for name, b in m.values.items():

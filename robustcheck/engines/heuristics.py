@@ -583,10 +583,11 @@ def rs_pairs(D: Digraph, r: int, starts: Iterable[Pair], deadline: Deadline | No
 
 # -- shrinking certificates --------------------------------------------------------------------
 
-def _shrink_reach(a: _Arrays, S: np.ndarray, limit: int) -> np.ndarray:
-    """Greedy removal keeping every member at most ``limit`` in-neighbours outside S."""
+def _shrink_reach(a: _Arrays, S: np.ndarray, limit: int, deadline: Deadline | None = None) -> np.ndarray:
+    """Greedy removal keeping every member at most ``limit`` in-neighbours outside S (each step keeps
+    that, so the set reached when the deadline passes is one too)."""
     S = S.copy()
-    while int(S.sum()) > 1:
+    while int(S.sum()) > 1 and not (deadline is not None and deadline.expired()):
         out = a.outside(S)
         members = np.flatnonzero(S)
         # Removing j adds M[i, j] to the count of every other member i.
@@ -602,10 +603,14 @@ def _shrink_reach(a: _Arrays, S: np.ndarray, limit: int) -> np.ndarray:
     return S
 
 
-def _grow(a: _Arrays, seed: int, allowed: np.ndarray, limit: int) -> np.ndarray | None:
-    """A set ⊆ allowed containing ``seed`` whose members have at most ``limit`` outside in-neighbours."""
+def _grow(a: _Arrays, seed: int, allowed: np.ndarray, limit: int,
+          deadline: Deadline | None = None) -> np.ndarray | None:
+    """A set ⊆ allowed containing ``seed`` whose members have at most ``limit`` outside in-neighbours
+    (None when there is none, or the deadline passed first)."""
     G = a.mask([seed])
     while True:
+        if deadline is not None and deadline.expired():
+            return None
         out = a.outside(G)
         deficient = G & (out > limit)
         if not deficient.any():
@@ -622,27 +627,30 @@ def _grow(a: _Arrays, seed: int, allowed: np.ndarray, limit: int) -> np.ndarray 
         G[cand[order[0]]] = True
 
 
-def _smallest_unreachable(a: _Arrays, S: np.ndarray, limit: int, seeds: int = 12) -> np.ndarray:
+def _smallest_unreachable(a: _Arrays, S: np.ndarray, limit: int, seeds: int = 12,
+                          deadline: Deadline | None = None) -> np.ndarray:
     """A small nonempty subset of S whose members all have at most ``limit`` in-neighbours outside it."""
-    best = _shrink_reach(a, S, limit)
+    best = _shrink_reach(a, S, limit, deadline)
     members = np.flatnonzero(S)
     for u in members[np.argsort(a.deg[members], kind="stable")][:seeds]:
-        if int(best.sum()) == 1:
+        if int(best.sum()) == 1 or (deadline is not None and deadline.expired()):
             break
-        grown = _grow(a, int(u), S, limit)
+        grown = _grow(a, int(u), S, limit, deadline)
         if grown is None:
             continue
-        grown = _shrink_reach(a, grown, limit)
+        grown = _shrink_reach(a, grown, limit, deadline)
         if int(grown.sum()) < int(best.sum()):
             best = grown
     return best
 
 
-def _shrink_rs(a: _Arrays, r: int, s: int, sets: list[np.ndarray], first: int) -> list[np.ndarray]:
-    """Greedy removal keeping both sets stuck and |X_S1^r| + |X_S2^r| <= s - 1, side ``first`` first."""
+def _shrink_rs(a: _Arrays, r: int, s: int, sets: list[np.ndarray], first: int,
+               deadline: Deadline | None = None) -> list[np.ndarray]:
+    """Greedy removal keeping both sets stuck and |X_S1^r| + |X_S2^r| <= s - 1, side ``first`` first
+    (each step keeps that, so the sets reached when the deadline passes are a counterexample too)."""
     sets = [S.copy() for S in sets]
     for k in (first, 1 - first):
-        while int(sets[k].sum()) > 1:
+        while int(sets[k].sum()) > 1 and not (deadline is not None and deadline.expired()):
             out_other = a.outside(sets[1 - k])
             x_other = int((sets[1 - k] & (out_other >= r)).sum())
             out = a.outside(sets[k])
@@ -658,8 +666,13 @@ def _shrink_rs(a: _Arrays, r: int, s: int, sets: list[np.ndarray], first: int) -
     return sets
 
 
-def shrink_pair(D: Digraph, prop: Property, S1: Iterable[int], S2: Iterable[int]) -> Pair:
+def shrink_pair(D: Digraph, prop: Property, S1: Iterable[int], S2: Iterable[int],
+                deadline: Deadline | None = None) -> Pair:
     """A counterexample to ``prop`` inside (S1, S2), with |S1| + |S2| no larger (smaller where it can).
+
+    Every step checks ``deadline``: when it passes, the smallest pair found
+    so far comes back (at worst (S1, S2) itself), and an expired deadline
+    skips the shrinking.
 
     ``prop`` is :class:`~robustcheck.properties.RRobust` or
     :class:`~robustcheck.properties.RSRobust` and (S1, S2) a counterexample
@@ -668,18 +681,19 @@ def shrink_pair(D: Digraph, prop: Property, S1: Iterable[int], S2: Iterable[int]
     same level (the caller re-checks it).
     """
     s1, s2 = frozenset(S1), frozenset(S2)
-    if not isinstance(prop, (RRobust, RSRobust)) or D.n > MAX_NODES or \
-            not prop.is_counterexample(D, {"S1": s1, "S2": s2}):
+    if not isinstance(prop, (RRobust, RSRobust)) or D.n > MAX_NODES or (deadline is not None and deadline.expired()) \
+            or not prop.is_counterexample(D, {"S1": s1, "S2": s2}):
         return s1, s2
     a = _arrays(D)
     m1, m2 = a.mask(s1), a.mask(s2)
     if isinstance(prop, RRobust):
-        new = (_as_set(_smallest_unreachable(a, m1, prop.r - 1)), _as_set(_smallest_unreachable(a, m2, prop.r - 1)))
+        new = (_as_set(_smallest_unreachable(a, m1, prop.r - 1, deadline=deadline)),
+               _as_set(_smallest_unreachable(a, m2, prop.r - 1, deadline=deadline)))
         candidates = [new]
     else:
         candidates = []
         for first in (0, 1):
-            t1, t2 = _shrink_rs(a, prop.r, prop.s, [m1, m2], first)
+            t1, t2 = _shrink_rs(a, prop.r, prop.s, [m1, m2], first, deadline)
             candidates.append((_as_set(t1), _as_set(t2)))
     best = (s1, s2)
     for pair in candidates:
