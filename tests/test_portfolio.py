@@ -86,7 +86,8 @@ def test_verdicts_and_values_match_exhaustive(forced, request):
 
 
 def test_the_result_names_the_winner_and_the_racers(raced):
-    D = random_digraph(12, 0.5, 3)
+    D = random_digraph(12, 0.5, 4)  # in-degrees >= 2: no linear-time answer (engines/linear.py), so a race
+    assert portfolio.linear.decide_pairs(D, 2) is None
     result = verify(D, "r-robust", r=2, engine="portfolio")
     assert result.engine in ("portfolio(pb)", "portfolio(sat)")
     assert result.stats["raced"] is True

@@ -32,6 +32,10 @@ as a Dask or multiprocessing pool worker, which may not start processes)
 the probe's engine simply continues in this process. Without Exact
 installed the portfolio is the SAT engine.
 
+Questions with a linear-time answer (1-robustness, r above ⌈n/2⌉, an
+in-degree below r) are answered by :mod:`robustcheck.engines.linear` before
+any model is built, so they never reach a solver, however large the graph.
+
 Optimisation
 ------------
 r(D): the best of the cheap pairs (a least in-degree node against the rest,
@@ -69,7 +73,7 @@ from ..executor import interrupts_blocked, start_child
 from ..graph import Digraph
 from ..properties import RRobust, RSRobust
 from ..theorems import recognise_circulant
-from . import define_engine, heuristics
+from . import define_engine, heuristics, linear
 from .base import Deadline, Extremum, Parallel, Search
 from .sat import pairs as sat_pairs
 
@@ -267,6 +271,9 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     """A pair in which neither set is (t+1)-reachable (a counterexample to (t+1)-robustness)?"""
     if D.n < 2 or t < 0:
         return Search("none", stats={"solver_calls": 0}, engine="portfolio")
+    quick = linear.decide_pairs(D, t + 1)
+    if quick is not None:  # a linear-time answer: no solver, no model (engines/linear.py)
+        return _answer(quick, "linear", {"solver_calls": 0})
     prop = RRobust(r=t + 1)
     if not pb_available():
         if parallel is not None and parallel.splits:
@@ -295,6 +302,9 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
         return Search("none", stats={"solver_calls": 0}, engine="portfolio")
     if s == 1:
         return _decide_level(D, r - 1, deadline, parallel)  # (r,1) is r (docs/definitions.md, *(r,s) versus r*, 1)
+    quick = linear.decide_pairs(D, r, s)
+    if quick is not None:
+        return _answer(quick, "linear", {"solver_calls": 0})
     prop = RSRobust(r=r, s=s)
     if parallel is not None and parallel.splits:
         if not pb_available():
