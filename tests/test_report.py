@@ -473,3 +473,20 @@ def test_undirected_edge_list_round_trips_through_report_and_replay(cli, tmp_pat
     replayed = cli("replay", saved, "--json")
     assert replayed.code == 0, replayed.err
     assert replayed.json()["replay"]["failure_shown"] is True
+
+
+def test_long_labels_and_titles_are_shortened_in_figures():
+    """Issue 18, item 12: every text drawn goes through figures._plain, which shortens it; a 1 MB label
+    is drawn as a few characters (matplotlib laid out all of them, for minutes)."""
+    from matplotlib.text import Text
+
+    from robustcheck.graph import Digraph
+    from robustcheck.report.figures import LABEL_CHARS, TITLE_CHARS
+
+    huge = "x" * 1_000_000
+    D = Digraph.from_edges([huge, "b", "c"], [(huge, "b"), ("b", "c"), ("c", huge)])
+    figure, _ = graph_figure(D, {"S1": [huge], "S2": ["b"]}, title="t" * 1_000_000)
+    drawn = [t.get_text() for t in figure.findobj(Text)]
+    assert max(len(text) for text in drawn) <= TITLE_CHARS
+    assert any(text.startswith("xxx") and text.endswith("…") and len(text) <= LABEL_CHARS for text in drawn)
+    assert any(text.startswith("ttt") and text.endswith("…") for text in drawn)

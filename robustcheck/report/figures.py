@@ -55,9 +55,22 @@ _RC: dict[str, Any] = {
 SET_ORDER = ("S1", "S2", "C", "S")
 
 
-def _plain(text: Any) -> str:
-    """Text drawn as it is: hidden characters made visible, and ``$`` never starting matplotlib's mathtext."""
-    return printable(text).replace("$", r"\$")
+#: The most characters of a node label drawn in a figure, and of a title; the report's tables hold the
+#: full text. matplotlib lays out every glyph of a text, so a 1 MB label took minutes to draw.
+LABEL_CHARS = 24
+TITLE_CHARS = 160
+
+
+def shorten(text: str, limit: int) -> str:
+    """``text`` cut to at most ``limit`` characters, the cut marked by a trailing ``…``."""
+    return text if len(text) <= limit else text[:max(0, limit - 1)] + "…"
+
+
+def _plain(text: Any, limit: int = TITLE_CHARS) -> str:
+    """Text drawn as it is: hidden characters made visible, ``$`` never starting matplotlib's mathtext,
+    and at most ``limit`` characters (:func:`shorten`), so no text from a file can stall the drawing."""
+    raw = text if isinstance(text, str) else printable(text)
+    return shorten(printable(shorten(raw, limit)), limit).replace("$", r"\$")
 
 
 def render(figure: Any) -> dict[str, bytes]:
@@ -236,7 +249,7 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
     if n <= 100:
         font = 9 if n <= 40 else 6
         for i in range(n):
-            ax.text(positions[i][0], positions[i][1], _plain(D.labels[i]), ha="center", va="center",
+            ax.text(positions[i][0], positions[i][1], _plain(D.labels[i], LABEL_CHARS), ha="center", va="center",
                     fontsize=font, zorder=4)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
@@ -415,7 +428,8 @@ def trajectory_figure(replay: Mapping[str, Any], sets: Mapping[str, Sequence[Has
         handles.append(Line2D([], [], color="#000000", linewidth=2.0, label="reference x_r"))
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
     # The attack's description can be long; the report's table holds it in full.
-    figure.suptitle(f"W-MSR replay with F = {replay.get('F', '?')}: every agent's value over time", fontsize=11)
+    figure.suptitle(_plain(f"W-MSR replay with F = {replay.get('F', '?')}: every agent's value over time"),
+                    fontsize=11)
     caption = ("values of every agent at each recorded step: normal agents solid (coloured by their certificate "
                "set), leaders dashed green, misbehaving agents dotted red, the reference x_r solid black.")
     return figure, caption
