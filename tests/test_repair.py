@@ -597,3 +597,24 @@ def test_every_repair_result_passes_the_saved_result_schema(name, params):
         assessment = resultfile.assess(data, D)
         assert assessment.of("before") is not None
         assert (assessment.of("after") is not None) == (data["after"] is not None)
+
+
+def test_too_many_candidate_arcs_are_refused_before_any_work(monkeypatch):
+    """Issue 18, item 11: with every missing arc a candidate, a repair that would list more than
+    MAX_LISTED_ARCS of them is refused (one line) before it decides anything or lists any arc;
+    naming the candidates lifts it."""
+    from robustcheck.errors import EngineUnavailable
+    from robustcheck.graph import Digraph
+    from robustcheck.repair import core as repair_core
+    from robustcheck.repair import problem as repair_problem
+
+    star = Digraph.from_edges(range(8), [(0, i) for i in range(1, 8)] + [(i, 0) for i in range(1, 8)])
+    monkeypatch.setattr(repair_problem, "MAX_LISTED_ARCS", 20)  # the star misses 42 arcs
+    real_decide = repair_core.decide
+    monkeypatch.setattr(repair_core, "decide", lambda *a, **k: pytest.fail("decided before refusing"))
+    with pytest.raises(EngineUnavailable, match="42 arcs not in the graph") as caught:
+        repair(star, "r-robust", r=2)
+    assert "\n" not in str(caught.value)
+    monkeypatch.setattr(repair_core, "decide", real_decide)
+    fix = repair(star, "r-robust", r=2, candidates=[(i, i % 7 + 1) for i in range(1, 8)])
+    assert fix.status == "optimal" and fix.cost == 7

@@ -213,6 +213,8 @@ def repair(
     if path:
         candidate_info["file"] = path
     stats: dict[str, Any] = {}
+    if isinstance(prop, PairProperty):
+        problem.check_listable()  # the pair repair lists every candidate arc: refuse too many before any work
 
     before = decide(D, prop, engine=_decide_engine(D, prop), time_limit=deadline.remaining())
     stats["before seconds"] = round(before.seconds, 3)

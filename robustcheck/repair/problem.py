@@ -16,13 +16,17 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Mapping
 
-from ..errors import InvalidParameter
+from ..errors import EngineUnavailable, InvalidParameter
 from ..graph import Digraph
 
-__all__ = ["Arc", "Problem", "with_arcs"]
+__all__ = ["Arc", "Problem", "with_arcs", "MAX_LISTED_ARCS"]
 
 #: An arc by index: (j, i) is j -> i.
 Arc = tuple[int, int]
+
+#: The most candidate arcs a repair lists (each one a Python tuple, a cost and a solver variable:
+#: about 1 KB in all, so some 2 GB here). Beyond it :attr:`Problem.arcs` refuses before listing any.
+MAX_LISTED_ARCS = 2_000_000
 
 
 def with_arcs(D: Digraph, arcs: Iterable[Arc]) -> Digraph:
@@ -82,9 +86,31 @@ class Problem:
         self.integral = all(float(c).is_integer() for c in values)
 
     @property
+    def count(self) -> int:
+        """How many candidate arcs there are (counted, not listed)."""
+        if self._arcs is not None:
+            return len(self._arcs)
+        return self.n * (self.n - 1) - sum(len(s) for s in self.base)
+
+    def check_listable(self) -> None:
+        """Refuse, before any work, a repair that would list more than :data:`MAX_LISTED_ARCS` arcs.
+
+        Raises
+        ------
+        EngineUnavailable
+            When every arc not in D is a candidate and there are too many.
+        """
+        if self._arcs is None and self.count > MAX_LISTED_ARCS:
+            raise EngineUnavailable(f"this repair would consider all {self.count:,} arcs not in the graph, more "
+                                    f"than the {MAX_LISTED_ARCS:,} it can list in bounded memory: name the "
+                                    "candidate arcs that may be added")
+
+    @property
     def arcs(self) -> list[Arc]:
-        """Every candidate arc; with every arc allowed this lists all n(n-1) - m of them."""
+        """Every candidate arc; with every arc allowed this lists all n(n-1) - m of them
+        (:meth:`check_listable` first)."""
         if self._arcs is None:
+            self.check_listable()
             n, base = self.n, self.base
             self._arcs = [(j, i) for i in range(n) for j in range(n) if j != i and j not in base[i]]
         return self._arcs
