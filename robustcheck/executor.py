@@ -151,6 +151,11 @@ def open_executor(workers: int | None = None, dask: str | None = None,
     pool: Executor = ThreadPoolExecutor(1) if count == 1 else _Pool(count)
     try:
         yield pool
+    except BaseException:
+        # Ctrl-C or an error: the workers ignore SIGINT, so stop them rather than wait for their tasks
+        if isinstance(pool, _Pool):
+            pool.stop_workers()
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
@@ -251,6 +256,12 @@ class _Pool(ProcessPoolExecutor):
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
         with interrupts_blocked():
             return super().submit(fn, *args, **kwargs)
+
+    def stop_workers(self) -> None:
+        """SIGKILL every worker (their running tasks are abandoned; shutdown then reaps them)."""
+        for process in list((getattr(self, "_processes", None) or {}).values()):
+            if process.is_alive():
+                process.kill()
 
 
 def run_tasks(executor: Executor, function: Callable[..., Any], tasks: Sequence[tuple],

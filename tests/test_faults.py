@@ -47,9 +47,12 @@ except KeyboardInterrupt:
 
 POOL_DRIVER = SPIN + """
 from robustcheck.executor import open_executor
-with open_executor(2) as pool:
-    for future in [pool.submit(spin) for _ in range(2)]:
-        future.result()
+try:
+    with open_executor(2) as pool:
+        for future in [pool.submit(spin) for _ in range(2)]:
+            future.result()
+except KeyboardInterrupt:
+    sys.exit(130)
 """
 
 
@@ -88,6 +91,16 @@ def start_driver(script: str, tmp_path: Path, children: int) -> tuple[subprocess
     return driver, [int(p.name) for p in pids.iterdir()], tmpdir
 
 
+def cleanup(driver: subprocess.Popen, pids: list[int]) -> None:
+    """Never leave the driver or a spinner behind, even when a test fails."""
+    if driver.poll() is None:
+        driver.kill()
+        driver.communicate()
+    for pid in pids:
+        if alive(pid):
+            os.kill(pid, signal.SIGKILL)
+
+
 @pytest.mark.parametrize("script", (RACE_DRIVER, POOL_DRIVER), ids=("racers", "pool-workers"))
 @pytest.mark.parametrize("fault", (signal.SIGKILL, signal.SIGTERM, signal.SIGHUP), ids=("KILL", "TERM", "HUP"))
 def test_children_die_with_their_killed_parent(script, fault, tmp_path):
@@ -100,14 +113,14 @@ def test_children_die_with_their_killed_parent(script, fault, tmp_path):
         assert wait_for(lambda: not any(alive(pid) for pid in pids), 2), [p for p in pids if alive(p)]
         assert list(tmpdir.iterdir()) == []
     finally:
-        for pid in pids:  # never leave a spinner behind, even when the test fails
-            if alive(pid):
-                os.kill(pid, signal.SIGKILL)
+        cleanup(driver, pids)
 
 
-def test_ctrl_c_stops_the_racers_and_no_child_prints_a_traceback(tmp_path):
-    """Item 8: SIGINT is the parent's; the children ignore it from their first instruction and are stopped."""
-    driver, pids, tmpdir = start_driver(RACE_DRIVER, tmp_path, 2)
+@pytest.mark.parametrize("script", (RACE_DRIVER, POOL_DRIVER), ids=("racers", "pool-workers"))
+def test_ctrl_c_stops_the_children_and_no_child_prints_a_traceback(script, tmp_path):
+    """Item 8: SIGINT is the parent's; the children ignore it from their first instruction, and the parent
+    stops them (the pool's workers too, though their tasks never end)."""
+    driver, pids, tmpdir = start_driver(script, tmp_path, 2)
     try:
         driver.send_signal(signal.SIGINT)
         _, err = driver.communicate(timeout=30)
@@ -116,9 +129,7 @@ def test_ctrl_c_stops_the_racers_and_no_child_prints_a_traceback(tmp_path):
         assert not any(alive(pid) for pid in pids)
         assert list(tmpdir.iterdir()) == []
     finally:
-        for pid in pids:
-            if alive(pid):
-                os.kill(pid, signal.SIGKILL)
+        cleanup(driver, pids)
 
 
 def suicide(dl: Deadline) -> Search:
