@@ -9,6 +9,7 @@ printed that should not be (issue 18, items 5, 7, 8 and 9).
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import socket
@@ -220,6 +221,59 @@ def test_a_scheduler_that_never_answers_gives_an_error_within_the_deadline(silen
     assert not thread.is_alive(), "verify hung on a scheduler that never answers"
     assert isinstance(box.get("error"), InvalidParameter)
     assert "did not answer" in str(box["error"]) and "\n" not in str(box["error"])
+
+
+DASK_DRIVER = """
+import json, os, signal, sys
+from pathlib import Path
+OUT = Path(sys.argv[1])
+
+def killer(D, question, opts, cube, limit):
+    # a cube task whose first call anywhere SIGKILLs its own worker process; the others solve the cube
+    from robustcheck.engines.cubes import run_cube
+    (OUT / "pids" / str(os.getpid())).touch()
+    try:
+        os.close(os.open(str(OUT / "killed"), os.O_CREAT | os.O_EXCL))
+    except FileExistsError:
+        return run_cube(D, question, opts, cube, limit)
+    os.kill(os.getpid(), signal.SIGKILL)
+
+if __name__ == "__main__":
+    from distributed import LocalCluster
+    sys.path.insert(0, "tests")
+    from conftest import random_digraph
+    from robustcheck.engines import Deadline, Parallel, cubes
+    from robustcheck.engines.pb import decide_level
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
+        D = random_digraph(14, 0.5, 2)
+        got = cubes.solve_cubes(D, cubes.Question("r", 2), Deadline(120),
+                                parallel=Parallel(dask=cluster.scheduler_address), task=killer)
+        want = decide_level(D, 2, Deadline(None))
+        print(json.dumps({"got": got.status, "want": want.status}))
+"""
+
+
+@pytest.mark.slow
+def test_a_dask_worker_killed_by_sigkill_is_replaced_and_the_answer_stands(tmp_path):
+    """kill -9 of a Dask worker mid-task: the cluster retries the cube, the answer is the in-process one,
+    and once the run ends no worker process and nothing in TMPDIR is left."""
+    pytest.importorskip("distributed")
+    if not portfolio.pb_available():
+        pytest.skip("the cube split needs the pb extra")
+    (tmp_path / "pids").mkdir()
+    tmpdir, scratch = tmp_path / "tmp", tmp_path / "dask"
+    tmpdir.mkdir()
+    env = {**os.environ, "TMPDIR": str(tmpdir), "DASK_TEMPORARY_DIRECTORY": str(scratch)}
+    done = subprocess.run([sys.executable, "-c", DASK_DRIVER, str(tmp_path)], cwd=ROOT, capture_output=True,
+                          text=True, timeout=240, env=env)
+    assert done.returncode == 0, done.stderr[-2000:]
+    answer = json.loads(done.stdout.strip().splitlines()[-1])
+    assert answer["got"] == answer["want"]
+    assert (tmp_path / "killed").exists()  # the fault really happened
+    pids = [int(p.name) for p in (tmp_path / "pids").iterdir()]
+    assert len(pids) >= 2  # the killed worker, and the ones that solved the cubes
+    assert wait_for(lambda: not any(alive(pid) for pid in pids), 5), [p for p in pids if alive(p)]
+    assert list(tmpdir.iterdir()) == []
 
 
 @pytest.mark.parametrize("address", ("bogus", "", "http://x", "tcp://host:99999"))
