@@ -1,4 +1,4 @@
-"""Fault injection: killed parents and children, no temporary folder, a scheduler that never answers.
+"""Fault injection: killed parents, racers and Dask workers, no temporary folder, a silent scheduler.
 
 Each test starts its own small driver process (``python -c``) with TMPDIR
 pointed at a folder of its own, learns its children's pids from files the
