@@ -102,3 +102,23 @@ def test_the_command_line_caps_workers_and_says_so(tmp_path, capsys):
     with pytest.raises(SystemExit) as caught:
         main(["verify", str(graph), "--property", "r-robust", "-r", "1", "--workers", "0"])
     assert caught.value.code == 2
+
+
+def test_report_reprove_time_limit_inf_is_no_limit_not_the_default(tmp_path, capsys, monkeypatch):
+    """--time-limit inf is None (no limit); report must not mistake it for 'not given' (60 s)."""
+    from robustcheck import resultfile
+
+    graph = tmp_path / "g.txt"
+    graph.write_text("a b\nb a\n")
+    assert main(["verify", str(graph), "--property", "r-robust", "-r", "1", "--json"]) == 0
+    (tmp_path / "result.json").write_text(capsys.readouterr().out)
+    seen = []
+    real = resultfile.reprove
+    monkeypatch.setattr(resultfile, "reprove", lambda *a, **k: seen.append(k["time_limit"]) or real(*a, **k))
+    for text in ("inf", "5"):
+        out = tmp_path / f"report-{text}"
+        assert main(["report", str(tmp_path / "result.json"), "--reprove", "--time-limit", text, "--out", str(out)]) == 0
+    assert main(["report", str(tmp_path / "result.json"), "--reprove", "--out", str(tmp_path / "default")]) == 0
+    from robustcheck.cli.report import REPROVE_TIME_LIMIT
+
+    assert seen == [None, 5.0, REPROVE_TIME_LIMIT]

@@ -12,6 +12,10 @@ from ._common import printable, time_limit, warn
 __all__ = ["add_parser", "run", "add_report_arguments", "check_report_target", "write_cli_report"]
 
 
+#: --time-limit's default: not given (None would mean "no limit").
+NOT_GIVEN = object()
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     from ..engines import ENGINE_NAMES
     from ..io import FORMATS
@@ -36,9 +40,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--reprove", action="store_true",
                    help="decide again, with an engine, what the result claims without a certificate (a 'holds', "
                         "each measured value's lower bound); a claim the engine refutes is an error (exit 2)")
-    p.add_argument("--time-limit", type=time_limit, metavar="SECONDS",
+    p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", default=NOT_GIVEN,
                    help=f"with --reprove: the time all the decisions may take together (default "
-                        f"{REPROVE_TIME_LIMIT:g} s); what is not decided by then stays 'claimed'")
+                        f"{REPROVE_TIME_LIMIT:g} s; 'inf': none); what is not decided by then stays 'claimed'")
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES),
                    help="with --reprove: the engine that decides (default: auto)")
 
@@ -95,7 +99,7 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     from ..report.render import check_target
     from ..resultfile import STATUS_TEXT, assess, load_result, load_result_graph, reprove
 
-    if not args.reprove and args.time_limit is not None:
+    if not args.reprove and args.time_limit is not NOT_GIVEN:
         raise InvalidParameter("--time-limit applies only with --reprove")
     data = load_result(args.result)
     source = "<stdin>" if args.result == "-" else args.result
@@ -104,7 +108,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     check_target(args.out, args.force)  # before a re-proof that may take a while
     assessment = assess(data, D)
     if args.reprove:
-        limit = args.time_limit if args.time_limit is not None else REPROVE_TIME_LIMIT
+        # --time-limit inf (or anything past MAX_TIME_LIMIT_S) is None: no limit, not the default
+        limit = REPROVE_TIME_LIMIT if args.time_limit is NOT_GIVEN else args.time_limit
         assessment = reprove(data, D, assessment, time_limit=limit, engine=args.engine)
     files = write_report(data, args.out, D, force=args.force, assessment=assessment, proved=False)
     for claim in assessment.unproved:
