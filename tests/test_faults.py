@@ -211,7 +211,7 @@ def test_a_scheduler_that_never_answers_gives_an_error_within_the_deadline(silen
 
     def run() -> None:
         try:  # the cube split itself (verify's probe would answer this small question first)
-            cubes.solve_cubes(D, cubes.Question("r", 2), Deadline(1), parallel=Parallel(dask=silent_scheduler))
+            cubes.solve_cubes(D, cubes.Question("r", 2), Deadline(0.5), parallel=Parallel(dask=silent_scheduler))
         except Exception as error:
             box["error"] = error
 
