@@ -291,3 +291,34 @@ def test_a_malformed_dask_address_is_a_one_line_error(address, tmp_path):
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert "not a Dask scheduler address" in done.stderr and done.stdout == ""
 
+
+
+def sleeper(dl: Deadline) -> Search:
+    time.sleep(60)
+    return Search("none")
+
+
+def test_a_ctrl_c_delivered_as_the_fork_ends_still_stops_the_racer(monkeypatch):
+    """SIGINT is blocked across each fork; a Ctrl-C that came meanwhile arrives as the block ends, after
+    the child exists. The race must stop that child too (it is registered before it is started)."""
+    if not portfolio.can_race():
+        pytest.skip("this process cannot start racers")
+    from contextlib import contextmanager
+
+    @contextmanager
+    def interrupt_at_the_end():
+        yield
+        raise KeyboardInterrupt
+
+    started: list = []
+    real_start = portfolio.multiprocessing.get_context("fork").Process.start
+
+    def start(self):
+        real_start(self)
+        started.append(self.pid)
+
+    monkeypatch.setattr(portfolio, "interrupts_blocked", interrupt_at_the_end)
+    monkeypatch.setattr(portfolio.multiprocessing.get_context("fork").Process, "start", start)
+    with pytest.raises(KeyboardInterrupt):
+        portfolio.race([portfolio.Racer("a", sleeper), portfolio.Racer("b", sleeper)], Deadline(60))
+    assert len(started) == 1 and not alive(started[0])

@@ -159,6 +159,7 @@ def _child(conn: Any, racer: Racer, deadline: Deadline, parent: int) -> None:
 
 
 def _stop(processes: Sequence[Any], grace_s: float) -> None:
+    processes = [process for process in processes if process.pid is not None]  # the ones started
     for process in processes:
         if process.is_alive():
             process.terminate()
@@ -197,15 +198,12 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
             reader, writer = context.Pipe(duplex=False)
             process = context.Process(target=_child, args=(writer, racer, deadline, os.getpid()),
                                       name=f"robustcheck-{racer.name}", daemon=True)
+            readers[reader] = (racer, process)  # before start: a Ctrl-C delivered as the block ends still stops it
             try:
                 with interrupts_blocked():
                     process.start()
-            except BaseException:
-                reader.close()
-                raise
             finally:
                 writer.close()
-            readers[reader] = (racer, process)
         pending = dict(readers)
         readers_of = {id(reader): reader for reader in readers}  # wait() returns them untyped
         errors = []
