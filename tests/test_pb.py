@@ -178,3 +178,49 @@ def test_exact_leaves_pythons_signal_handlers_in_place():
     done = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert done.stdout.split() == ["KeyboardInterrupt"], done.stdout + done.stderr
     assert done.returncode == -signal.SIGTERM
+
+
+def test_the_linear_first_symmetry_break_gives_the_same_answers(monkeypatch):
+    """Issue 18, item 11: above FIRST_DIRECT_MAX_NODES the 'first' symmetry break goes through prefix
+    variables (linear in n, not n^2/2 terms); forced on small graphs, every verdict and value agrees with
+    the exhaustive engine and every counterexample re-checks."""
+    from robustcheck.api import optimize, verify
+    from robustcheck.engines import pb
+
+    monkeypatch.setattr(pb, "FIRST_DIRECT_MAX_NODES", 0)
+    for n, p, seed in random_cases(30, 9, seed=23, n_min=2):
+        D = random_digraph(n, p, seed)
+        want = optimize(D, "r", engine="exhaustive")
+        got = optimize(D, "r", engine="pb")
+        assert (got.lower, got.upper) == (want.lower, want.upper)
+        if got.witness:
+            assert recheck(D, got.witness, got.upper + 1)
+        for r in (max(1, want.lower), want.lower + 1):
+            for s in (1, 2):
+                assert verify(D, "rs-robust", r=r, s=s, engine="pb").verdict is \
+                    verify(D, "rs-robust", r=r, s=s, engine="exhaustive").verdict
+    terms = {"n": 0}
+    for name in ("at_least", "at_most"):
+        real = getattr(pb._Model, name)
+        monkeypatch.setattr(pb._Model, name, lambda self, t, b, real=real: (terms.__setitem__("n", terms["n"] + len(t)),
+                                                                              real(self, t, b))[1])
+    D = random_digraph(300, 0.02, 1)
+    model = pb.PairModel(D, 1)
+    linear_terms = terms["n"]
+    assert "first" in model.wlog and linear_terms <= 12 * D.n + 4 * D.arc_count  # linear in the graph's size
+    monkeypatch.setattr(pb, "FIRST_DIRECT_MAX_NODES", 10**6)
+    terms["n"] = 0
+    pb.PairModel(D, 1)
+    assert terms["n"] > D.n * (D.n - 1) // 2 > linear_terms  # the direct break alone has n(n-1)/2 terms
+
+
+def test_a_large_sparse_graph_builds_a_linear_model():
+    """10^4 nodes of an undirected cycle at r = 2: the pb model has O(n) constraints and answers."""
+    from robustcheck.api import verify
+    from robustcheck.graph import Digraph
+
+    n = 10_000
+    cycle = Digraph.from_index_arcs(range(n), list(range(n)) + [(i + 1) % n for i in range(n)],
+                                    [(i + 1) % n for i in range(n)] + list(range(n)))
+    result = verify(cycle, "r-robust", r=2, engine="pb", time_limit=60)
+    assert result.verdict.name == "FAILS" and result.stats["constraints"] < 10 * n

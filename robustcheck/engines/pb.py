@@ -109,6 +109,10 @@ CUBE_MIN_NODES = 30
 PROBE_S = 0.5  # the default of Options.probe_s
 #: Prefix length of the cubes (3: 9 cubes on a circulant, about n cubes otherwise).
 CUBE_PREFIX = 3
+#: Above this many nodes the "first" symmetry break y_i <= sum_{j<i} x_j (n^2/2 terms in all: 5*10^9
+#: at n = 10^5) is written through prefix variables p_i (p_i <= p_{i-1} + x_{i-1}, y_i <= p_i: 2n
+#: constraints of at most 3 terms), so the model is linear in the size of the graph.
+FIRST_DIRECT_MAX_NODES = 2000
 
 Pair = tuple[frozenset[int], frozenset[int]]
 
@@ -206,9 +210,21 @@ class _Model:
             self.at_most([(1, self.X[i]), (1, self.Y[i])], 1)
         self.at_least([(1, v) for v in self.X], 1)
         self.at_least([(1, v) for v in self.Y], 1)
-        if opts.sym == "first":
+        if opts.sym == "first" and n <= FIRST_DIRECT_MAX_NODES:
             for i in range(1, n):  # y_i <= sum_{j<i} x_j (and y_0 = 0)
                 self.at_least([(1, self.X[j]) for j in range(i)] + [(-1, self.Y[i])], 0)
+            self.at_most([(1, self.Y[0])], 0)
+            self.wlog.append("first")
+        elif opts.sym == "first":
+            # The same restriction, linear in n: p_i <= x_0 + ... + x_{i-1} by induction
+            # (p_1 <= x_0, p_i <= p_{i-1} + x_{i-1}), and y_i <= p_i; any pair meeting
+            # y_i <= sum_{j<i} x_j meets it with p_i = min(1, sum_{j<i} x_j).
+            P = [""] + [f"p{i}" for i in range(1, n)]
+            for name in P[1:]:
+                self.solver.addVariable(name)
+            for i in range(1, n):
+                self.at_most([(1, P[i]), (-1, self.X[i - 1])] + ([(-1, P[i - 1])] if i > 1 else []), 0)
+                self.at_least([(1, P[i]), (-1, self.Y[i])], 0)
             self.at_most([(1, self.Y[0])], 0)
             self.wlog.append("first")
         elif opts.sym == "size":
