@@ -7,6 +7,13 @@ cluster through ``Client.get_executor()``, which is a
 Task functions must be importable module-level functions (the workers
 import them), and their arguments and results plain picklable data.
 
+Every child process robustcheck starts, here or in the portfolio's race,
+dies with its parent (:func:`die_with_parent`) and ignores Ctrl-C
+(:func:`quiet_interrupts`, with SIGINT blocked across the fork by
+:func:`interrupts_blocked`); the pool's workers are at most the cores there
+are (:func:`worker_count`), and a Dask scheduler is reached within a timeout
+even when it accepts connections and never answers (:func:`connect_dask`).
+
 It lives in the lowest layer (it needs nothing but :mod:`robustcheck.errors`)
 so that both the catalogue (``regress``, ``sweep``) and the engines (the cube
 split of :mod:`robustcheck.engines.cubes`) use the same one;
