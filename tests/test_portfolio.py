@@ -10,10 +10,8 @@ leaves no child process and no temporary file, and a time limit gives
 
 from __future__ import annotations
 
-import os
 import signal
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -82,7 +80,8 @@ def test_verdicts_and_values_match_exhaustive(forced, request):
 
 
 def test_the_result_names_the_winner_and_the_racers(raced):
-    D = random_digraph(12, 0.5, 3)
+    D = random_digraph(12, 0.5, 4)  # in-degrees >= 2: no linear-time answer (engines/linear.py), so a race
+    assert portfolio.linear.decide_pairs(D, 2) is None
     result = verify(D, "r-robust", r=2, engine="portfolio")
     assert result.engine in ("portfolio(pb)", "portfolio(sat)")
     assert result.stats["raced"] is True
@@ -125,10 +124,8 @@ def sleeper(dl: Deadline) -> Search:
 
 
 def stubborn(dl: Deadline) -> Search:
-    """Ignores SIGTERM, writes a temporary file, and sleeps."""
+    """Ignores SIGTERM and sleeps."""
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    handle, _ = tempfile.mkstemp(prefix="stubborn-")
-    os.close(handle)
     time.sleep(60)
     _finished("stubborn")
     return Search("none")
@@ -158,8 +155,7 @@ def test_first_answer_wins_and_losers_are_stopped(can_race, own_temp_root, marks
     assert search.status == "none" and search.stats["who"] == "quick"
     assert info["winner"] == "quick"
     # The sleepers were stopped, not waited for: neither sent an answer, and the autouse fixture finds
-    # no child left. This test's own temporary root is empty again: the stubborn racer's temporary file
-    # went with its folder.
+    # no child left. This test's own temporary root is empty: the race makes no temporary files or folders.
     assert set(info["racers"]) == {"quick"}
     assert list(marks.iterdir()) == []
     assert list(own_temp_root.iterdir()) == []

@@ -950,3 +950,22 @@ def test_new_leaders_and_tiny_arc_costs_are_scaled_together(index):
                  candidates={(D.labels[j], D.labels[i]): w for (j, i), w in zip(cands, weights)})
     assert best is not None and fix.status == "optimal"
     assert fix.cost == pytest.approx(best, rel=1e-9, abs=0) and fix.lower == fix.cost
+def test_too_many_candidate_arcs_are_refused_before_any_work(monkeypatch):
+    """Issue 18, item 11: with every missing arc a candidate, a repair that would list more than
+    MAX_LISTED_ARCS of them is refused (one line) before it decides anything or lists any arc;
+    naming the candidates lifts it."""
+    from robustcheck.errors import EngineUnavailable
+    from robustcheck.graph import Digraph
+    from robustcheck.repair import core as repair_core
+    from robustcheck.repair import problem as repair_problem
+
+    star = Digraph.from_edges(range(8), [(0, i) for i in range(1, 8)] + [(i, 0) for i in range(1, 8)])
+    monkeypatch.setattr(repair_problem, "MAX_LISTED_ARCS", 20)  # the star misses 42 arcs
+    real_decide = repair_core.decide
+    monkeypatch.setattr(repair_core, "decide", lambda *a, **k: pytest.fail("decided before refusing"))
+    with pytest.raises(EngineUnavailable, match="42 arcs not in the graph") as caught:
+        repair(star, "r-robust", r=2)
+    assert "\n" not in str(caught.value)
+    monkeypatch.setattr(repair_core, "decide", real_decide)
+    fix = repair(star, "r-robust", r=2, candidates=[(i, i % 7 + 1) for i in range(1, 8)])
+    assert fix.status == "optimal" and fix.cost == 7

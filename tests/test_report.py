@@ -517,3 +517,18 @@ def test_neighbour_cells_are_sets(tmp_path):
     assert ("1", "{2}") in cells and ("0", "{}") in cells and ("2", "{1}") in cells, cells
     markdown = files["report.md"].decode()
     assert "| 0 | \\{\\} | 0 < 2 |" in markdown or "| 0 | {} | 0 < 2 |" in markdown
+def test_long_labels_and_titles_are_shortened_in_figures():
+    """Issue 18, item 12: every text drawn goes through figures._plain, which shortens it; a 1 MB label
+    is drawn as a few characters (matplotlib laid out all of them, for minutes)."""
+    from matplotlib.text import Text
+
+    from robustcheck.graph import Digraph
+    from robustcheck.report.figures import LABEL_CHARS, TITLE_CHARS
+
+    huge = "x" * 1_000_000
+    D = Digraph.from_edges([huge, "b", "c"], [(huge, "b"), ("b", "c"), ("c", huge)])
+    figure, _ = graph_figure(D, {"S1": [huge], "S2": ["b"]}, title="t" * 1_000_000)
+    drawn = [t.get_text() for t in figure.findobj(Text)]
+    assert max(len(text) for text in drawn) <= TITLE_CHARS
+    assert any(text.startswith("xxx") and text.endswith("…") and len(text) <= LABEL_CHARS for text in drawn)
+    assert any(text.startswith("ttt") and text.endswith("…") for text in drawn)

@@ -29,7 +29,7 @@ from typing import Any
 
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
-from ..errors import EngineUnavailable, InternalError, InvalidParameter, brief
+from ..errors import EngineUnavailable, InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Measurement, Result, Verdict
@@ -40,11 +40,12 @@ __all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
 
 
-def _shrunk(D: Digraph, prop: Property, witness: Any) -> Any:
-    """A re-checked counterexample to ``prop`` no larger than ``witness`` (pairs only; others unchanged)."""
+def _shrunk(D: Digraph, prop: Property, witness: Any, deadline: Deadline | None = None) -> Any:
+    """A re-checked counterexample to ``prop`` no larger than ``witness`` (pairs only; others unchanged),
+    shrunk within ``deadline`` (not at all once it passed)."""
     if not isinstance(prop, PairProperty) or not witness or "S1" not in witness or "S2" not in witness:
         return witness
-    S1, S2 = shrink_pair(D, prop, witness["S1"], witness["S2"])
+    S1, S2 = shrink_pair(D, prop, witness["S1"], witness["S2"], deadline=deadline)
     smaller = {**witness, "S1": S1, "S2": S2}
     prop.check(D, "violation", smaller)
     return smaller
@@ -72,7 +73,7 @@ def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float |
     prop.check(D, search.status, search.witness)
     witness = search.witness
     if search.status == "violation" and shrink:
-        witness = _shrunk(D, prop, witness)
+        witness = _shrunk(D, prop, witness, deadline)
     return Result(
         property=prop.name,
         params=prop.params(D),
@@ -191,9 +192,18 @@ def certified(D: Digraph, prop: Property, result: Result, directory: str | os.Pa
 
 
 def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
-    """The :class:`~robustcheck.engines.base.Parallel` of ``workers``/``dask``, or None for neither."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise InvalidParameter(f"workers must be an integer of at least 1 (got {brief(workers)})")
+    """The :class:`~robustcheck.engines.base.Parallel` of ``workers``/``dask``, or None for neither.
+
+    ``workers`` is capped at the cores this process may use
+    (:func:`robustcheck.executor.worker_count`); ``dask`` must be a scheduler
+    address (:func:`robustcheck.executor.check_dask_address`).
+    """
+    from ..executor import check_dask_address, worker_count
+
+    if workers is not None:
+        workers = worker_count(workers)
+    if dask is not None:
+        check_dask_address(dask)
     if dask is None and (workers is None or workers == 1):
         return None
     return Parallel(workers or 1, dask)
@@ -304,7 +314,7 @@ def optimize_indices(D: Digraph, name: str, *, engine: str = "auto", deadline: D
         # The level above may exceed the range make_property allows; the definitions do not care.
         above = q.at(ext.upper + 1, **fixed)
         above.check(D, "violation", ext.witness)
-        found = _shrunk(D, above, ext.witness) if shrink else ext.witness
+        found = _shrunk(D, above, ext.witness, deadline) if shrink else ext.witness
         witness, witness_params = above.certificate(D, "violation", found), above.params(D)
     elif ext.lower == ext.upper and ext.upper < maximum:
         raise InternalError(f"engine {chosen.name} claimed {q.name} = {ext.upper} without a witness one level up")

@@ -10,13 +10,15 @@ from ..api import measure
 from ..api.core import certified_measurement, prepare_certify
 from ..api.measurement import MEASURED
 from ..engines import ENGINE_NAMES
-from ..errors import InvalidParameter
+from ..errors import Interrupted, InvalidParameter
 from ..properties import make_property
+from ..result import Measurement
 from ._common import (
     about_file,
     add_graph_arguments,
     emit_json,
     load_from_args,
+    say,
     stamp,
     time_limit,
     warn,
@@ -83,19 +85,28 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
                 bar.update()
             bar.status(_bounds_text(state))
 
-        with about_file(loaded.path):
-            result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
-                             progress=shown)
-    if args.certify is not None:
+        try:
+            with about_file(loaded.path):
+                result = measure(D, engine=args.engine, time_limit=args.time_limit, leaders=leaders, only=only,
+                                 progress=shown)
+        except Interrupted as stop:  # Ctrl-C: print what was proved, marked as interrupted
+            assert isinstance(stop.partial, Measurement)
+            result = stop.partial
+    if args.certify is not None and not result.interrupted:
         result = certified_measurement(D, result, args.certify, args.certify_time_limit, Path(loaded.path).stem)
         for bound in result.values.values():
             if bound.certification is not None and bound.certification.get("note"):
                 warn(str(bound.certification["note"]))
     result = stamp(result, args, loaded, argv)
-    write_cli_report(args, result.to_dict(), D)
+    if result.interrupted:
+        say("robustcheck: interrupted; the bounds proved by then follow", err=True)
+    else:  # an interrupted search has no report (it would read as the answer)
+        write_cli_report(args, result.to_dict(), D)
     if args.json:
         emit_json(result.to_dict())
     else:
         write_text(format_measurement(result))
+    if result.interrupted:
+        return 130
     # 3, as for verify, when a limit left any value as bounds only.
     return 0 if all(b.exact for b in result.values.values()) else 3

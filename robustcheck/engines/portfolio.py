@@ -11,9 +11,10 @@ probe is *raced*: the racers of :data:`RACERS` run in separate processes
 loaded modules and even the probe's solver, which it continues where the
 probe stopped), at most as many as this process may use cores. The first
 proof or counterexample wins; the others get SIGTERM, then SIGKILL after
-:data:`GRACE_S`, and are joined, so no process is left behind, and each
-racer runs with its own temporary folder, removed afterwards, so none of
-their files is either.
+:data:`GRACE_S`, and are joined, so no process is left behind. A racer
+also dies (SIGKILL) when this process dies, even by SIGKILL
+(:func:`robustcheck.executor.die_with_parent`), and the race makes no
+temporary files or folders, so a killed run leaves none behind.
 
 Racers
 ------
@@ -30,6 +31,10 @@ When the race is not possible (one core, or this process is a daemon, such
 as a Dask or multiprocessing pool worker, which may not start processes)
 the probe's engine simply continues in this process. Without Exact
 installed the portfolio is the SAT engine.
+
+Questions with a linear-time answer (1-robustness, r above ⌈n/2⌉, an
+in-degree below r) are answered by :mod:`robustcheck.engines.linear` before
+any model is built, so they never reach a solver, however large the graph.
 
 Optimisation
 ------------
@@ -57,9 +62,6 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import shutil
-import signal
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -67,10 +69,11 @@ from multiprocessing.connection import wait
 from typing import Any
 
 from ..errors import EngineUnavailable, InternalError
+from ..executor import interrupts_blocked, start_child
 from ..graph import Digraph
 from ..properties import RRobust, RSRobust
 from ..theorems import recognise_circulant
-from . import define_engine, heuristics
+from . import define_engine, heuristics, linear
 from .base import Deadline, Extremum, Parallel, Search
 from .sat import pairs as sat_pairs
 
@@ -137,12 +140,10 @@ def can_race() -> bool:
     return not multiprocessing.current_process().daemon and default_workers() >= 2
 
 
-def _child(conn: Any, racer: Racer, deadline: Deadline, folder: str) -> None:
-    """The racer's process: answer, send one message, exit (multiprocessing then calls os._exit)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle: it stops us
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    tempfile.tempdir = folder
-    os.environ["TMPDIR"] = folder
+def _child(conn: Any, racer: Racer, deadline: Deadline, parent: int) -> None:
+    """The racer's process: die with the parent, answer, send one message, exit (multiprocessing then
+    calls os._exit). SIGINT was blocked across the fork; it is ignored before it is unblocked."""
+    start_child(parent)
     began, cpu = time.perf_counter(), time.process_time()
     try:
         search = racer.run(deadline)
@@ -158,6 +159,7 @@ def _child(conn: Any, racer: Racer, deadline: Deadline, folder: str) -> None:
 
 
 def _stop(processes: Sequence[Any], grace_s: float) -> None:
+    processes = [process for process in processes if process.pid is not None]  # the ones started
     for process in processes:
         if process.is_alive():
             process.terminate()
@@ -173,8 +175,13 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
 
     Returns (the winning Search, or ``limit`` when the deadline passed
     first, and ``info``: ``winner`` and per racer its status, seconds and CPU
-    seconds). Every child is stopped and joined, and its temporary folder
-    removed, before this returns, also on an exception or Ctrl-C.
+    seconds). Every child is stopped and joined before this returns, also on
+    an exception or Ctrl-C; a child dies with this process if it is killed
+    (:func:`robustcheck.executor.die_with_parent`), and never prints a
+    KeyboardInterrupt (it ignores SIGINT from its first instruction on). The
+    race makes no files or folders (the racers, pb and sat, need none), so a
+    killed run leaves none behind, and a race needs no writable temporary
+    folder.
 
     Raises
     ------
@@ -185,17 +192,18 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
     started = time.perf_counter()
     info: dict[str, Any] = {"winner": None, "racers": {}}
     readers: dict[Any, tuple[Racer, Any]] = {}
-    folders: list[str] = []
     result = Search("limit")
     try:
         for racer in racers:
-            folders.append(tempfile.mkdtemp(prefix="robustcheck-race-"))
             reader, writer = context.Pipe(duplex=False)
-            process = context.Process(target=_child, args=(writer, racer, deadline, folders[-1]),
+            process = context.Process(target=_child, args=(writer, racer, deadline, os.getpid()),
                                       name=f"robustcheck-{racer.name}", daemon=True)
-            process.start()
-            writer.close()
-            readers[reader] = (racer, process)
+            readers[reader] = (racer, process)  # before start: a Ctrl-C delivered as the block ends still stops it
+            try:
+                with interrupts_blocked():
+                    process.start()
+            finally:
+                writer.close()
         pending = dict(readers)
         readers_of = {id(reader): reader for reader in readers}  # wait() returns them untyped
         errors = []
@@ -224,8 +232,6 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
         _stop([process for _, process in readers.values()], grace_s)
         for reader in readers:
             reader.close()
-        for folder in folders:
-            shutil.rmtree(folder, ignore_errors=True)
         info["stop_s"] = round(time.perf_counter() - stopping, 4)
         info["wall_s"] = round(time.perf_counter() - started, 4)
     for name, entry in info["racers"].items():
@@ -263,6 +269,9 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     """A pair in which neither set is (t+1)-reachable (a counterexample to (t+1)-robustness)?"""
     if D.n < 2 or t < 0:
         return Search("none", stats={"solver_calls": 0}, engine="portfolio")
+    quick = linear.decide_pairs(D, t + 1)
+    if quick is not None:  # a linear-time answer: no solver, no model (engines/linear.py)
+        return _answer(quick, "linear", {"solver_calls": 0})
     prop = RRobust(r=t + 1)
     if not pb_available():
         if parallel is not None and parallel.splits:
@@ -291,6 +300,9 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
         return Search("none", stats={"solver_calls": 0}, engine="portfolio")
     if s == 1:
         return _decide_level(D, r - 1, deadline, parallel)  # (r,1) is r (docs/definitions.md, *(r,s) versus r*, 1)
+    quick = linear.decide_pairs(D, r, s)
+    if quick is not None:
+        return _answer(quick, "linear", {"solver_calls": 0})
     prop = RSRobust(r=r, s=s)
     if parallel is not None and parallel.splits:
         if not pb_available():
