@@ -99,14 +99,17 @@ class SatLeaderSearch:
     def _seed_cuts(self) -> None:
         """Every singleton and pair that is not r-reachable (a counterexample for any L avoiding it)."""
         D, r, oracle = self.oracle.D, self.r, self.oracle
-        small = [i for i in range(self.n) if len(D.in_neighbors[i]) <= r]  # only these can be in such a pair
-        for i in small:
-            if len(D.in_neighbors[i]) < r:
+        inn = D.in_neighbors
+        for i in range(self.n):
+            if len(inn[i]) < r:
                 self._cut([i])
-        for a, i in enumerate(small):
-            for j in small[a + 1:]:
-                if len(D.in_neighbors[i] - {j}) < r and len(D.in_neighbors[j] - {i}) < r:
-                    self._cut([i, j])
+        # A pair {i, j} not implied by a singleton has |V_i| = r with j in V_i, and the same for j:
+        # linear in the arcs, where all pairs would be quadratic in n.
+        for i in range(self.n):
+            if len(inn[i]) == r:
+                for j in inn[i]:
+                    if j > i and len(inn[j]) == r and i in inn[j]:
+                        self._cut([i, j])
         for C in self.cuts:
             if not oracle.is_counterexample(frozenset(), C):
                 raise InternalError("a seed cut does not check against the definitions")
