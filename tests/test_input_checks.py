@@ -266,7 +266,7 @@ def test_measure_passes_its_proof_of_r_to_the_s_optimizer(monkeypatch):
     exhaustive = get_engine("exhaustive")
     monkeypatch.setitem(exhaustive.optimizers, "s", _limit_stub(calls))
     monkeypatch.setattr(exhaustive, "takes_lower", {"s"})  # as pb and portfolio do
-    m = rc.measure(nx.complete_graph(5, nx.DiGraph), time_limit=30, only=["s"])
+    m = rc.measure(nx.complete_graph(5, nx.DiGraph), time_limit=3, only=["s"])  # the stub spends all of it
     assert calls and calls[-1]["lower"] == 1 and calls[-1]["r"] == 3
     assert m.values["s"].lower >= 1
 
