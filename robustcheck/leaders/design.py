@@ -190,18 +190,8 @@ class _CuttingPlanes:
 
     def add_cuts(self, model: LeaderModel, leaders: frozenset[int], C: list[int]) -> None:
         """Cuts from disjoint minimal counterexamples for ``leaders``, the first one inside C."""
-        oracle, deadline = self.oracle, self.deadline
-        remaining = [i for i in range(oracle.D.n) if i not in leaders]
-        while C:
-            if not oracle.is_counterexample(leaders, C):
-                raise InternalError("a cut's counterexample does not check against the definitions")
-            small = oracle.minimal(leaders, C, deadline)
-            if not oracle.is_counterexample(leaders, small):
-                raise InternalError("a minimal counterexample does not check against the definitions")
+        for small in self.oracle.disjoint_cuts(leaders, C, self.deadline):
             model.add_cut(small)
-            taken = set(small)
-            remaining = [i for i in remaining if i not in taken]
-            C = oracle.largest_within(leaders, remaining) if not deadline.expired() else []
 
     def run(self, best: frozenset[int]) -> tuple[frozenset[int], int, str, LeaderModel, int]:
         """Improve on the valid set ``best``: (best set, proved lower bound, proof, model, iterations)."""

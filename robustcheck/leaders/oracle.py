@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import replace
 
 import numpy as np
 
 from ..engines.base import Deadline
 from ..engines.peel import arrays, mask_of, peel
+from ..errors import InternalError
 from ..graph import Digraph
 from ..properties import LeaderProperty
 
@@ -58,6 +59,22 @@ class Oracle:
 
     def is_order(self, leaders: frozenset[int], order: tuple[int, ...]) -> bool:
         return self.prop(leaders).is_proof(self.D, {"order": order})
+
+    def disjoint_cuts(self, leaders: frozenset[int], C: list[int], deadline: Deadline) -> Iterator[list[int]]:
+        """Disjoint minimal counterexamples for ``leaders``, the first inside ``C``: the cuts that both
+        leader searches (the integer program and the SAT search) add for a rejected leader set. Each
+        counterexample, before and after shrinking, is re-checked by the property's definitions."""
+        remaining = [i for i in range(self.D.n) if i not in leaders]
+        while C:
+            if not self.is_counterexample(leaders, C):
+                raise InternalError("a cut's counterexample does not check against the definitions")
+            small = self.minimal(leaders, C, deadline)
+            if not self.is_counterexample(leaders, small):
+                raise InternalError("a minimal counterexample does not check against the definitions")
+            yield small
+            taken = set(small)
+            remaining = [i for i in remaining if i not in taken]
+            C = self.largest_within(leaders, remaining) if not deadline.expired() else []
 
     def minimal(self, leaders: frozenset[int], C: list[int], deadline: Deadline | None = None) -> list[int]:
         """Shrink a counterexample to an inclusion-minimal one.

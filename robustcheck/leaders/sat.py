@@ -120,16 +120,8 @@ class SatLeaderSearch:
 
     def add_cuts(self, leaders: frozenset[int], C: list[int]) -> None:
         """Cuts from disjoint minimal counterexamples for ``leaders``, the first one inside C."""
-        oracle, deadline = self.oracle, self.deadline
-        remaining = [i for i in range(self.n) if i not in leaders]
-        while C:
-            small = oracle.minimal(leaders, C, deadline)
-            if not oracle.is_counterexample(leaders, small):
-                raise InternalError("a minimal counterexample does not check against the definitions")
+        for small in self.oracle.disjoint_cuts(leaders, C, self.deadline):
             self._cut(small)
-            taken = set(small)
-            remaining = [i for i in remaining if i not in taken]
-            C = oracle.largest_within(leaders, remaining) if not deadline.expired() else []
 
     def run(self, best: frozenset[int]) -> tuple[frozenset[int], int, str, int]:
         """Improve on the valid set ``best``: (best set, proved lower bound, proof, iterations)."""
