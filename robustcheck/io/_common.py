@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import GraphInputError
 from ..graph import Digraph
 
-__all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "EdgeData", "Parsed",
+__all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "check_tokens", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "EdgeData", "Parsed",
            "detect_format", "integer_labels", "check_label", "parse_json", "leader_flag", "read_text_file",
            "token_lines", "from_text_indices", "fast_or_general"]
 
@@ -242,6 +242,22 @@ def read_text_file(path: str, kind: str = "graph") -> str:
         raise GraphInputError(path, f"cannot be read: {error.strerror or error}") from None
 
 
+def check_tokens(path: str, number: int, tokens: Iterable[str], advice: str) -> None:
+    """Refuse the first of ``tokens`` (line ``number``) holding a character no label may hold
+    (:data:`BAD_TOKEN`), with ``advice`` on what the line should look like.
+
+    Raises
+    ------
+    GraphInputError
+        Naming the file, the line, the token and the character.
+    """
+    for token in tokens:
+        bad = BAD_TOKEN.search(token)
+        if bad:
+            raise GraphInputError(path, f"line {number}: bad token {token!r} (the character {bad.group()!r} cannot "
+                                        f"appear in a label; {advice})")
+
+
 def token_lines(path: str, text: str) -> Iterator[tuple[int, list[str]]]:
     """(line number, tokens) for every non-blank line, comments removed, tokens checked.
 
@@ -256,13 +272,8 @@ def token_lines(path: str, text: str) -> Iterator[tuple[int, list[str]]]:
         if not tokens or tokens[0].startswith("%"):
             continue
         if check and BAD_TOKEN.search(raw):
-            for token in tokens:
-                bad = BAD_TOKEN.search(token)
-                if bad:
-                    raise GraphInputError(
-                        path, f"line {number}: bad token {token!r} (the character {bad.group()!r} cannot appear "
-                              "in a label; separate the two ends of an edge with whitespace, and give no data "
-                              "columns)")
+            check_tokens(path, number, tokens, "separate the two ends of an edge with whitespace, and give no data "
+                                               "columns")
         yield number, tokens
 
 

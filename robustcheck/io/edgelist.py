@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import GraphInputError
-from ._common import BAD_TOKEN, INTEGER, Parsed, fast_or_general, from_text_indices
+from ._common import BAD_TOKEN, INTEGER, Parsed, check_tokens, fast_or_general, from_text_indices
 from ._scan import first_appearance, integer_tokens
 
 __all__ = ["read_edgelist", "read_tsv", "parse_fast", "parse_general", "edge_lines", "data_column", "header_line",
@@ -187,13 +187,8 @@ def edge_lines(path: str, text: str, delimiter: str | None = None
                 fields = fields[:2]
         if delimiter is None:
             if check and BAD_TOKEN.search(" ".join(fields)):
-                for token in fields:
-                    bad = BAD_TOKEN.search(token)
-                    if bad:
-                        raise GraphInputError(
-                            path, f"line {number}: bad token {token!r} (the character {bad.group()!r} cannot appear "
-                                  "in a label; separate the two ends of an edge with whitespace; a data column "
-                                  "is a number or a dict such as {'weight': 1})")
+                check_tokens(path, number, fields, "separate the two ends of an edge with whitespace; a data column "
+                                                   "is a number or a dict such as {'weight': 1}")
             if len(fields) > 2:
                 raise GraphInputError(
                     path, f"line {number}: expected 'u v' (an edge), 'u v DATA' or a single node, got "
