@@ -9,20 +9,18 @@ from ..errors import InvalidParameter
 from ..properties import PROPERTIES
 from ..repair.result import EXIT_STATUS, STATUSES, Repair, format_repair
 from ._common import (
-    Text,
     about_file,
     add_graph_arguments,
     emit_json,
     load_from_args,
     parse_labels,
     stamp,
-    text_lines,
     text_of,
     time_limit,
     warn,
     write_text,
 )
-from .replay import add_replay_arguments
+from .replay import add_replay_arguments, format_repair_replay
 from .report import add_report_arguments, check_report_target, write_cli_report
 
 __all__ = ["add_parser", "run", "format_repair", "EXIT_STATUS"]
@@ -69,17 +67,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_replay_arguments(p, plot=False)
     add_report_arguments(p)
 
-
-
-def format_replay(replayed: dict[str, Any]) -> Text:
-    before, after = replayed["before"], replayed["after"]
-    return text_lines([
-        f"replay: {before['attack']}",
-        f"  before the repair: {'FAILURE SHOWN' if before['failure_shown'] else 'failure not shown'}: "
-        f"{before['failure']}",
-        f"  after the repair: {'ATTACK DEFEATED' if after['attack_defeated'] else 'attack not defeated'}: "
-        f"{after['statement']}",
-    ])
 
 
 def _parse(args: argparse.Namespace, D: Any, leaders: Any) -> dict[str, Any]:
@@ -146,5 +133,5 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
     else:
         write_text(text_of(format_repair(data)))
         if "replay" in data:
-            write_text(format_replay(data["replay"]))
+            write_text(format_repair_replay(data["replay"]))
     return EXIT_STATUS[result.status]

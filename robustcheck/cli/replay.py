@@ -28,7 +28,7 @@ from ..errors import InvalidParameter, OutputError
 from ..files import check_file_target, write_file
 from ._common import Text, emit_json, printable, say, text_lines, warn, write_text
 
-__all__ = ["add_parser", "run", "add_replay_arguments", "run_replay", "format_replay", "check_replay_arguments",
+__all__ = ["add_parser", "run", "add_replay_arguments", "run_replay", "format_replay", "format_repair_replay", "check_replay_arguments",
            "replay_if_asked"]
 
 
@@ -117,6 +117,18 @@ def format_replay(outcome) -> Text:
     return text_lines(lines)
 
 
+def format_repair_replay(replayed: dict) -> Text:
+    """The text of a repair's replay: the attack before the repair and after it."""
+    before, after = replayed["before"], replayed["after"]
+    return text_lines([
+        f"replay: {before['attack']}",
+        f"  before the repair: {'FAILURE SHOWN' if before['failure_shown'] else 'failure not shown'}: "
+        f"{before['failure']}",
+        f"  after the repair: {'ATTACK DEFEATED' if after['attack_defeated'] else 'attack not defeated'}: "
+        f"{after['statement']}",
+    ])
+
+
 def run(args: argparse.Namespace, argv: list[str]) -> int:
     """Load the result and its graph with every check ``report`` makes (:mod:`robustcheck.resultfile`), then replay."""
     from ..result import Result
@@ -195,7 +207,6 @@ def _run_repair(args: argparse.Namespace, data: dict) -> int:
     from ..result import Result
     from ..resultfile import assess, load_result_graph, repaired_graph
     from ..simulate.replay import check_steps
-    from .repair import format_replay as format_repair_replay
 
     before = data["before"]
     if before["verdict"] != "fails":
