@@ -38,7 +38,7 @@ from typing import Any, ClassVar
 from . import definitions as defs
 from .errors import InternalError, InvalidParameter, brief
 from .graph import Digraph
-from .result import set_text
+from .setwriting import set_text
 
 __all__ = [
     "Property", "PairProperty", "LeaderProperty",

@@ -17,6 +17,8 @@ from dataclasses import asdict, dataclass, field
 from enum import Enum
 from typing import Any
 
+from .setwriting import set_text, value_text
+
 __all__ = ["Verdict", "Result", "Bound", "Measurement", "EXIT_CODES", "set_text", "value_text", "certification_text"]
 
 
@@ -40,20 +42,6 @@ def _no_bool(self: object) -> bool:
         f"{type(self).__name__} has no truth value (a verdict may be unknown); use result.holds or "
         "result.fails, or compare result.verdict, e.g. result.verdict is Verdict.HOLDS"
     )
-
-
-def set_text(labels: Any) -> str:
-    """``{a, b, c}``: a set of labels as every output writes it."""
-    return "{" + ", ".join(str(x) for x in labels) + "}"
-
-
-def value_text(value: Any) -> str:
-    """Plain text of a JSON-ready value: sets in braces, certificates as ``S1 = {..}; S2 = {..}``."""
-    if isinstance(value, (list, tuple)):
-        return set_text(value)
-    if isinstance(value, Mapping):
-        return "; ".join(f"{k} = {value_text(v)}" for k, v in value.items())
-    return str(value)
 
 
 def certification_text(record: Mapping[str, Any] | None) -> str | None:
