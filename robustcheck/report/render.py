@@ -17,7 +17,6 @@ depends on the clock, so two renders of one result are byte-identical.
 
 from __future__ import annotations
 
-import base64
 import json
 import os
 import re
@@ -32,7 +31,7 @@ from ..errors import InvalidParameter
 from ..files import OutputDirectory
 from ..graph import Digraph
 from ..properties import PROPERTIES
-from ..result import certification_text, set_text, value_text
+from ..result import certification_text, value_text
 from ..resultfile import (
     CLAIMED,
     MEASURED,
@@ -44,17 +43,15 @@ from ..resultfile import (
     load_result_graph,
     validate_result,
 )
+from ._context import NOT_REPROVED, figure_entry, graph_facts, replay_context, set_tables
 from .explain import Explanation, describe, explain, resolve_labels
+from .repair import is_repair, repair_context
 
 __all__ = ["MANIFEST", "REPORT_FILES", "ReportFiles", "render_report", "write_report", "check_target", "load_result",
            "load_result_graph"]
 
 #: Name of the manifest that records what a report directory holds.
 MANIFEST = ".robustcheck-report.json"
-
-#: The sentence every report format uses for a statement that only the result file makes.
-NOT_REPROVED = "claimed by the file, not re-proved here"
-
 
 @dataclass(frozen=True)
 class ReportFiles:
@@ -73,76 +70,6 @@ class ReportFiles:
 
 
 # -- context for the templates -------------------------------------------------
-
-def _data_uri(payload: bytes, mime: str) -> str:
-    return f"data:{mime};base64,{base64.b64encode(payload).decode('ascii')}"
-
-
-def _graph_facts(data: Mapping[str, Any], D: Digraph, leaders: list[Hashable] | None) -> list[tuple[str, str]]:
-    """What the report says about the graph: its counts from the graph itself, never from the file."""
-    graph = data["graph"]
-    facts = [("graph file", str(graph.get("file", "(in memory)")))]
-    if graph.get("format"):
-        facts.append(("format", str(graph["format"])))
-    facts += [("nodes n", str(D.n)), ("edges m", str(D.edge_count)),
-              ("directed", "yes" if D.directed else "no (each edge both ways)"),
-              ("graph SHA-256", D.digest)]
-    if leaders is not None:
-        facts.append(("leaders", set_text(leaders) if leaders else "none"))
-    return facts
-
-
-def _figure_entry(name: str, figure: Any, caption: str, files: dict[str, bytes], alt: str) -> dict[str, str]:
-    from .figures import render
-
-    rendered = render(figure)
-    files[f"{name}.png"] = rendered["png"]
-    files[f"{name}.svg"] = rendered["svg"]
-    return {"png": f"{name}.png", "svg": f"{name}.svg", "caption": caption, "alt": alt,
-            "uri": _data_uri(rendered["png"], "image/png")}
-
-
-def _replay_context(replay: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
-                    sets: Mapping[str, Any], fresh: bool) -> dict[str, Any]:
-    from .figures import trajectory_figure
-
-    measured = replay.get("measured") or {}
-    facts = [("attack", str(replay.get("attack", ""))), ("F", str(replay.get("F", ""))),
-             ("misbehaving agents", value_text(replay.get("adversaries") or []) if replay.get("adversaries") else "none"),
-             ("their behaviour", str(replay.get("behavior", ""))),
-             ("leaders", value_text(replay.get("leaders")) if replay.get("leaders") else "none"),
-             ("reference x_r", ", ".join(f"{v} from step {s}" for s, v in replay.get("reference") or []) or "none"),
-             ("steps", str(replay.get("steps", "")))]
-    def number(value: Any, digits: int = 6) -> str:
-        return "—" if value is None else (f"{value:.{digits}g}" if isinstance(value, float) else str(value))
-    facts += [("final spread of the normal agents", number(measured.get("final_spread"))),
-              ("maximum tracking error |x_i - x_r| at the end", number(measured.get("max_error"))),
-              ("converged at step", number(measured.get("converged_step")) if measured.get("converged_step") is not None
-               else "did not converge"),
-              ("normal agents stayed in the hull of the initial values", "yes" if measured.get("in_hull") else "no")]
-    # Optional keys of the simulator's replay object, shown when present.
-    pinned = replay.get("pinned")
-    if isinstance(pinned, Mapping) and pinned:
-        facts.append(("agents held at fixed values", "; ".join(
-            f"{name} = {value_text(entry.get('nodes', []))} at {entry.get('value')}" for name, entry in pinned.items()
-            if isinstance(entry, Mapping))))
-    model = replay.get("adversary_model")
-    if isinstance(model, Mapping) and model:
-        facts.append(("adversaries fit the models", f"F-total: {'yes' if model.get('f_total') else 'no'}, "
-                                                    f"F-local: {'yes' if model.get('f_local') else 'no'}"))
-    if replay.get("note"):
-        facts.append(("note", str(replay["note"])))
-    if not fresh:
-        facts.insert(0, ("how it is known", "the simulation is claimed by the file, not re-run here (robustcheck "
-                                            "replay RESULT.json runs it again)"))
-    # Every key the templates read is set (they run with StrictUndefined): no figure without a trajectory.
-    context: dict[str, Any] = {"facts": facts, "failure_shown": bool(replay.get("failure_shown")),
-                               "failure": replay.get("failure") or "", "figure": None}
-    if replay.get("trajectory") and replay["trajectory"].get("steps"):
-        figure, caption = trajectory_figure(replay, sets)
-        context["figure"] = _figure_entry("trajectory", figure, caption, files, "trajectories of the replay")
-    return context
-
 
 def _verdict_assurance(data: Mapping[str, Any], assessment: Assessment,
                        explanation: Explanation) -> tuple[str, str, Explanation]:
@@ -210,84 +137,17 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
         "verdict": verdict,
         "claimed": any(claim.status == CLAIMED for claim in assessment.claims if claim.subject == "verdict"),
         "headline": headline,
-        "graph_facts": _graph_facts(data, D, leaders),
+        "graph_facts": graph_facts(data, D, leaders),
         "question": question,
         "answer": answer,
         "command": data.get("command"),
         "explanation": explanation,
         "tables": set_tables(explanation, data["property"], params),
-        "graph_figure": _figure_entry("graph", figure, caption, files, "the graph with the certificate sets coloured"),
+        "graph_figure": figure_entry("graph", figure, caption, files, "the graph with the certificate sets coloured"),
         "stats": [(str(k), value_text(v)) for k, v in (data.get("stats") or {}).items()],
-        "replay": _replay_context(replay, D, files, explanation.roles, fresh) if replay else None,
+        "replay": replay_context(replay, D, files, explanation.roles, fresh) if replay else None,
     }
     return context
-
-
-def _join(labels: Any) -> str:
-    """A cell that lists nodes is a set, written as every output writes sets: ``{0}``, ``{}`` when empty."""
-    return set_text(labels or ())
-
-
-def set_tables(explanation: Explanation, property_name: str, params: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """One table per certificate set: headers, and per node its cells and whether it meets a threshold.
-
-    The same tables feed the HTML and the Markdown report, so both state the
-    same facts.
-    """
-    tables = []
-    for block in explanation.sets:
-        rows = []
-        if block.name == "order":
-            if property_name == "tlf":
-                F = params["F"]
-                headers = ["position", "node", "leader in-neighbours", f"count ≥ F+1 = {F + 1}?",
-                           "supporting in-neighbours (leaders and earlier nodes)", f"count ≥ 2F+1 = {2 * F + 1}?"]
-                for position, row in enumerate(block.rows, start=1):
-                    rows.append({"node": row.label, "meets": row.meets, "cells": [
-                        str(position), str(row.label), _join(row.leader_neighbours),
-                        f"{row.leader_count} ({'yes' if _fed(row) else 'no'})",
-                        _join(row.neighbours), f"{row.count} ({'yes' if row.count >= row.threshold else 'no'})"]})
-            else:
-                headers = ["position", "node", "supporting in-neighbours (leaders and earlier nodes)",
-                           f"count ≥ r = {params['r']}?"]
-                for position, row in enumerate(block.rows, start=1):
-                    rows.append({"node": row.label, "meets": row.meets, "cells": [
-                        str(position), str(row.label), _join(row.neighbours),
-                        f"{row.count} ({'yes' if row.meets else 'no'})"]})
-        elif property_name == "tlf":
-            F = params["F"]
-            headers = ["node", "leader in-neighbours", f"count vs F+1 = {F + 1}", f"in-neighbours outside {block.name}",
-                       f"count vs 2F+1 = {2 * F + 1}"]
-            for row in block.rows:
-                rows.append({"node": row.label, "meets": row.meets or _fed(row),
-                             "cells": [str(row.label), _join(row.leader_neighbours),
-                                       _compare(row.leader_count or 0, row.leader_threshold or 0),
-                                       _join(row.neighbours), _compare(row.count, row.threshold)]})
-        elif property_name == "rs-robust":
-            r = params["r"]
-            headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}", f"in X_{block.name}^{r}?"]
-            for row in block.rows:
-                rows.append({"node": row.label, "meets": row.meets, "cells": [
-                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold),
-                    "yes" if row.meets else "no"]})
-        else:
-            r = params["r"]
-            headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}"]
-            for row in block.rows:
-                rows.append({"node": row.label, "meets": row.meets, "cells": [
-                    str(row.label), _join(row.neighbours), _compare(row.count, row.threshold)]})
-        tables.append({"name": block.name, "members": value_text(block.members), "size": len(block.members),
-                       "summary": block.summary, "headers": headers, "rows": rows})
-    return tables
-
-
-def _fed(row: Any) -> bool:
-    """A TLF row: the node has F+1 leader in-neighbours."""
-    return (row.leader_count or 0) >= (row.leader_threshold or 0)
-
-
-def _compare(count: int, threshold: int) -> str:
-    return f"{count} {'≥' if count >= threshold else '<'} {threshold}"
 
 
 def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
@@ -342,12 +202,12 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
     return {
         "kind": "measure",
         "title": "robustcheck report: how robust is the graph?",
-        "graph_facts": _graph_facts(data, D, leaders),
+        "graph_facts": graph_facts(data, D, leaders),
         "command": data.get("command"),
         "rows": rows,
         "claimed": any(row["claimed"] for row in rows),
         "witnesses": witnesses,
-        "graph_figure": _figure_entry("graph", figure, caption, files, "the graph with a witness coloured"),
+        "graph_figure": figure_entry("graph", figure, caption, files, "the graph with a witness coloured"),
         "stats": [],
         "replay": None,
     }
@@ -458,7 +318,6 @@ def render_report(data: Mapping[str, Any] | Any, D: Digraph, *, assessment: Asse
     if hasattr(data, "to_dict"):
         data = data.to_dict()
     files: dict[str, bytes] = {}
-    from .repair import is_repair
 
     template = "report"
     validate_result(data)
@@ -470,7 +329,6 @@ def render_report(data: Mapping[str, Any] | Any, D: Digraph, *, assessment: Asse
         assessment = assess(data, D, fresh=fresh)
     if is_repair(data):
         # The before and after certificates are also re-checked node by node as they are explained.
-        from .repair import repair_context
 
         context, template = repair_context(data, D, files, assessment), "repair"
     else:

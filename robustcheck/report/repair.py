@@ -18,6 +18,7 @@ from ..errors import InvalidParameter
 from ..graph import Digraph
 from ..result import value_text
 from ..resultfile import CLAIMED, Assessment
+from ._context import NOT_REPROVED, figure_entry, graph_facts, replay_context, set_tables
 from .explain import describe, explain, resolve_labels
 
 __all__ = ["is_repair", "check_repair", "repair_context"]
@@ -49,7 +50,6 @@ def _number(value: Any) -> str:
 
 
 def _explained(result: Mapping[str, Any], D: Digraph, property_name: str) -> dict[str, Any]:
-    from .render import set_tables
 
     explanation = explain(result, D)
     size = sum(len(s.members) for s in explanation.sets)
@@ -70,7 +70,6 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     """
     from ..resultfile import repaired_graph
     from .figures import graph_figure
-    from .render import _figure_entry, _graph_facts, _replay_context
 
     check_repair(data)
     status = data["status"]
@@ -123,7 +122,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     replay = data.get("replay")
     replay_view = None
     if replay:
-        replay_view = {"before": _replay_context(replay["before"], D, files, roles, True),
+        replay_view = {"before": replay_context(replay["before"], D, files, roles, True),
                        "after": _after_replay(replay["after"], files, roles)}
         # the figure of the original replay is named trajectory-before
         if replay_view["before"].get("figure"):
@@ -132,7 +131,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
             files["trajectory-before.svg"] = files.pop("trajectory.svg")
             entry.update(png="trajectory-before.png", svg="trajectory-before.svg")
         if replay_view["after"].get("pending"):
-            replay_view["after"]["figure"] = _figure_entry("trajectory", replay_view["after"].pop("pending"),
+            replay_view["after"]["figure"] = figure_entry("trajectory", replay_view["after"].pop("pending"),
                                                            replay_view["after"].pop("caption"), files,
                                                            "trajectories of the replay after the repair")
     return {
@@ -141,7 +140,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
         "status": status,
         "headline": headline,
         "headline_claimed": headline_claimed,
-        "graph_facts": _graph_facts(data, D, leaders),
+        "graph_facts": graph_facts(data, D, leaders),
         "question": question,
         "answer": answer,
         "command": data.get("command"),
@@ -162,7 +161,7 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
                   "count": proof.get("cut count", len(cuts)), "note": proof.get("note"),
                   "cuts": [value_text(c) for c in cuts[:CUTS_SHOWN_MAX]],
                   "more": max(0, len(cuts) - CUTS_SHOWN_MAX)},
-        "graph_figure": _figure_entry("graph", figure, caption, files,
+        "graph_figure": figure_entry("graph", figure, caption, files,
                                       "the repaired graph with the added arcs in black"),
         "stats": [(str(k), value_text(v)) for k, v in (data.get("stats") or {}).items()],
         "replay": replay_view,
@@ -186,7 +185,6 @@ def _headline(data: Mapping[str, Any], status: str, description: str, count: int
     headlined as what the file says, with the words of
     :data:`robustcheck.resultfile.STATUS_TEXT`, never as a proved fact.
     """
-    from .render import NOT_REPROVED
 
     cost, lower = _number(data.get("cost")), _number(data.get("lower"))
     claims = assessment.claims if assessment is not None else ()
