@@ -24,7 +24,7 @@ pytest.importorskip("exact")
 
 from robustcheck import definitions as defs
 from robustcheck.api import optimize, verify
-from robustcheck.engines import Deadline, pb
+from robustcheck.engines import Deadline, pb, pb_model
 from robustcheck.families import circulant, random_k_in
 from robustcheck.result import Verdict
 
@@ -190,7 +190,7 @@ def test_the_linear_first_symmetry_break_gives_the_same_answers(monkeypatch):
     from robustcheck.api import optimize, verify
     from robustcheck.engines import pb
 
-    monkeypatch.setattr(pb, "FIRST_DIRECT_MAX_NODES", 0)
+    monkeypatch.setattr(pb_model, "FIRST_DIRECT_MAX_NODES", 0)
     for n, p, seed in random_cases(30, 9, seed=23, n_min=2):
         D = random_digraph(n, p, seed)
         want = optimize(D, "r", engine="exhaustive")
@@ -204,14 +204,14 @@ def test_the_linear_first_symmetry_break_gives_the_same_answers(monkeypatch):
                     verify(D, "rs-robust", r=r, s=s, engine="exhaustive").verdict
     terms = {"n": 0}
     for name in ("at_least", "at_most"):
-        real = getattr(pb._Model, name)
-        monkeypatch.setattr(pb._Model, name, lambda self, t, b, real=real: (terms.__setitem__("n", terms["n"] + len(t)),
+        real = getattr(pb_model._Model, name)
+        monkeypatch.setattr(pb_model._Model, name, lambda self, t, b, real=real: (terms.__setitem__("n", terms["n"] + len(t)),
                                                                               real(self, t, b))[1])
     D = random_digraph(300, 0.02, 1)
     model = pb.PairModel(D, 1)
     linear_terms = terms["n"]
     assert "first" in model.wlog and linear_terms <= 12 * D.n + 4 * D.arc_count  # linear in the graph's size
-    monkeypatch.setattr(pb, "FIRST_DIRECT_MAX_NODES", 10**6)
+    monkeypatch.setattr(pb_model, "FIRST_DIRECT_MAX_NODES", 10**6)
     terms["n"] = 0
     pb.PairModel(D, 1)
     assert terms["n"] > D.n * (D.n - 1) // 2 > linear_terms  # the direct break alone has n(n-1)/2 terms

@@ -59,7 +59,7 @@ from typing import Any
 
 from ..graph import Digraph
 from .base import Deadline, Parallel, Search
-from .pb import DEFAULTS, Options, PairModel, RSModel
+from .pb_model import DEFAULTS, Options, PairModel, RSModel
 
 __all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
            "solve_cubes", "run_cube", "SLICE_S"]
