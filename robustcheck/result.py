@@ -14,27 +14,12 @@ import builtins
 import html
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
-from enum import Enum
 from typing import Any
 
 from .setwriting import set_text, value_text
+from .verdict import EXIT_CODES, Verdict, certification_text
 
 __all__ = ["Verdict", "Result", "Bound", "Measurement", "EXIT_CODES", "set_text", "value_text", "certification_text"]
-
-
-class Verdict(str, Enum):
-    """``holds``: proved. ``fails``: re-checked counterexample. ``unknown``: a limit hit."""
-
-    HOLDS = "holds"
-    FAILS = "fails"
-    UNKNOWN = "unknown"
-
-    def __str__(self) -> str:
-        return self.value
-
-
-#: Exit status of ``robustcheck verify`` for each verdict (2 is input/usage error).
-EXIT_CODES = {Verdict.HOLDS: 0, Verdict.FAILS: 1, Verdict.UNKNOWN: 3}
 
 
 def _no_bool(self: object) -> bool:
@@ -42,24 +27,6 @@ def _no_bool(self: object) -> bool:
         f"{type(self).__name__} has no truth value (a verdict may be unknown); use result.holds or "
         "result.fails, or compare result.verdict, e.g. result.verdict is Verdict.HOLDS"
     )
-
-
-def certification_text(record: Mapping[str, Any] | None) -> str | None:
-    """The words every output uses for a certification record (None when there is none).
-
-    ``holds, certified: DRAT proof checked by ...`` is kept apart from a plain
-    ``holds`` (proved by the engine, its proof not re-checked by anything).
-    """
-    if record is None:
-        return None
-    if not record.get("certified"):
-        return f"certified: no, reason: {record.get('reason', 'not given')}"
-    if record.get("kind") == "order":
-        return f"holds, certified: order certificate checked by {record.get('checker')}"
-    checkers = " and ".join(str(c.get("checker")) for c in record.get("checks", []))
-    proof = record.get("proof") or {}
-    return (f"holds, certified: DRAT proof checked by {checkers} ({proof.get('lines', 0):,} lines, "
-            f"{proof.get('bytes', 0):,} bytes, sha256 {str(proof.get('sha256', ''))[:16]}...)")
 
 
 def _html_table(caption: str, rows: list[tuple[str, Any]]) -> str:

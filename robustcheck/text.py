@@ -13,11 +13,14 @@ from __future__ import annotations
 import re
 import unicodedata
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .graph import Digraph
 from .properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
-from .result import Bound, Measurement, Result, Verdict, certification_text
+from .verdict import Verdict, certification_text
+
+if TYPE_CHECKING:  # only the annotations name the result types (result.py renders itself with this module)
+    from .result import Bound, Measurement, Result
 
 __all__ = ["format_result", "format_measurement", "format_bound", "graph_line", "joined_lines", "printable", "printable_set",
            "printable_text"]
