@@ -86,8 +86,6 @@ class Property(ABC):
     parameters: ClassVar[tuple[str, ...]]
     #: Keys of a counterexample (the certificate of ``fails``).
     counterexample_keys: ClassVar[tuple[str, ...]]
-    #: Keys of a proof object that may come with ``holds`` (an order, a node).
-    proof_keys: ClassVar[tuple[str, ...]] = ()
 
     # -- construction --------------------------------------------------------
     @classmethod
@@ -210,7 +208,6 @@ class RReachable(Property):
     meaning: ClassVar[str] = "some node of S has at least r in-neighbours outside S"
     parameters: ClassVar[tuple[str, ...]] = ("r", "S")
     counterexample_keys: ClassVar[tuple[str, ...]] = ("S",)
-    proof_keys: ClassVar[tuple[str, ...]] = ("node",)
 
     r: int
     S: frozenset[int]
@@ -313,7 +310,6 @@ class LeaderProperty(Property):
     """
 
     counterexample_keys: ClassVar[tuple[str, ...]] = ("C",)
-    proof_keys: ClassVar[tuple[str, ...]] = ("order",)
 
     leaders: frozenset[int]
 

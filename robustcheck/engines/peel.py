@@ -78,14 +78,6 @@ class Arrays:
     start: np.ndarray
     targets: np.ndarray
 
-    @classmethod
-    def from_arcs(cls, n: int, sources: np.ndarray, receivers: np.ndarray) -> Arrays:
-        """From parallel arrays of arcs ``sources[t] -> receivers[t]`` (no duplicates)."""
-        order = np.argsort(sources, kind="stable")
-        start = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(sources, minlength=n), out=start[1:])
-        return cls(n, start, receivers[order].astype(np.int64))
-
     def count_from(self, members: np.ndarray) -> np.ndarray:
         """For every node i, the number of in-neighbours j with ``members[j]``."""
         sources = np.repeat(np.arange(self.n), np.diff(self.start))

@@ -67,7 +67,6 @@ class SetExplanation:
     name: str
     members: tuple[Hashable, ...]
     rows: tuple[NodeRow, ...]
-    neighbour_heading: str
     summary: str
 
 
@@ -168,8 +167,7 @@ def _explain_pair(D: Digraph, prop: PairProperty, certificate: Mapping[str, Any]
         else:
             summary = (f"{reaching} of the {len(S)} nodes of {set_name} have at least r = {r} in-neighbours outside "
                        f"{set_name}: they form X_{set_name}^{r}.")
-        sets.append(SetExplanation(set_name, tuple(D.label_list(S)), rows, f"in-neighbours outside {set_name}",
-                                   summary))
+        sets.append(SetExplanation(set_name, tuple(D.label_list(S)), rows, summary))
         roles[set_name] = tuple(D.label_list(S))
     checked = prop.is_counterexample(D, {"S1": S1, "S2": S2})
     if isinstance(prop, RRobust):
@@ -209,7 +207,7 @@ def _explain_strong_set(D: Digraph, prop: StrongRobust, certificate: Mapping[str
         raise InvalidParameter(f"the counterexample does not check: C is not a nonempty set of non-leaders "
                                f"that fails to be {r}-reachable in this graph")
     rows = _outside_rows(D, C, r, "C")
-    sets = (SetExplanation("C", roles["C"], rows, "in-neighbours outside C",
+    sets = (SetExplanation("C", roles["C"], rows,
                            f"No node of C has r = {r} or more in-neighbours outside C."),)
     headline = (f"The graph is not strongly {r}-robust with respect to the leaders: the non-leaders "
                 f"C = {set_text(roles['C'])} form a counterexample. C is not {r}-reachable: each of its nodes "
@@ -233,7 +231,7 @@ def _explain_tlf_set(D: Digraph, prop: TLFRobust, certificate: Mapping[str, Any]
         fed = sorted(D.in_neighbors[i] & prop.leaders)
         rows.append(NodeRow(row.label, row.neighbours, row.count, row.threshold, row.meets,
                             tuple(D.labels[j] for j in fed), len(fed), F + 1))
-    sets = (SetExplanation("C", roles["C"], tuple(rows), "in-neighbours outside C",
+    sets = (SetExplanation("C", roles["C"], tuple(rows),
                            f"No node of C has F+1 = {F + 1} leader in-neighbours, and none has 2F+1 = {2 * F + 1} "
                            "in-neighbours outside C."),)
     headline = (f"The graph is not TLF robust with F = {F}: the non-leaders C = {set_text(roles['C'])} form a "
@@ -288,8 +286,7 @@ def _explain_order(D: Digraph, prop: LeaderProperty, order_labels: Sequence[Any]
                       f"Either it hears from F+1 = {F + 1} leaders, or its 2F+1 = {2 * F + 1} supporting in-neighbours "
                       "all lie outside C: C meets one of the two conditions.")
     roles["order"] = tuple(D.labels[i] for i in order)
-    sets = (SetExplanation("order", roles["order"], tuple(rows),
-                           "supporting in-neighbours (leaders and earlier nodes)", summary),)
+    sets = (SetExplanation("order", roles["order"], tuple(rows), summary),)
     return Explanation("order", headline, sets, conclusion, roles)
 
 
@@ -310,5 +307,5 @@ def _explain_reachable(D: Digraph, prop: RReachable, verdict: str, certificate: 
             raise InvalidParameter(f"the witness does not check: it is not a node of S with {r} in-neighbours outside S")
         headline = f"The set S is {r}-reachable: node {node} has at least {r} in-neighbours outside S."
         summary = f"Node {node} reaches the threshold r = {r}."
-    sets = (SetExplanation("S", roles["S"], rows, "in-neighbours outside S", summary),)
+    sets = (SetExplanation("S", roles["S"], rows, summary),)
     return Explanation("counterexample" if verdict == "fails" else "witness", headline, sets, (), roles)
