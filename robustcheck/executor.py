@@ -16,8 +16,7 @@ even when it accepts connections and never answers (:func:`connect_dask`).
 
 It lives in the lowest layer (it needs nothing but :mod:`robustcheck.errors`)
 so that both the catalogue (``regress``, ``sweep``) and the engines (the cube
-split of :mod:`robustcheck.engines.cubes`) use the same one;
-:mod:`robustcheck.catalogue.executor` re-exports it.
+split of :mod:`robustcheck.engines.cubes`) use the same one.
 """
 
 from __future__ import annotations

@@ -8,8 +8,8 @@ import pytest
 from conftest import INSTANCES
 
 from robustcheck import definitions as defs
-from robustcheck.catalogue.executor import open_executor
 from robustcheck.catalogue.regress import discover, exit_status, run_regression
+from robustcheck.executor import open_executor
 from robustcheck.families import complete
 from robustcheck.io import write_graph
 

@@ -10,7 +10,7 @@ import pytest
 
 from robustcheck import definitions as defs
 from robustcheck.catalogue import sweep
-from robustcheck.catalogue.executor import open_executor
+from robustcheck.executor import open_executor
 from robustcheck.families import circulant
 from robustcheck.theorems import Window
 

@@ -6,10 +6,9 @@
 * :mod:`~robustcheck.catalogue.regress`: re-verify every expectation (``robustcheck regress``).
 * :mod:`~robustcheck.catalogue.theorem`: Theorems 3 and 4 next to the exact verdicts (``robustcheck theorem``).
 * :mod:`~robustcheck.catalogue.sweep`: Theorems 3 and 4 on many configurations (``robustcheck sweep``).
-* :mod:`~robustcheck.catalogue.executor`: one ``concurrent.futures`` path for local processes and Dask.
 """
 
-from .executor import open_executor, run_tasks
+from ..executor import open_executor, run_tasks
 from .expectations import Expectation, Outcome, check_expectation, encode_expectations, parse_expectations
 from .regress import discover, exit_status, run_regression
 

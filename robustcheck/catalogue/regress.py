@@ -3,7 +3,7 @@
 :func:`discover` finds the instance files under a directory and reads their
 expectations; :func:`run_regression` checks each expectation as one task on a
 ``concurrent.futures`` executor (local processes or Dask, see
-:mod:`robustcheck.catalogue.executor`) and returns one
+:mod:`robustcheck.executor`) and returns one
 :class:`~robustcheck.catalogue.expectations.Outcome` per check. Nothing is
 skipped silently: a file that cannot be read or whose expectations are
 malformed, and a check that no engine can decide, are ``error`` outcomes.
@@ -17,9 +17,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import GraphInputError, RobustcheckError
+from ..executor import run_tasks
 from ..graph import Digraph
 from ..io import load_graph
-from .executor import run_tasks
 from .expectations import Expectation, Outcome, check_expectation, parse_expectations
 
 __all__ = ["INSTANCE_SUFFIXES", "Discovered", "discover", "run_check", "run_regression", "summarise", "exit_status"]

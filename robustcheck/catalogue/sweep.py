@@ -26,9 +26,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from ..executor import run_tasks
 from ..families import circulant
 from ..theorems import Circulant
-from .executor import run_tasks
 from .theorem import theorem_checks
 
 __all__ = ["THEOREMS", "canonical_mask", "leader_sets", "sweep_task", "plan_tasks", "run_sweep", "SweepResult",

@@ -83,7 +83,7 @@ class Progress:
                          **extra)
 
     def __call__(self, done: int, total: int | None = None) -> None:
-        """The callback of :func:`robustcheck.catalogue.executor.run_tasks`: ``done`` of ``total`` finished."""
+        """The callback of :func:`robustcheck.executor.run_tasks`: ``done`` of ``total`` finished."""
         if not self.enabled:
             return
         if total is not None and total != self._bar.total:

@@ -122,8 +122,8 @@ def not_instances_note(paths: list[str], named: list[str]) -> tuple[list[str], s
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
-    from ..catalogue.executor import open_executor
     from ..catalogue.regress import discover, exit_status, run_regression, summarise
+    from ..executor import open_executor
 
     if args.certify is not None:
         from ..certify.prove import require_checker

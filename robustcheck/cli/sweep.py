@@ -72,8 +72,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace, argv: list[str]) -> int:
-    from ..catalogue.executor import open_executor
     from ..catalogue.sweep import format_report, plan_tasks, run_sweep
+    from ..executor import open_executor
 
     if args.samples is not None and args.samples < 1:
         raise InvalidParameter(f"--samples must be at least 1 (got {args.samples})")
