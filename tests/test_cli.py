@@ -151,6 +151,16 @@ def test_exhaustive_limit_message_is_the_same_under_auto(cli, generated, monkeyp
     assert_clean_error(res, str(generated / "k25.edgelist"), "use --engine sat")
 
 
+def test_engine_names_are_the_registered_engines_and_auto():
+    """``--engine`` offers ENGINE_NAMES without loading the engines: it must name exactly the engines
+    the modules of ENGINE_MODULES define, and ``auto``."""
+    from robustcheck import engines
+
+    engines._load()
+    assert set(engines.ENGINE_NAMES) == set(engines._REGISTRY) | {"auto"}
+    assert len(engines.ENGINE_NAMES) == len(set(engines.ENGINE_NAMES))
+
+
 def test_exhaustive_engine_and_strong(cli):
     # The example from issue 2. The exhaustive engine now decides leader
     # properties too, so the answer must be a real verdict: only y is a

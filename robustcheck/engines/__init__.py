@@ -9,7 +9,9 @@ engine functions, so a missing backend never breaks the import.
 
 Adding an engine: write ``robustcheck/engines/NAME.py`` (see
 ``CONTRIBUTING.md``), add it to :data:`ENGINE_MODULES` and its name to
-:data:`ENGINE_NAMES`, and add it to the engine agreement tests.
+:data:`ENGINE_NAMES` (the command line's choices, read before any engine module is loaded;
+``tests/test_cli.py`` checks that they are the registry's names and ``auto``), and add it to the
+engine agreement tests.
 """
 
 from __future__ import annotations
@@ -79,13 +81,11 @@ def get_engine(name: str) -> Engine:
     return engine
 
 
-#: Up to this many nodes ``auto`` answers r-robustness and r(D) with the exhaustive engine (a few
-#: milliseconds); from 16 nodes on the portfolio's in-process probe is faster (r(D) of G(18, p):
-#: exhaustive 45-57 ms, portfolio 5-8 ms, ilp:highs 50-300 ms; G(20, p): 200 ms, 8-14 ms, 50-320 ms)...
+#: Up to this many nodes ``auto`` answers r-robustness and r(D) with the exhaustive engine; from 16
+#: nodes on the portfolio's in-process probe is faster (the timings: reports/benchmarks.md)...
 AUTO_EXHAUSTIVE_MAX_NODES = 14
 #: ... and (r,s)-robustness and s*(r): there exhaustive's time, about n·2^n, stays below what the
-#: solvers need on the hard (r,s) questions (s* of C_21(1..10): exhaustive 0.3 s, sat 15 s, pb and
-#: ilp:highs over 60 s; reports/benchmarks.md).
+#: solvers need on the hard (r,s) questions (reports/benchmarks.md).
 AUTO_EXHAUSTIVE_RS_MAX_NODES = 24
 
 
