@@ -1,0 +1,225 @@
+"""Why are the (r,s) models slow? Per-question timings of encoding variants (issue 22).
+
+Run from the repository root::
+
+    python benchmarks/bench_rs_encoding.py --seeds 1 2 3 --limit 5 --out reports/rs_encoding_tuned.jsonl
+    python benchmarks/bench_rs_encoding.py --seeds 101 102 --limit 5 --out reports/rs_encoding_heldout.jsonl
+
+For each seed it draws graphs (n = 14..20): G(n, p) directed and undirected,
+sparse and dense, and a circulant with shuffled labels. For every r in
+1..r(D)+1 it asks "(r, s)-robust?" at s = s*(r) (the answer is holds: an
+UNSAT proof) and s = s*(r)+1 (fails: a SAT model), truth from the exhaustive
+engine, of each variant:
+
+* ``sat``: the engine's :class:`RSFormula` (CaDiCaL, totalizer over the X variables);
+* ``sat-seq``: the same clauses, but |X1| + |X2| <= s-1 as a sequential counter
+  (pysat ``CardEnc.atmost``) for the one bound asked;
+* ``sat-xdef``: X_{k,i} also implies "i in S_k and >= r outside in-neighbours"
+  (X defined both ways, so the solver cannot count a node spuriously);
+* ``sat-card``: the implied bound |S_k| >= δ_min(S-candidates) - r + 2: a stuck
+  member has >= d_i - r + 1 in-neighbours inside S_k, so |S_k| >= δ - r + 2;
+* ``sat-nosym``: without the S1/S2 symmetry break (its value);
+* ``pb``: the engine's :class:`RSModel` (Exact); ``pb-card``: with the bound above;
+  ``pb-size``: the |S1| <= |S2| symmetry break instead of "first".
+
+Every SAT/fails answer's pair is re-checked with rs_value and the
+reachability condition; a wrong answer aborts the run. Times are
+wall-clock seconds of one solve (model building included).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import sys
+import time
+from typing import Any
+
+from robustcheck.engines import exhaustive, pb
+from robustcheck.engines.base import Deadline
+from robustcheck.engines.sat import pairs
+from robustcheck.engines.solvers import solve_sat
+from robustcheck.families import circulant, random_digraph
+from robustcheck.graph import Digraph
+
+
+def shuffled(D: Digraph, seed: int) -> Digraph:
+    perm = list(range(D.n))
+    random.Random(seed).shuffle(perm)
+    ins: list[list[int]] = [[] for _ in range(D.n)]
+    for i in range(D.n):
+        ins[perm[i]] = [perm[j] for j in D.in_neighbors[i]]
+    return Digraph.from_in_neighbors(ins, directed=D.directed)
+
+
+def graphs(seed: int, lo: int = 14, hi: int = 18) -> list[tuple[str, Digraph]]:
+    rng = random.Random(seed)
+    out = []
+    for kind, p, und in (("und-sparse", 0.3, True), ("und-dense", 0.6, True),
+                         ("dir-sparse", 0.35, False), ("dir-dense", 0.65, False)):
+        n = rng.randint(lo, hi)
+        out.append((f"{kind} n={n} s{seed}", random_digraph(n, p, seed * 100 + n, undirected=und)))
+    n = rng.randint(lo, hi)
+    k = rng.randint(2, n // 3)
+    und = rng.random() < 0.5
+    out.append((f"circ{'U' if und else 'D'} C{n}({k}) s{seed}", shuffled(circulant(n, k, undirected=und), seed)))
+    return out
+
+
+def ok_pair(D: Digraph, r: int, s: int, S1: frozenset[int], S2: frozenset[int]) -> bool:
+    """(S1, S2) is a counterexample to (r, s)-robustness."""
+    if not S1 or not S2 or S1 & S2:
+        return False
+    for S in (S1, S2):
+        if all(len(D.in_neighbors[i] - S) >= r for i in S):
+            return False
+    return pairs.rs_value(D, r, S1, S2) <= s - 1
+
+
+class SatVariant(pairs._Formula):
+    """RSFormula's clauses, rebuilt here with switches (the engine's own class is ``sat``)."""
+
+    def __init__(self, D: Digraph, r: int, m: int, card: str = "tot", xdef: bool = False,
+                 bound: bool = False, sym: bool = True) -> None:
+        if not sym:
+            from pysat.formula import IDPool
+
+            self.D, self.pool, self.reserved_top = D, IDPool(), 0
+            self.solver_name = pairs.SAT_SOLVER
+            self.solver = pairs.sat_solver(self.solver_name)
+            for i in range(D.n):
+                self.add([-self.member(1, i), -self.member(2, i)])
+            for k in (1, 2):
+                self.add([self.member(k, i) for i in range(D.n)])
+        else:
+            super().__init__(D)
+        self.r = r
+        reached = []
+        for k in (1, 2):
+            stuck = []
+            dmin = None
+            for i in range(D.n):
+                d = len(D.in_neighbors[i])
+                is_stuck = self.pool.id(("stuck", k, i))
+                stuck.append(is_stuck)
+                self.add([-is_stuck, self.member(k, i)])
+                dmin = d if dmin is None else min(dmin, d)
+                if d >= r:
+                    outside = self.counter([-self.member(k, j) for j in sorted(D.in_neighbors[i])], r)
+                    at_least_r = outside.rhs[r - 1]
+                    in_x = self.pool.id(("X", k, i))
+                    self.add([-self.member(k, i), -at_least_r, in_x])
+                    if xdef:
+                        self.add([-in_x, self.member(k, i)])
+                        self.add([-in_x, at_least_r])
+                    reached.append(in_x)
+                    self.add([-is_stuck, -at_least_r])
+            self.add(stuck)
+            if bound and dmin is not None and dmin - r + 2 >= 2:
+                from pysat.card import CardEnc, EncType
+                lits = [self.member(k, i) for i in range(D.n)]
+                top = self.top_variable()
+                enc = CardEnc.atleast(lits, dmin - r + 2, top_id=top, encoding=EncType.seqcounter)
+                if enc.nv > top:
+                    self.pool.occupy(top + 1, enc.nv)
+                self.reserved_top = max(self.reserved_top, enc.nv)
+                self.solver.append_formula(enc.clauses)
+        self.assumptions: list[int] = []
+        if m < 0:
+            self.add([])
+        elif reached and m < len(reached):
+            if card == "tot":
+                total = self.counter(reached, len(reached))
+                self.assumptions = [-total.rhs[m]]
+            else:
+                from pysat.card import CardEnc, EncType
+                enc = CardEnc.atmost(reached, m, top_id=self.top_variable(),
+                                     encoding={"seq": EncType.seqcounter, "card": EncType.cardnetwrk}[card])
+                self.reserved_top = max(self.reserved_top, enc.nv)
+                self.solver.append_formula(enc.clauses)
+
+
+def run_sat(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    if variant == "sat":
+        f: Any = pairs.RSFormula(D, r)
+        assumptions = f.at_most(s - 1)
+    else:
+        opts = {"sat-seq": {"card": "seq"}, "sat-xdef": {"xdef": True}, "sat-card": {"bound": True},
+                "sat-nosym": {"sym": False}, "sat-all": {"xdef": True, "bound": True}}[variant]
+        f = SatVariant(D, r, s - 1, **opts)
+        assumptions = f.assumptions
+    clauses = f.solver.nof_clauses()
+    try:
+        answer = solve_sat(f.solver, assumptions, Deadline(limit), f.solver_name)
+        secs = time.perf_counter() - t0
+        st = f.solver.accum_stats() or {}
+        res = {"status": {None: "unknown", True: "fails", False: "holds"}[answer], "seconds": secs,
+               "vars": f.top_variable(), "clauses": clauses,
+               "conflicts": st.get("conflicts"), "decisions": st.get("decisions"),
+               "propagations": st.get("propagations")}
+        if answer:
+            res["pair_ok"] = ok_pair(D, r, s, *f.pair(f.solver.get_model()))
+        return res
+    finally:
+        f.close()
+
+
+def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    if s == 1:
+        return {"status": "skip"}  # the engine asks the pair model at s = 1
+    opts = pb.DEFAULTS if variant != "pb-size" else pb.with_options(pb.DEFAULTS, sym="size")
+    model = pb.RSModel(D, r, opts)
+    if variant == "pb-card":
+        G = model.D
+        dmin = min(len(G.in_neighbors[i]) for i in range(G.n))
+        if dmin - r + 2 >= 2:
+            for B in (model.X, model.Y):
+                model.at_least([(1, b) for b in B], dmin - r + 2)
+    model.bound(s - 1)
+    status, pair = model.solve(Deadline(limit))
+    secs = time.perf_counter() - t0
+    res = {"status": {"limit": "unknown", "violation": "fails", "none": "holds"}[status], "seconds": secs,
+           "constraints": model.constraints, "conflicts": model.conflicts()}
+    if pair is not None:
+        res["pair_ok"] = ok_pair(D, r, s, *pair)
+    return res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--limit", type=float, default=5.0)
+    ap.add_argument("--variants", nargs="+",
+                    default=["sat", "sat-seq", "sat-xdef", "sat-card", "sat-nosym", "pb", "pb-card", "pb-size"])
+    ap.add_argument("--out", default="-")
+    ap.add_argument("--n", type=int, nargs=2, default=[14, 18], help="node-count range")
+    ap.add_argument("--all-r", action="store_true", help="r = 1..max in-degree+1, not 1..r(D)+1")
+    args = ap.parse_args()
+    out = sys.stdout if args.out == "-" else open(args.out, "w")  # noqa: SIM115
+    for seed in args.seeds:
+        for name, D in graphs(seed, *args.n):
+            r_d = exhaustive.robustness(D, Deadline(None)).lower
+            top = max(len(v) for v in D.in_neighbors) + 1 if args.all_r else r_d + 1
+            for r in range(1, top + 1):
+                found = exhaustive.min_pair_rs(D, r)
+                star = D.n if found is None else min(found[0], D.n)
+                for s in sorted({max(star, 1), star + 1}):
+                    if s > D.n:
+                        continue
+                    truth = "holds" if s <= star else "fails"
+                    for v in args.variants:
+                        res = (run_sat if v.startswith("sat") else run_pb)(D, r, s, args.limit, v)
+                        if res["status"] in ("holds", "fails") and res["status"] != truth:
+                            raise SystemExit(f"WRONG: {v} {name} r={r} s={s}: {res['status']} vs {truth}")
+                        if res.get("pair_ok") is False:
+                            raise SystemExit(f"BAD PAIR: {v} {name} r={r} s={s}")
+                        row = {"graph": name, "n": D.n, "r": r, "s": s, "sstar": star, "truth": truth,
+                               "variant": v, **res}
+                        print(json.dumps(row), file=out, flush=True)
+
+
+if __name__ == "__main__":
+    main()
