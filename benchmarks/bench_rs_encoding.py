@@ -19,8 +19,14 @@ engine, of each variant:
 * ``sat-card``: the implied bound |S_k| >= δ_min(S-candidates) - r + 2: a stuck
   member has >= d_i - r + 1 in-neighbours inside S_k, so |S_k| >= δ - r + 2;
 * ``sat-nosym``: without the S1/S2 symmetry break (its value);
+* ``sat-max``: maximality at level r-1: a node outside S1 ∪ S2 has >= r
+  in-neighbours outside S1 and >= r outside S2 (adding a node with at most
+  r-1 outside in-neighbours to S_k lowers its members' outside counts, so
+  |X_{S_k}^r| cannot grow and the pair stays a counterexample);
 * ``pb``: the engine's :class:`RSModel` (Exact); ``pb-card``: with the bound above;
-  ``pb-size``: the |S1| <= |S2| symmetry break instead of "first".
+  ``pb-size``: the |S1| <= |S2| symmetry break instead of "first";
+  ``pb-xdef``: a counted node has >= r outside in-neighbours (as ``sat-xdef``);
+  ``pb-max``: the model's own ``maximality`` option (the constraint above).
 
 Every SAT/fails answer's pair is re-checked with rs_value and the
 reachability condition; a wrong answer aborts the run. Times are
@@ -81,7 +87,7 @@ class SatVariant(pairs._Formula):
     """RSFormula's clauses, rebuilt here with switches (the engine's own class is ``sat``)."""
 
     def __init__(self, D: Digraph, r: int, m: int, card: str = "tot", xdef: bool = False,
-                 bound: bool = False, sym: bool = True) -> None:
+                 bound: bool = False, sym: bool = True, maximal: bool = False) -> None:
         if not sym:
             from pysat.formula import IDPool
 
@@ -115,6 +121,10 @@ class SatVariant(pairs._Formula):
                         self.add([-in_x, at_least_r])
                     reached.append(in_x)
                     self.add([-is_stuck, -at_least_r])
+                    if maximal:  # a node outside both sets has >= r in-neighbours outside S_k
+                        self.add([self.member(1, i), self.member(2, i), at_least_r])
+                elif maximal and k == 1:  # fewer than r in-neighbours: it could always join
+                    self.add([self.member(1, i), self.member(2, i)])
             self.add(stuck)
             if bound and dmin is not None and dmin - r + 2 >= 2:
                 from pysat.card import CardEnc, EncType
@@ -147,7 +157,7 @@ def run_sat(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str,
         assumptions = f.at_most(s - 1)
     else:
         opts = {"sat-seq": {"card": "seq"}, "sat-xdef": {"xdef": True}, "sat-card": {"bound": True},
-                "sat-nosym": {"sym": False}, "sat-all": {"xdef": True, "bound": True}}[variant]
+                "sat-nosym": {"sym": False}, "sat-max": {"maximal": True}, "sat-all": {"xdef": True, "bound": True}}[variant]
         f = SatVariant(D, r, s - 1, **opts)
         assumptions = f.assumptions
     clauses = f.solver.nof_clauses()
@@ -170,7 +180,8 @@ def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, 
     t0 = time.perf_counter()
     if s == 1:
         return {"status": "skip"}  # the engine asks the pair model at s = 1
-    opts = pb.DEFAULTS if variant != "pb-size" else pb.with_options(pb.DEFAULTS, sym="size")
+    opts = {"pb-size": pb.with_options(pb.DEFAULTS, sym="size"),
+            "pb-max": pb.with_options(pb.DEFAULTS, maximality=True)}.get(variant, pb.DEFAULTS)
     model = pb.RSModel(D, r, opts)
     if variant == "pb-card":
         G = model.D
@@ -178,6 +189,13 @@ def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, 
         if dmin - r + 2 >= 2:
             for B in (model.X, model.Y):
                 model.at_least([(1, b) for b in B], dmin - r + 2)
+    if variant == "pb-xdef":  # C_i -> at least r in-neighbours outside: sum_j B_j + r C_i <= d_i
+        G = model.D
+        for B, C in ((model.X, model.U), (model.Y, model.V)):
+            for i in range(G.n):
+                d = len(G.in_neighbors[i])
+                if d - r + 1 > 0:
+                    model.at_most([(1, B[j]) for j in G.in_neighbors[i]] + [(r, C[i])], d)
     model.bound(s - 1)
     status, pair = model.solve(Deadline(limit))
     secs = time.perf_counter() - t0
