@@ -26,6 +26,8 @@ engine, of each variant:
 * ``pb``: the engine's :class:`RSModel` (Exact); ``pb-card``: with the bound above;
   ``pb-size``: the |S1| <= |S2| symmetry break instead of "first";
   ``pb-xdef``: a counted node has >= r outside in-neighbours (as ``sat-xdef``);
+  ``sat-nobound`` / ``pb-nobound``: a diagnostic, the engine's model
+  without the bound |X1| + |X2| <= s-1 (not checked against the truth);
   ``pb-max``: the model's own ``maximality`` option (the constraint above).
 
 Every SAT/fails answer's pair is re-checked with rs_value and the
@@ -152,9 +154,9 @@ class SatVariant(pairs._Formula):
 
 def run_sat(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, Any]:
     t0 = time.perf_counter()
-    if variant == "sat":
+    if variant in ("sat", "sat-nobound"):
         f: Any = pairs.RSFormula(D, r)
-        assumptions = f.at_most(s - 1)
+        assumptions = f.at_most(s - 1) if variant == "sat" else []
     else:
         opts = {"sat-seq": {"card": "seq"}, "sat-xdef": {"xdef": True}, "sat-card": {"bound": True},
                 "sat-nosym": {"sym": False}, "sat-max": {"maximal": True}, "sat-all": {"xdef": True, "bound": True}}[variant]
@@ -196,7 +198,8 @@ def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, 
                 d = len(G.in_neighbors[i])
                 if d - r + 1 > 0:
                     model.at_most([(1, B[j]) for j in G.in_neighbors[i]] + [(r, C[i])], d)
-    model.bound(s - 1)
+    if variant != "pb-nobound":
+        model.bound(s - 1)
     status, pair = model.solve(Deadline(limit))
     secs = time.perf_counter() - t0
     res = {"status": {"limit": "unknown", "violation": "fails", "none": "holds"}[status], "seconds": secs,
@@ -230,7 +233,9 @@ def main() -> None:
                     truth = "holds" if s <= star else "fails"
                     for v in args.variants:
                         res = (run_sat if v.startswith("sat") else run_pb)(D, r, s, args.limit, v)
-                        if res["status"] in ("holds", "fails") and res["status"] != truth:
+                        if v.endswith("-nobound"):  # a diagnostic: the same model without the X bound
+                            res.pop("pair_ok", None)
+                        elif res["status"] in ("holds", "fails") and res["status"] != truth:
                             raise SystemExit(f"WRONG: {v} {name} r={r} s={s}: {res['status']} vs {truth}")
                         if res.get("pair_ok") is False:
                             raise SystemExit(f"BAD PAIR: {v} {name} r={r} s={s}")
