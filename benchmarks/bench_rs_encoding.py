@@ -2,8 +2,8 @@
 
 Run from the repository root::
 
-    python benchmarks/bench_rs_encoding.py --seeds 1 2 3 --limit 5 --out reports/rs_encoding_tuned.jsonl
-    python benchmarks/bench_rs_encoding.py --seeds 101 102 --limit 5 --out reports/rs_encoding_heldout.jsonl
+    python benchmarks/bench_rs_encoding.py --seeds 1 2 3 --limit 5 --out benchmarks/rs_encoding/tuned.jsonl
+    python benchmarks/bench_rs_encoding.py --seeds 101 102 --limit 5 --out benchmarks/rs_encoding/heldout.jsonl
 
 For each seed it draws graphs (n = 14..20): G(n, p) directed and undirected,
 sparse and dense, and a circulant with shuffled labels. For every r in

@@ -1,6 +1,6 @@
 """Summarise bench_rs_encoding.py's JSON lines: per variant, and the slow questions.
 
-    python benchmarks/summarise_rs_encoding.py reports/rs_encoding_tuned.jsonl
+    python benchmarks/summarise_rs_encoding.py benchmarks/rs_encoding/tuned.jsonl
 
 "hard" questions are those on which the base model (``sat`` for sat-*,
 ``pb`` for pb-*) took at least 0.1 s; ratios are base time / variant time
