@@ -116,15 +116,17 @@ def graph_line(g) -> str:
             f"{'directed' if g['directed'] else 'undirected'})")
 
 
+def _heading(result: Result, question: str) -> list[str]:
+    """The first three lines of :func:`format_result`: the graph, the question, the verdict."""
+    return [graph_line(result.graph), f"property: {printable(question)}",
+            f"verdict: {result.verdict.value.upper()}  (engine {result.engine}, {result.seconds:.3f} s)"]
+
+
 def _without_graph(result: Result) -> str:
     """The lines of :func:`format_result` that need only the result (a result read from a file, say)."""
     params = ", ".join(f"{k} = {printable_set(v) if isinstance(v, (list, tuple)) else printable(v)}"
                        for k, v in result.params.items())
-    lines = [
-        graph_line(result.graph),
-        f"property: {result.property} ({params})",
-        f"verdict: {result.verdict.value.upper()}  (engine {result.engine}, {result.seconds:.3f} s)",
-    ]
+    lines = _heading(result, f"{result.property} ({params})")
     cert = result.certificate
     if result.verdict is Verdict.FAILS and isinstance(cert, dict):
         lines.append("counterexample:")
@@ -149,11 +151,7 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
     if D is None:
         return _without_graph(result)
     prop = from_params(D, result.property, result.params)
-    lines = [
-        graph_line(result.graph),
-        f"property: {printable(prop.describe(D))}",
-        f"verdict: {result.verdict.value.upper()}  (engine {result.engine}, {result.seconds:.3f} s)",
-    ]
+    lines = _heading(result, prop.describe(D))
     cert = result.certificate
     if result.verdict is Verdict.FAILS and isinstance(cert, dict):
         tlf = isinstance(prop, TLFRobust)
