@@ -36,9 +36,13 @@ from .base import Search
 __all__ = ["decide_pairs", "source_component", "reach"]
 
 
-def reach(neighbours: Sequence[frozenset[int]], start: int, allowed: bytearray | None = None) -> bytearray:
-    """The nodes reachable from ``start`` along ``neighbours`` (inside ``allowed`` when given), as a 0/1 mask."""
-    seen = bytearray(len(neighbours))
+def reach(neighbours: Sequence[frozenset[int]], start: int, allowed: bytearray | None = None,
+          seen: bytearray | None = None) -> bytearray:
+    """The nodes reachable from ``start`` along ``neighbours`` (inside ``allowed`` when given), as a 0/1 mask.
+
+    With ``seen``, the search marks into that mask and does not enter the nodes it already marks (a
+    traversal that continues earlier ones)."""
+    seen = bytearray(len(neighbours)) if seen is None else seen
     seen[start] = 1
     queue = deque([start])
     while queue:
@@ -53,26 +57,19 @@ def source_component(D: Digraph, allowed: bytearray | None = None) -> tuple[int,
     """A node x and its strongly connected component in D[allowed], which no arc of D[allowed] enters
     from outside it; x reaches every allowed node exactly when D[allowed] has a rooted out-branching.
 
-    x is the root of the last tree of a traversal of D[allowed] (the node
-    with the latest finishing time of a depth-first search, Kosaraju's
-    lemma: a component with an arc into x's would have reached x in an
-    earlier tree, or be x's own).
+    x is the root of the last tree of a traversal of D[allowed], each tree
+    collecting every unvisited node its root reaches. Every source
+    component holds the root of some tree (nothing outside it reaches it);
+    if a source component other than x's own reached x, its tree, started
+    before x's, would have collected x, so x's component is a source.
     """
-    n = D.n
     out = D.out_neighbors
-    visited = bytearray(n)
+    visited = bytearray(D.n)
     last = -1
-    for v in range(n):
-        if visited[v] or (allowed is not None and not allowed[v]):
-            continue
-        last = v
-        visited[v] = 1
-        queue = deque([v])
-        while queue:
-            for j in out[queue.popleft()]:
-                if not visited[j] and (allowed is None or allowed[j]):
-                    visited[j] = 1
-                    queue.append(j)
+    for v in range(D.n):
+        if not visited[v] and (allowed is None or allowed[v]):
+            last = v
+            reach(out, v, allowed, seen=visited)
     forward = reach(out, last, allowed)
     backward = reach(D.in_neighbors, last, allowed)
     return last, bytearray(f & b for f, b in zip(forward, backward))
