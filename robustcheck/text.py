@@ -16,7 +16,7 @@ from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from .graph import Digraph
-from .properties import LeaderProperty, RReachable, RSRobust, TLFRobust, from_params
+from .properties import from_params
 from .verdict import Verdict, certification_text
 
 if TYPE_CHECKING:  # only the annotations name the result types (result.py renders itself with this module)
@@ -141,10 +141,10 @@ def _without_graph(result: Result) -> str:
 def format_result(result: Result, D: Digraph | None = None) -> str:
     """The text of ``verify``: the question, the verdict and the certificate node by node.
 
-    Every set is printed in the file's node order (docs/definitions.md,
-    *Graphs*), whatever order the certificate lists it in. For (r,s)
-    failures each member says whether it is in X_S^r, and the last line
-    compares |X_S1^r| + |X_S2^r| with s (condition (c)). Without the graph
+    The lines under the verdict are the property's own explanation
+    (:meth:`robustcheck.properties.Property.explain`, the one the report lays
+    out too), with every set in the file's node order (docs/definitions.md,
+    *Graphs*), whatever order the certificate lists it in. Without the graph
     ``D`` (a result read back from JSON) the certificate is listed as it is,
     without the node-by-node lines.
     """
@@ -152,59 +152,9 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
         return _without_graph(result)
     prop = from_params(D, result.property, result.params)
     lines = _heading(result, prop.describe(D))
-    cert = result.certificate
-    if result.verdict is Verdict.FAILS and isinstance(cert, dict):
-        tlf = isinstance(prop, TLFRobust)
-        rs = isinstance(prop, RSRobust)
-        threshold = prop.threshold if isinstance(prop, LeaderProperty) else getattr(prop, "r")  # noqa: B009
-        name = "2F+1" if tlf else "r"
-        if rs:
-            lines.append("counterexample (neither set is fully r-reachable, and too few members reach):")
-        elif tlf:
-            lines.append("counterexample (no node of C has F+1 leader in-neighbours, and C is not (2F+1)-reachable):")
-        else:
-            lines.append("counterexample:")
-        reaching: list[tuple[str, int]] = []
-        for key in prop.counterexample_keys:
-            if key not in cert:
-                continue
-            members = D.resolve(cert[key], key, by_text=True)
-            lines.append(f"  {key} = {printable_set(D.labels[i] for i in sorted(members))}")
-            count = 0
-            for i in sorted(members):
-                outside = sorted(D.in_neighbors[i] - members)
-                relation = "<" if len(outside) < threshold else ">="
-                line = (f"    {printable(D.labels[i])}: in-neighbours outside {key} = "
-                        f"{printable_set(D.labels[j] for j in outside)}: {len(outside)} {relation} {name} = {threshold}")
-                if rs:
-                    reaches = len(outside) >= threshold
-                    count += reaches
-                    line += f" ({'in' if reaches else 'not in'} X_{key}^r)"
-                if isinstance(prop, TLFRobust):
-                    fed = len(D.in_neighbors[i] & prop.leaders)
-                    line += f"; leader in-neighbours: {fed} {'<' if fed <= prop.F else '>='} F+1 = {prop.F + 1}"
-                lines.append(line)
-            reaching.append((key, count))
-        if isinstance(prop, RSRobust) and len(reaching) == 2:
-            (k1, c1), (k2, c2) = reaching
-            total = c1 + c2
-            lines.append(f"  |X_{k1}^r| + |X_{k2}^r| = {c1} + {c2} = {total} "
-                         f"{'<' if total < prop.s else '>='} s = {prop.s}")
-    elif result.verdict is Verdict.FAILS and isinstance(prop, RReachable):
-        lines.append("no node of the set has enough in-neighbours outside it")
-    elif result.verdict is Verdict.HOLDS:
-        if isinstance(cert, dict) and "order" in cert:
-            lines.append("certificate: in the order [" + ", ".join(printable(x) for x in cert["order"]) + "], each node has "
-                         + ("at least F+1 leader in-neighbours, or at least 2F+1 in-neighbours among the leaders "
-                            "and the nodes before it" if isinstance(prop, TLFRobust) else
-                            "at least r in-neighbours among the leaders and the nodes before it"))
-        elif isinstance(prop, RReachable):
-            lines.append(f"witness: node {printable(cert)}")
-        else:
-            lines.append("proof: " + ("exhaustive search found no counterexample" if result.engine in ("exhaustive", "naive")
-                                       else f"engine {result.engine} proved no counterexample exists"))
-    else:
-        lines.append("a limit stopped the engine before it decided; nothing is claimed")
+    verdict = result.verdict.value
+    witness = prop.witness_from(D, verdict, result.certificate)
+    lines += prop.explain(D, verdict, witness, result.engine).text
     return joined_lines(lines + _certification_lines(result))
 
 

@@ -31,7 +31,7 @@ from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
 from ..errors import EngineUnavailable, InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
-from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
+from ..properties import Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Measurement, Result, Verdict
 
 __all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify",
@@ -43,7 +43,7 @@ _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict
 def _shrunk(D: Digraph, prop: Property, witness: Any, deadline: Deadline | None = None) -> Any:
     """A re-checked counterexample to ``prop`` no larger than ``witness`` (pairs only; others unchanged),
     shrunk within ``deadline`` (not at all once it passed)."""
-    if not isinstance(prop, PairProperty) or not witness or "S1" not in witness or "S2" not in witness:
+    if not witness or "S1" not in witness or "S2" not in witness:
         return witness
     S1, S2 = shrink_pair(D, prop, witness["S1"], witness["S2"], deadline=deadline)
     smaller = {**witness, "S1": S1, "S2": S2}
@@ -177,18 +177,12 @@ def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None
 def certified(D: Digraph, prop: Property, result: Result, directory: str | os.PathLike | None,
               time_limit: float | None = None, graph_name: str | None = None) -> Result:
     """``result`` with its certification record when it is a ``holds`` (others are returned unchanged)."""
-    from ..certify.core import certifiable, certify
-    from ..certify.order import order_certificate
+    from ..certify.core import certification
 
     if not result.holds:
         return result
-    if certifiable(prop):
-        record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
-    elif prop.name in ("strong", "tlf"):
-        record = order_certificate(D, prop)
-    else:
-        return result
-    return dataclasses.replace(result, certification=record)
+    record = certification(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
+    return result if record is None else dataclasses.replace(result, certification=record)
 
 
 def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:

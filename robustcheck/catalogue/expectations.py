@@ -301,19 +301,15 @@ def _certify_outcome(outcome: Outcome, D: Digraph, check: Expectation, leaders: 
                      time_limit: float | None) -> Outcome:
     from dataclasses import replace
 
-    from ..certify.core import certifiable, certify
-    from ..certify.order import order_certificate
+    from ..certify.core import certification
     from ..result import certification_text
 
     params = dict(check.params)
     if leaders is not None:
         params["leaders"] = leaders
     prop = make_property(D, check.property_name or "", **params)
-    if certifiable(prop):
-        record = certify(D, prop, None, time_limit=time_limit)
-    elif prop.name in ("strong", "tlf"):
-        record = order_certificate(D, prop)
-    else:
+    record = certification(D, prop, None, time_limit=time_limit)
+    if record is None:
         return outcome
     if record["certified"]:
         return replace(outcome, certified="yes: " + (certification_text(record) or "").removeprefix("holds, certified: "))

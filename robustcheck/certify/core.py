@@ -26,6 +26,7 @@ import os
 import re
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -34,23 +35,32 @@ from ..files import write_file
 from ..graph import Digraph
 from ..properties import Property, RRobust, RSRobust
 from .encode import ENCODING, Encoding, encode_robust, encode_rs
+from .order import order_certificate
 from .prove import Hashing, check, drat_text, solve
 
-__all__ = ["certify", "encoding_for", "certifiable", "stem_for"]
+__all__ = ["certify", "certification", "encoding_for", "certifiable", "stem_for"]
+
+
+#: The CNF of each property that a DRAT proof certifies (:attr:`~robustcheck.properties.Property.certified_by`
+#: ``drat``), by type: each keeps its own encoding, byte for byte, so check-proof can re-derive it.
+ENCODERS: dict[type[Property], Callable[[Digraph, Any], Encoding]] = {
+    RRobust: lambda D, prop: encode_robust(D, prop.r),
+    RSRobust: lambda D, prop: encode_rs(D, prop.r, prop.s),
+}
 
 
 def certifiable(prop: Property) -> bool:
     """True for the properties a DRAT proof can certify (r-robust, rs-robust)."""
-    return isinstance(prop, (RRobust, RSRobust))
+    return prop.certified_by == "drat" and type(prop) in ENCODERS
 
 
 def encoding_for(D: Digraph, prop: Property) -> Encoding:
     """The CNF of docs/definitions.md, *Certified holds*, for ``prop`` on ``D``."""
-    if isinstance(prop, RRobust):
-        return encode_robust(D, prop.r)
-    if isinstance(prop, RSRobust):
-        return encode_rs(D, prop.r, prop.s)
-    raise InvalidParameter(f"{prop.name} has no DRAT certificate (its holds carries an order certificate)")
+    encoder = ENCODERS.get(type(prop)) if prop.certified_by == "drat" else None
+    if encoder is None:
+        raise InvalidParameter(f"{prop.name} has no DRAT certificate" + (
+            " (its holds carries an order certificate)" if prop.certified_by == "order" else ""))
+    return encoder(D, prop)
 
 
 def stem_for(prop: Property, graph_name: str | None = None) -> str:
@@ -144,3 +154,15 @@ def certify(D: Digraph, prop: Property, directory: str | os.PathLike | None, *, 
         rejected = ", ".join(o.checker for o in checked.outcomes if not o.verified)
         return _failed(f"the proof was rejected by {rejected}", **extra)
     return {"certified": True, "kind": "drat", "encoding": ENCODING, **extra}
+
+
+def certification(D: Digraph, prop: Property, directory: str | os.PathLike | None, *,
+                  graph_name: str | None = None, time_limit: float | None = None) -> dict[str, Any] | None:
+    """The certification record of a ``holds`` of ``prop``, of the kind its type names
+    (:attr:`~robustcheck.properties.Property.certified_by`): a checked DRAT proof, an order checked by the
+    definitions, or None for a property with no independent certificate."""
+    if certifiable(prop):
+        return certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
+    if prop.certified_by == "order":
+        return order_certificate(D, prop)
+    return None

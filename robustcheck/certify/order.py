@@ -12,36 +12,27 @@ from __future__ import annotations
 from typing import Any
 
 from ..graph import Digraph
-from ..properties import Property, StrongRobust, TLFRobust
+from ..properties import LeaderProperty, Property
 
 __all__ = ["order_certificate"]
 
 
-def _meets(D: Digraph, prop: Property, i: int, placed: set[int]) -> bool:
-    if isinstance(prop, StrongRobust):
-        return len(D.in_neighbors[i] & placed) >= prop.r
-    assert isinstance(prop, TLFRobust)
-    fed = len(D.in_neighbors[i] & frozenset(prop.leaders)) >= prop.F + 1
-    return fed or len(D.in_neighbors[i] & placed) >= 2 * prop.F + 1
-
-
 def order_certificate(D: Digraph, prop: Property) -> dict[str, Any]:
     """The certification record of a strong or TLF ``holds``: an order checked by the definitions module."""
-    if not isinstance(prop, (StrongRobust, TLFRobust)):
+    if prop.certified_by != "order" or not isinstance(prop, LeaderProperty):
         raise TypeError(f"{prop.name} has no order certificate")
     placed = set(prop.leaders)
     order: list[int] = []
     waiting = [i for i in range(D.n) if i not in placed]
     while waiting:
-        ready = [i for i in waiting if _meets(D, prop, i, placed)]
+        ready = [i for i in waiting if prop.meets(D, i, placed)]
         if not ready:
             break
         for i in ready:  # each met its threshold before the others of this round were placed
             order.append(i)
             placed.add(i)
         waiting = [i for i in waiting if i not in placed]
-    checker = ("robustcheck.definitions.is_strong_order" if isinstance(prop, StrongRobust)
-               else "robustcheck.definitions.is_tlf_order")
+    checker = prop.proof_checker
     if waiting or not prop.is_proof(D, {"order": order}):
         return {"certified": False, "kind": "order", "checker": checker,
                 "reason": "no order of the non-leaders meets the thresholds"}

@@ -20,7 +20,7 @@ from typing import Any
 
 from ..errors import InvalidParameter
 from ..graph import Digraph
-from ..properties import Property, from_params
+from ..properties import QUANTITIES, Property, from_params
 from .core import encoding_for
 from .prove import check
 
@@ -89,7 +89,7 @@ def _order(D: Digraph, prop: Property, order: Any, subject: str, whose: str) -> 
     except InvalidParameter as error:  # a label the graph does not have
         return Finding(subject, False, f"the order certificate does not fit the graph: {error}")
     ok = prop.is_proof(D, {"order": indices})
-    checker = "robustcheck.definitions.is_strong_order" if prop.name == "strong" else "robustcheck.definitions.is_tlf_order"
+    checker = getattr(prop, "proof_checker", "") or "robustcheck.definitions"
     return Finding(subject, ok, f"holds, certified: {whose} order certificate checked by {checker}" if ok
                    else f"the {whose} order certificate does NOT check ({checker})")
 
@@ -130,7 +130,8 @@ def recheck(data: Mapping[str, Any], D: Digraph, folder: str | os.PathLike, *,
         return [_one(D, data["property"], data["params"], data["verdict"], data.get("certificate"),
                      data.get("certification"), where, subject, time_limit)]
     findings = []
-    for key, name in (("r", "r-robust"), ("s", "rs-robust")):
+    for key in ("r", "s"):  # the measured values whose lower bound measure --certify proves
+        name = QUANTITIES[key].property.name
         bound = data.get(key)
         if not isinstance(bound, Mapping) or bound.get("certification") is None:
             continue

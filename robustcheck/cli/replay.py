@@ -184,6 +184,7 @@ def check_replay_arguments(args: argparse.Namespace) -> None:
 
 def replay_if_asked(args: argparse.Namespace, D, result):
     """For ``verify --replay``: the Replay of a fails result, or None (with a warning when nothing to replay)."""
+    from ..properties import property_type
     from ..result import Verdict
 
     if not args.replay:
@@ -191,9 +192,9 @@ def replay_if_asked(args: argparse.Namespace, D, result):
     if result.verdict is not Verdict.FAILS:
         warn(f"--replay: nothing to replay, the verdict is {result.verdict} (only a 'fails' certificate is an attack)")
         return None
-    if result.property == "r-reachable":
-        warn("--replay: an r-reachable counterexample is not replayable (a single set that is not r-reachable does "
-             "not by itself stop consensus); verify r-robust instead")
+    kind = property_type(result.property)
+    if kind.replayed_by is None:
+        warn(f"--replay: {kind.not_replayable or f'a {kind.name} counterexample is not replayable'}")
         return None
     from .simulate import file_weights
 

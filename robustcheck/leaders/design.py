@@ -37,13 +37,13 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from ..engines.base import Deadline
 from ..engines.solvers import milp_backend
 from ..errors import InternalError, InvalidParameter
 from ..graph import as_digraph
-from ..properties import LeaderProperty, make_property
+from ..properties import PROPERTIES, LeaderProperty, make_property, property_type
 from ..result import _short
 from ..text import joined_lines, printable, printable_set
 from .greedy import greedy_leaders
@@ -152,7 +152,8 @@ def format_design(design: LeaderDesign) -> str:
     """The text report of a leader design."""
     g = design.graph
     p = design.params
-    what = (f"strongly {p['r']}-robust" if design.property == "strong" else f"TLF robust with F = {p['F']}")
+    kind = cast(type[LeaderProperty], property_type(design.property))
+    what = kind(leaders=frozenset(), **{k: p[k] for k in kind.parameters if k != "leaders"}).condition
     lines = [
         f"graph: {printable(g.get('file', '<memory>'))} ({g['nodes']} nodes, {g['edges']} edges, "
         f"{'directed' if g['directed'] else 'undirected'})",
@@ -284,8 +285,9 @@ def minimum_leaders(
     ('optimal', 2)
     """
     D = as_digraph(G)
-    if property not in ("strong", "tlf"):
-        raise InvalidParameter(f"leader design supports properties strong and tlf, not {property!r}")
+    designable = [name for name, kind in PROPERTIES.items() if issubclass(kind, LeaderProperty)]
+    if property not in designable:
+        raise InvalidParameter(f"leader design supports properties {' and '.join(designable)}, not {property!r}")
     template = make_property(D, property, r=r, F=F, leaders=list(fixed))  # validates r/F and the labels
     assert isinstance(template, LeaderProperty)
     fixed_set = template.leaders

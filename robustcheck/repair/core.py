@@ -5,13 +5,13 @@ from __future__ import annotations
 import time
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import replace
-from typing import Any
+from typing import Any, cast
 
 from ..api import decide
 from ..engines.base import Deadline, check_time_limit
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
-from ..properties import LeaderProperty, PairProperty, Property, StrongRobust, make_property
+from ..properties import PROPERTIES, LeaderProperty, Property, make_property
 from ..result import Result, Verdict
 from .activation import exact_cegar, exact_order, greedy, greedy_arcs
 from .candidates import resolve_candidates
@@ -39,20 +39,45 @@ FINAL_EXHAUSTIVE_MAX = 20
 CUTS_SHOWN_MAX = 10_000
 
 
-def _decide_engine(D: Digraph, prop: Property, final: bool = False) -> str:
-    """Exact engines: ``sat`` for pairs (the oracle), exhaustive for the final check up to 20 nodes; ``peel``."""
-    if isinstance(prop, LeaderProperty):
-        return "peel"
-    if final and D.n <= FINAL_EXHAUSTIVE_MAX:
-        return "exhaustive"
-    return "sat"
+class _Strategy:
+    """How one family of properties is repaired (:attr:`~robustcheck.properties.Property.repaired_by`)."""
+
+    #: The methods that apply.
+    methods: tuple[str, ...] = METHODS
+    #: Whether an undirected graph may be repaired with edges.
+    edges: bool = False
+    #: Whether new leaders (``leader_cost``) may be part of the repair.
+    new_leaders: bool = False
+    #: Whether the search lists every candidate arc (so a huge candidate set is refused up front).
+    lists_candidates: bool = False
+
+    def decide_engine(self, D: Digraph, final: bool = False) -> str:
+        """The exact engine of the decisions before and after (``final``) the repair."""
+        raise NotImplementedError
+
+    def impossible(self, D: Digraph, prop: Any, mix: bool) -> tuple[str, dict[str, frozenset[int]]] | None:
+        """A target that no digraph on these nodes (and leaders) meets: the reason and the counterexample."""
+        return None
+
+    def search(self, problem: Problem, prop: Any, deadline: Deadline, method: str, master: str,
+               lc: dict[int, float] | None, first: Mapping[str, frozenset[int]]) -> Outcome:
+        """The repair itself, from the original graph's counterexample ``first``."""
+        raise NotImplementedError
 
 
-def _impossible_count(D: Digraph, prop: Property, mix: bool) -> tuple[str, dict[str, frozenset[int]]] | None:
-    """Targets that no digraph on these nodes (and leaders) meets, with the reason and the counterexample."""
-    n = D.n
-    if isinstance(prop, PairProperty):
-        r = prop.r  # type: ignore[attr-defined]
+class _Pairs(_Strategy):
+    """Pair properties: the counterexample-guided search with a SAT oracle (:mod:`.pairs`)."""
+
+    methods = ("auto", "exact")
+    edges = True
+    lists_candidates = True
+
+    def decide_engine(self, D: Digraph, final: bool = False) -> str:
+        # sat is the oracle; the final check is exhaustive up to FINAL_EXHAUSTIVE_MAX nodes.
+        return "exhaustive" if final and D.n <= FINAL_EXHAUSTIVE_MAX else "sat"
+
+    def impossible(self, D: Digraph, prop: Any, mix: bool) -> tuple[str, dict[str, frozenset[int]]] | None:
+        n, r = D.n, prop.r
         if n >= 2 and r > (n + 1) // 2:
             half = frozenset(range(n // 2))
             return (f"r = {r} > ceil(n/2) = {(n + 1) // 2}: in every digraph on {n} nodes the bisection "
@@ -60,18 +85,50 @@ def _impossible_count(D: Digraph, prop: Property, mix: bool) -> tuple[str, dict[
                     f"{(n + 1) // 2} < r in-neighbours outside its own set)",
                     {"S1": half, "S2": frozenset(range(n)) - half})
         return None
-    assert isinstance(prop, LeaderProperty)
-    followers = frozenset(range(n)) - prop.leaders
-    need = prop.threshold if prop.fed_at is None else prop.fed_at
-    if mix or not followers or len(prop.leaders) >= need:
-        return None
-    if isinstance(prop, StrongRobust):
-        why = (f"|L| = {len(prop.leaders)} < r = {prop.r}: in every digraph the members of C = V \\ L have only "
-               f"leaders outside C, at most {len(prop.leaders)}, so C is never {prop.r}-reachable")
-    else:
-        why = (f"|L| = {len(prop.leaders)} < F + 1 = {need}: in every digraph no member of C = V \\ L has F+1 "
-               f"leader in-neighbours, and C has at most {len(prop.leaders)} < 2F+1 in-neighbours outside it")
-    return why + " (docs/definitions.md, Edge cases)", {"C": followers}
+
+    def search(self, problem: Problem, prop: Any, deadline: Deadline, method: str, master: str,
+               lc: dict[int, float] | None, first: Mapping[str, frozenset[int]]) -> Outcome:
+        return repair_pairs(problem, prop, (first["S1"], first["S2"]), deadline, master_name=master)
+
+
+class _Leaders(_Strategy):
+    """Leader properties: exact (CEGAR or the order MILP) or greedy activation (:mod:`.activation`)."""
+
+    new_leaders = True
+
+    def decide_engine(self, D: Digraph, final: bool = False) -> str:
+        return "peel"
+
+    def impossible(self, D: Digraph, prop: Any, mix: bool) -> tuple[str, dict[str, frozenset[int]]] | None:
+        followers = frozenset(range(D.n)) - prop.leaders
+        need = prop.threshold if prop.fed_at is None else prop.fed_at
+        if mix or not followers or len(prop.leaders) >= need:
+            return None
+        return prop.too_few_leaders() + " (docs/definitions.md, Edge cases)", {"C": followers}
+
+    def search(self, problem: Problem, prop: Any, deadline: Deadline, method: str, master: str,
+               lc: dict[int, float] | None, first: Mapping[str, frozenset[int]]) -> Outcome:
+        return _repair_activation(problem, prop, deadline, method, master, lc, first["C"])
+
+
+#: Each :attr:`~robustcheck.properties.Property.repaired_by` and how it is repaired.
+STRATEGIES: dict[str, _Strategy] = {"pairs": _Pairs(), "leaders": _Leaders()}
+
+
+def _strategy(prop: Property | type[Property]) -> _Strategy | None:
+    return STRATEGIES.get(prop.repaired_by or "")
+
+
+def _names(test: Any) -> str:
+    """The repairable properties whose strategy passes ``test``, for a message: ``strong and tlf``."""
+    names = [name for name, kind in PROPERTIES.items() if (st := _strategy(kind)) is not None and test(st)]
+    return ", ".join(names[:-1]) + (" and " if len(names) > 1 else "") + names[-1] if names else "none"
+
+
+def _decide_engine(D: Digraph, prop: Property, final: bool = False) -> str:
+    strategy = _strategy(prop)
+    assert strategy is not None
+    return strategy.decide_engine(D, final)
 
 
 def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidates: Any) -> dict[int, float] | None:
@@ -79,8 +136,9 @@ def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidate
         if leader_candidates is not None:
             raise InvalidParameter("leader_candidates needs leader_cost")
         return None
-    if not isinstance(prop, LeaderProperty):
-        raise InvalidParameter(f"new leaders (leader_cost) apply to strong and tlf, not {prop.name}")
+    strategy = _strategy(prop)
+    if strategy is None or not strategy.new_leaders:
+        raise InvalidParameter(f"new leaders (leader_cost) apply to {_names(lambda st: st.new_leaders)}, not {prop.name}")
     allowed = (frozenset(range(D.n)) if leader_candidates is None
                else D.resolve(leader_candidates, "--leader-candidates"))
     try:
@@ -91,7 +149,8 @@ def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidate
             costs = {i: cost_value(leader_cost) for i in range(D.n)}
     except InvalidParameter as error:
         raise InvalidParameter(f"leader_cost: {error}") from None
-    return {i: c for i, c in costs.items() if i in allowed and i not in prop.leaders}
+    leaders = cast(LeaderProperty, prop).leaders  # a strategy with new_leaders repairs a leader property
+    return {i: c for i, c in costs.items() if i in allowed and i not in leaders}
 
 
 def _symmetric(D: Digraph) -> bool:
@@ -191,25 +250,27 @@ def repair(
     """
     started = time.monotonic()
     D = as_digraph(G)
-    if property not in ("r-robust", "rs-robust", "strong", "tlf"):
-        raise InvalidParameter(f"repair supports r-robust, rs-robust, strong and tlf, not {property!r}")
+    if property not in PROPERTIES or _strategy(PROPERTIES[property]) is None:
+        raise InvalidParameter(f"repair supports {_names(lambda st: True)}, not {property!r}")
     if method not in METHODS:
         raise InvalidParameter(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     if master not in MASTERS:
         raise InvalidParameter(f"unknown master {master!r}; choose one of {', '.join(MASTERS)}")
     time_limit = check_time_limit(time_limit, positive=True)
     prop = make_property(D, property, r=r, s=s, F=F, leaders=leaders)
-    if isinstance(prop, PairProperty) and method in ("order", "greedy"):
+    strategy = _strategy(prop)
+    assert strategy is not None
+    if method not in strategy.methods:
         raise InvalidParameter(f"{property} repairs are exact (counterexample-guided search); method {method!r} "
-                               "applies to strong and tlf")
+                               f"applies to {_names(lambda st: method in st.methods)}")
     lc = _leader_costs(D, prop, leader_cost, leader_candidates)
     if lc is not None and method == "greedy":
         raise InvalidParameter("new leaders (leader_cost) need an exact method, not greedy")
     if undirected is None:
-        undirected = not D.directed and isinstance(prop, PairProperty)
-    if undirected and not isinstance(prop, PairProperty):
-        raise InvalidParameter(f"an undirected repair (adding edges) supports r-robust and rs-robust; {property} "
-                               "repairs add arcs (undirected=False)")
+        undirected = not D.directed and strategy.edges
+    if undirected and not strategy.edges:
+        raise InvalidParameter(f"an undirected repair (adding edges) supports {_names(lambda st: st.edges)}; "
+                               f"{property} repairs add arcs (undirected=False)")
     if undirected and not _symmetric(D):
         raise InvalidParameter("an undirected repair needs an undirected graph (every arc u -> v with its v -> u)")
     arcs, costs = resolve_candidates(D, candidates, undirected=undirected)
@@ -231,7 +292,7 @@ def repair(
     if path:
         candidate_info["file"] = path
     stats: dict[str, Any] = {}
-    if isinstance(prop, PairProperty):
+    if strategy.lists_candidates:
         problem.check_listable()  # the pair repair lists every candidate arc: refuse too many before any work
 
     before = decide(D, prop, engine=_decide_engine(D, prop), time_limit=deadline.remaining())
@@ -280,7 +341,7 @@ def repair(
     if not before.fails:
         return finish(Outcome("unknown", None, 0.0, "a limit stopped the decision of the original graph",
                               "none", "none"), None, prop)
-    impossible = _impossible_count(D, prop, lc is not None)
+    impossible = strategy.impossible(D, prop, lc is not None)
     if impossible is not None:
         reason, witness = impossible
         everything = with_arcs(D, problem.arcs) if not problem.all_candidates else None
@@ -306,18 +367,14 @@ def repair(
                           None, prop)
 
     first = {key: D.indices(value) for key, value in before.certificate.items()}
-    if isinstance(prop, PairProperty):
-        outcome = repair_pairs(problem, prop, (first["S1"], first["S2"]), deadline, master_name=master)
-    else:
-        assert isinstance(prop, LeaderProperty)
-        outcome = _repair_activation(problem, prop, deadline, method, master, lc, first["C"])
+    outcome = strategy.search(problem, prop, deadline, method, master, lc, first)
     if outcome.status == "impossible" or outcome.arcs is None:
         return finish(outcome, None, prop)
 
     final_prop: Property = prop
-    if outcome.leaders_added:
-        assert isinstance(prop, LeaderProperty)
-        final_prop = replace(prop, leaders=prop.leaders | frozenset(outcome.leaders_added))
+    if outcome.leaders_added:  # only a strategy with new_leaders adds any: prop has leaders
+        led = cast(LeaderProperty, prop)
+        final_prop = replace(led, leaders=led.leaders | frozenset(outcome.leaders_added))
     repaired = with_arcs(D, outcome.arcs, undirected=problem.undirected)
     if outcome.order is not None and final_prop is prop:
         after = _order_result(repaired, prop, outcome.order)

@@ -158,7 +158,7 @@ def _is_counterexample(in_sets: tuple[frozenset[int], ...], prop: PairProperty, 
                        S2: frozenset[int]) -> bool:
     """The definition on the in-neighbour sets of D + A_t (a fast local test; cuts are re-checked by
     the property type at the end)."""
-    r = prop.r  # type: ignore[attr-defined]
+    r = prop.r
     X1 = sum(1 for i in S1 if _outside(in_sets, i, S1) >= r)
     X2 = sum(1 for i in S2 if _outside(in_sets, i, S2) >= r)
     if isinstance(prop, RSRobust):
@@ -224,7 +224,7 @@ def symmetries(problem: Problem) -> list[list[int]]:
 def _fix(problem: Problem, in_sets: tuple[frozenset[int], ...], prop: PairProperty, pair: Pair,
          current: set[Arc]) -> list[Arc] | None:
     """The cheapest arcs (greedily) that defuse ``pair`` in D + current, or None."""
-    r = prop.r  # type: ignore[attr-defined]
+    r = prop.r
     S1, S2 = pair
 
     def member_fix(i: int, S: frozenset[int]) -> tuple[float, list[Arc]] | None:
@@ -264,7 +264,7 @@ def _fix(problem: Problem, in_sets: tuple[frozenset[int], ...], prop: PairProper
 def _add_cut(master: Master, prop: PairProperty, S1: frozenset[int], S2: frozenset[int]) -> bool:
     if isinstance(prop, RSRobust):
         return master.add_rs_cut(S1, S2, prop.r, prop.s)
-    return master.add_pair_cut(S1, S2, prop.r)  # type: ignore[attr-defined]
+    return master.add_pair_cut(S1, S2, prop.r)
 
 
 def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: Deadline, *,
@@ -277,7 +277,7 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
     best verified repair, the proved lower bound and the cut pairs behind it.
     """
     D, n = problem.D, problem.n
-    r = prop.r  # type: ignore[attr-defined]
+    r = prop.r
     engine = oracle_engine(n) if engine == "auto" else engine
     oracle = PairOracle(problem, prop, engine)
     master = make_master(problem, problem.arcs, master_name)

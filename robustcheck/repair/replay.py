@@ -47,7 +47,7 @@ def replay_repair(D: Digraph, before: Result, repaired: Digraph, *, new_leaders:
                for nodes, value in attack.pinned.values() if nodes)
     m = sim.measurements
     before_data = first.to_dict()
-    if attack.kind in ("r-robust", "rs-robust"):
+    if attack.plan == "pairs":
         gap = HIGH - LOW
         defeated = not held and m.final_spread < gap * (1 - _RELATIVE)
         statement = (f"after the repair the attack no longer holds S1 and S2 apart: the normal agents' spread at "

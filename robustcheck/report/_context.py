@@ -96,62 +96,23 @@ def join_set(labels: Any) -> str:
     return set_text(labels or ())
 
 
-def set_tables(explanation: Explanation, property_name: str, params: Mapping[str, Any]) -> list[dict[str, Any]]:
+def set_tables(explanation: Explanation) -> list[dict[str, Any]]:
     """One table per certificate set: headers, and per node its cells and whether it meets a threshold.
 
-    The same tables feed the HTML and the Markdown report, so both state the
-    same facts.
+    The headers and cells are the property's own (:mod:`robustcheck.explanation`); the same tables feed
+    the HTML and the Markdown report, so both state the same facts.
     """
     tables = []
     for block in explanation.sets:
-        rows = []
-        if block.name == "order":
-            if property_name == "tlf":
-                F = params["F"]
-                headers = ["position", "node", "leader in-neighbours", f"count ≥ F+1 = {F + 1}?",
-                           "supporting in-neighbours (leaders and earlier nodes)", f"count ≥ 2F+1 = {2 * F + 1}?"]
-                for position, row in enumerate(block.rows, start=1):
-                    rows.append({"node": row.label, "meets": row.meets, "cells": [
-                        str(position), str(row.label), join_set(row.leader_neighbours),
-                        f"{row.leader_count} ({'yes' if fed(row) else 'no'})",
-                        join_set(row.neighbours), f"{row.count} ({'yes' if row.count >= row.threshold else 'no'})"]})
-            else:
-                headers = ["position", "node", "supporting in-neighbours (leaders and earlier nodes)",
-                           f"count ≥ r = {params['r']}?"]
-                for position, row in enumerate(block.rows, start=1):
-                    rows.append({"node": row.label, "meets": row.meets, "cells": [
-                        str(position), str(row.label), join_set(row.neighbours),
-                        f"{row.count} ({'yes' if row.meets else 'no'})"]})
-        elif property_name == "tlf":
-            F = params["F"]
-            headers = ["node", "leader in-neighbours", f"count vs F+1 = {F + 1}", f"in-neighbours outside {block.name}",
-                       f"count vs 2F+1 = {2 * F + 1}"]
-            for row in block.rows:
-                rows.append({"node": row.label, "meets": row.meets or fed(row),
-                             "cells": [str(row.label), join_set(row.leader_neighbours),
-                                       compare(row.leader_count or 0, row.leader_threshold or 0),
-                                       join_set(row.neighbours), compare(row.count, row.threshold)]})
-        elif property_name == "rs-robust":
-            r = params["r"]
-            headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}", f"in X_{block.name}^{r}?"]
-            for row in block.rows:
-                rows.append({"node": row.label, "meets": row.meets, "cells": [
-                    str(row.label), join_set(row.neighbours), compare(row.count, row.threshold),
-                    "yes" if row.meets else "no"]})
-        else:
-            r = params["r"]
-            headers = ["node", f"in-neighbours outside {block.name}", f"count vs r = {r}"]
-            for row in block.rows:
-                rows.append({"node": row.label, "meets": row.meets, "cells": [
-                    str(row.label), join_set(row.neighbours), compare(row.count, row.threshold)]})
+        rows = [{"node": row.label, "meets": row.meets or fed(row), "cells": list(row.cells)} for row in block.rows]
         tables.append({"name": block.name, "members": value_text(block.members), "size": len(block.members),
-                       "summary": block.summary, "headers": headers, "rows": rows})
+                       "summary": block.summary, "headers": list(block.headers), "rows": rows})
     return tables
 
 
 def fed(row: Any) -> bool:
-    """A TLF row: the node has F+1 leader in-neighbours."""
-    return (row.leader_count or 0) >= (row.leader_threshold or 0)
+    """A row whose node meets a leader threshold (TLF: F+1 leader in-neighbours)."""
+    return row.leader_threshold is not None and (row.leader_count or 0) >= row.leader_threshold
 
 
 def compare(count: int, threshold: int) -> str:

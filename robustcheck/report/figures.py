@@ -19,8 +19,8 @@ from collections.abc import Collection, Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
-from ..cli._common import printable
 from ..graph import Digraph
+from ..text import printable
 
 __all__ = ["ROLE_COLOURS", "MATRIX_THRESHOLD", "render", "graph_figure", "trajectory_figure", "node_order",
            "node_blocks"]

@@ -26,11 +26,10 @@ from pathlib import Path
 from typing import Any
 
 from .._version import __version__
-from ..cli._common import printable
 from ..errors import InvalidParameter
 from ..files import OutputDirectory
 from ..graph import Digraph
-from ..properties import PROPERTIES
+from ..properties import PROPERTIES, property_type
 from ..result import certification_text, value_text
 from ..resultfile import (
     CLAIMED,
@@ -43,8 +42,9 @@ from ..resultfile import (
     load_result_graph,
     validate_result,
 )
+from ..text import printable
 from ._context import NOT_REPROVED, figure_entry, graph_facts, replay_context, set_tables
-from .explain import Explanation, describe, explain, resolve_labels
+from .explain import Explanation, describe, explain, property_of, resolve_labels
 from .repair import is_repair, repair_context
 
 __all__ = ["MANIFEST", "REPORT_FILES", "ReportFiles", "render_report", "write_report", "check_target", "load_result",
@@ -99,7 +99,7 @@ def _certification_row(data: Mapping[str, Any]) -> str | None:
     if record is not None:
         shown = certification_text(record) or ""
         return shown + (" (as recorded; re-check it with robustcheck check-proof)" if record.get("certified") else "")
-    if data.get("verdict") == "holds" and data.get("property") in ("r-robust", "rs-robust"):
+    if data.get("verdict") == "holds" and property_type(data["property"]).certified_by == "drat":
         engine = str(data.get("engine", ""))
         how = "exhaustive search" if engine in ("exhaustive", "naive") else "the solver"
         return (f"holds, proved by {how} (engine {engine}); not certified "
@@ -132,8 +132,7 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
     figure, caption = graph_figure(D, explanation.roles, adversaries=adversaries, title=title)
     context = {
         "kind": "result",
-        "title": (f"robustcheck report: is the set S = {value_text(params.get('set', []))} {params.get('r')}-reachable?"
-                  if data["property"] == "r-reachable" else f"robustcheck report: is the graph {description}?"),
+        "title": f"robustcheck report: {property_of(D, data).question(D)}",
         "verdict": verdict,
         "claimed": any(claim.status == CLAIMED for claim in assessment.claims if claim.subject == "verdict"),
         "headline": headline,
@@ -142,7 +141,7 @@ def _result_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes]
         "answer": answer,
         "command": data.get("command"),
         "explanation": explanation,
-        "tables": set_tables(explanation, data["property"], params),
+        "tables": set_tables(explanation),
         "graph_figure": figure_entry("graph", figure, caption, files, "the graph with the certificate sets coloured"),
         "stats": [(str(k), value_text(v)) for k, v in (data.get("stats") or {}).items()],
         "replay": replay_context(replay, D, files, explanation.roles, fresh) if replay else None,
@@ -190,7 +189,7 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
             same_as = next((w["name"] for w in witnesses if w["identity"] == identity), None)
             witnesses.append({"name": key, "level": level_text, "explanation": explained, "identity": identity,
                               "same_as": same_as,
-                              "tables": [] if same_as else set_tables(explained, property_name, params),
+                              "tables": [] if same_as else set_tables(explained),
                               "description": describe(D, property_name, params)})
     roles: dict[str, Any] = {}
     if witnesses:
@@ -227,7 +226,7 @@ def markdown_text(value: Any) -> str:
     """Any text as inert Markdown on one line: shown as it is, never read as markup.
 
     Hidden characters, line breaks included, are made visible
-    (:func:`~robustcheck.cli._common.printable`), so a value never leaves its
+    (:func:`~robustcheck.text.printable`), so a value never leaves its
     line or table cell; ``&`` and a ``<`` that could open a tag are
     HTML-escaped (Markdown passes raw HTML through); the characters of
     inline markup are backslash-escaped (an underscore inside a word, as in

@@ -55,7 +55,7 @@ def _explained(result: Mapping[str, Any], D: Digraph, property_name: str) -> dic
     size = sum(len(s.members) for s in explanation.sets)
     shown = size <= TABLE_MEMBERS_MAX
     return {"headline": explanation.headline, "kind": explanation.kind, "roles": explanation.roles,
-            "tables": set_tables(explanation, property_name, result.get("params") or {}) if shown else [],
+            "tables": set_tables(explanation) if shown else [],
             "conclusion": list(explanation.conclusion) if shown else [],
             "omitted": None if shown else f"the certificate has {size} members, too many to list (see result.json)"}
 

@@ -50,7 +50,7 @@ from ..engines.base import Deadline
 from ..engines.solvers import sat_solver, solve_sat
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph
-from ..properties import LeaderProperty, PairProperty, RReachable, RSRobust, TLFRobust, from_params
+from ..properties import from_params
 from ..result import Result, Verdict
 from .adversaries import Behavior
 from .weights import ArcWeights
@@ -91,6 +91,8 @@ class Attack:
     pinned: Mapping[str, tuple[frozenset[int], float]]  # name -> (nodes, value they must keep)
     exists: bool = True
     note: str = ""
+    #: The construction (:data:`PLANS`): ``pairs`` or ``leaders``.
+    plan: str = "pairs"
 
 
 @dataclass(frozen=True, eq=False)
@@ -215,6 +217,9 @@ def _check_blocking(D: Digraph, F: int, C: frozenset[int], A: frozenset[int], le
 def plan_attack(D: Digraph, result: Result, F: int | None = None, seed: int = 0) -> Attack:
     """The attack a ``fails`` result's certificate predicts (module docstring gives the constructions).
 
+    The property's type says which construction applies
+    (:attr:`~robustcheck.properties.Property.replayed_by`: :data:`PLANS`).
+
     Raises
     ------
     InvalidParameter
@@ -229,98 +234,104 @@ def plan_attack(D: Digraph, result: Result, F: int | None = None, seed: int = 0)
     prop = from_params(D, result.property, params)
     cert = result.certificate or {}
     rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(2)[1])
-    n = D.n
-    if isinstance(prop, RReachable):
-        raise InvalidParameter(
-            "an r-reachable counterexample is not replayable: one set that is not r-reachable does not by itself "
-            "stop consensus (the agents outside it may simply agree with it); verify r-robust instead")
+    plan = PLANS.get(prop.replayed_by or "")
+    if plan is None:
+        raise InvalidParameter(prop.not_replayable or f"property {prop.name!r} is not replayable")
     if not isinstance(cert, Mapping):
         raise InvalidParameter(f"the certificate must be an object of sets, got {cert!r}"[:200])
-    if isinstance(prop, PairProperty):
-        S1, S2 = _indices(D, cert.get("S1"), "S1"), _indices(D, cert.get("S2"), "S2")
-        if not prop.is_counterexample(D, {"S1": S1, "S2": S2}):
-            raise InvalidParameter(f"the certificate does not check: (S1, S2) is not a counterexample to "
-                                   f"{prop.describe(D)} in this graph, so there is no attack to replay")
-        r = prop.r  # type: ignore[attr-defined]
-        if isinstance(prop, RSRobust):
-            s = prop.s
-            A1 = frozenset(i for i in S1 if len(D.in_neighbors[i] - S1) >= r)
-            A2 = frozenset(i for i in S2 if len(D.in_neighbors[i] - S2) >= r)
-            needed = max(r, s) - 1
-        else:
-            A1 = A2 = frozenset()
-            needed = r - 1
-        A = A1 | A2
-        F = needed if F is None else F
-        if max(r - 1, len(A)) > F:
-            raise InvalidParameter(
-                f"F = {F} is too small to replay this certificate: the nodes of S1 and S2 that must stay have up to "
-                f"{r - 1} in-neighbours outside their set and there are {len(A)} adversaries; use F >= {max(r - 1, len(A))}")
-        initial = _between(n, LOW, HIGH, rng)
-        initial[list(S1)] = LOW
-        initial[list(S2)] = HIGH
-        adversary_list = sorted(A)
-        behavior = Behavior.hold([LOW if a in S1 else HIGH for a in adversary_list])
-        if isinstance(prop, RSRobust):
-            description = (f"not ({r},{s})-robust: adversaries X_S1 ∪ X_S2 ({len(A)} <= F = {F}, F-total) hold "
-                           f"{LOW:g} (in S1) and {HIGH:g} (in S2); the other nodes of S1 start at {LOW:g}, of S2 at "
-                           f"{HIGH:g}, the rest strictly between (LeBlanc et al. 2013)")
-        else:
-            description = (f"not {r}-robust: S1 starts at {LOW:g}, S2 at {HIGH:g}, every other agent strictly between; "
-                           f"no adversaries; W-MSR with F = {F}")
-        return Attack(kind=prop.name, description=description, F=F, adversaries=A, behavior=behavior,
-                      leaders=frozenset(), reference=None, initial=initial,
-                      pinned={"S1": (S1 - A, LOW), "S2": (S2 - A, HIGH)})
-    if isinstance(prop, LeaderProperty):
-        C = _indices(D, cert.get("C"), "C")
-        leaders = prop.leaders
-        if not C:
-            raise InvalidParameter("the certificate has an empty C")
-        if not prop.is_counterexample(D, {"C": C}):
-            raise InvalidParameter(f"the certificate does not check: C is not a counterexample to "
-                                   f"{prop.describe(D)} in this graph, so there is no attack to replay")
-        trusted = isinstance(prop, TLFRobust)
-        r = prop.threshold
-        if F is None:
-            # TLF: its own F. Strong: the Theorem 1 reading r = 2F+1 for odd r, else F = r - 1.
-            F = prop.F if isinstance(prop, TLFRobust) else ((r - 1) // 2 if r % 2 == 1 else r - 1)
-        if F < 0:
-            raise InvalidParameter(f"F must be >= 0, got {F}")
-        if all(len(D.in_neighbors[i] - C) <= F for i in C):
-            status, A = "found", frozenset()
-        else:
-            status, found = synthesise_adversaries(D, F, C, leaders, trusted)
-            A = found or frozenset()
-        exists = status == "found"
-        note = ""
-        if exists and not _check_blocking(D, F, C, A, leaders):
-            raise InternalError("the synthesised adversary set does not block C; this is a bug")
-        if not exists:
-            note = NO_ATTACK
-            if not trusted and r - 1 > F:
-                # Every node of C has at most r-1 outside in-neighbours, so W-MSR(r-1) is blocked with no adversary.
-                note += (f" for F = {F} (with F = r - 1 = {r - 1} the certificate replays without "
-                         f"adversaries: robustcheck replay RESULT.json -F {r - 1})")
-            A = frozenset()
-        initial = _between(n, LOW, REFERENCE, rng)
-        initial[list(C)] = LOW
-        adversary_list = sorted(A)
-        what = "trusted leaders" if trusted else "leaders"
-        if A:
-            blocking = (f"an F-local adversary set of {len(A)} outside C{' and the leaders' if trusted else ''} "
-                        f"holds {LOW:g}")
-        elif exists:
-            blocking = "no adversary is needed (each node of C has at most F in-neighbours outside C)"
-        else:
-            blocking = f"no adversaries ({note})"
-        description = (f"{'TLF robust' if trusted else f'strongly {r}-robust'} fails: "
-                       f"C ({len(C)} agents) starts at {LOW:g} while the {what} hold x_r = {REFERENCE:g}; "
-                       f"{blocking}; W-MSR with F = {F}")
-        return Attack(kind=prop.name, description=description, F=F, adversaries=A,
-                      behavior=Behavior.hold([LOW] * len(adversary_list)), leaders=leaders,
-                      reference=Reference.constant(REFERENCE), initial=initial,
-                      pinned={"C": (C, LOW)}, exists=exists, note=note)
-    raise InvalidParameter(f"property {prop.name!r} is not replayable")
+    witness = {key: _indices(D, cert.get(key), key) for key in prop.counterexample_keys}
+    if not all(witness.values()):
+        raise InvalidParameter(f"the certificate has an empty {next(k for k, v in witness.items() if not v)}")
+    if not prop.is_counterexample(D, witness):
+        raise InvalidParameter(f"the certificate does not check: {' and '.join(witness)} is not a counterexample to "
+                               f"{prop.describe(D)} in this graph, so there is no attack to replay")
+    return plan(D, prop, witness, F, rng)
+
+
+def _pair_attack(D: Digraph, prop: Any, witness: Mapping[str, frozenset[int]], F: int | None,
+                 rng: np.random.Generator) -> Attack:
+    """S1 held at LOW and S2 at HIGH; the members of X_S1^r and X_S2^r are adversaries holding their side's value.
+
+    ``prop`` is (r, s)-robustness for s = ``prop.pair_s`` (r-robust: s = 1,
+    where both X sets are empty and no adversary is needed).
+    """
+    S1, S2 = witness["S1"], witness["S2"]
+    r, s = prop.r, prop.pair_s
+    A1 = frozenset(i for i in S1 if len(D.in_neighbors[i] - S1) >= r)
+    A2 = frozenset(i for i in S2 if len(D.in_neighbors[i] - S2) >= r)
+    A = A1 | A2
+    needed = max(r, s) - 1
+    F = needed if F is None else F
+    if max(r - 1, len(A)) > F:
+        raise InvalidParameter(
+            f"F = {F} is too small to replay this certificate: the nodes of S1 and S2 that must stay have up to "
+            f"{r - 1} in-neighbours outside their set and there are {len(A)} adversaries; use F >= {max(r - 1, len(A))}")
+    initial = _between(D.n, LOW, HIGH, rng)
+    initial[list(S1)] = LOW
+    initial[list(S2)] = HIGH
+    adversary_list = sorted(A)
+    behavior = Behavior.hold([LOW if a in S1 else HIGH for a in adversary_list])
+    if prop.counts_reaching:
+        description = (f"not {prop.describe(D)}: adversaries X_S1 ∪ X_S2 ({len(A)} <= F = {F}, F-total) hold "
+                       f"{LOW:g} (in S1) and {HIGH:g} (in S2); the other nodes of S1 start at {LOW:g}, of S2 at "
+                       f"{HIGH:g}, the rest strictly between (LeBlanc et al. 2013)")
+    else:
+        description = (f"not {prop.describe(D)}: S1 starts at {LOW:g}, S2 at {HIGH:g}, every other agent strictly "
+                       f"between; {'no adversaries' if not A else f'{len(A)} adversaries'}; W-MSR with F = {F}")
+    return Attack(kind=prop.name, description=description, F=F, adversaries=A, behavior=behavior,
+                  leaders=frozenset(), reference=None, initial=initial,
+                  pinned={"S1": (S1 - A, LOW), "S2": (S2 - A, HIGH)}, plan="pairs")
+
+
+def _leader_attack(D: Digraph, prop: Any, witness: Mapping[str, frozenset[int]], F: int | None,
+                   rng: np.random.Generator) -> Attack:
+    """C held at LOW while the leaders hold the reference; an F-local adversary set blocks C where one exists."""
+    C = witness["C"]
+    leaders = prop.leaders
+    trusted = prop.trusted
+    r = prop.threshold
+    F = prop.wmsr_F if F is None else F
+    if F < 0:
+        raise InvalidParameter(f"F must be >= 0, got {F}")
+    A: frozenset[int]
+    if all(len(D.in_neighbors[i] - C) <= F for i in C):
+        status, A = "found", frozenset()
+    else:
+        status, found = synthesise_adversaries(D, F, C, leaders, trusted)
+        A = found or frozenset()
+    exists = status == "found"
+    note = ""
+    if exists and not _check_blocking(D, F, C, A, leaders):
+        raise InternalError("the synthesised adversary set does not block C; this is a bug")
+    if not exists:
+        note = NO_ATTACK
+        if not trusted and r - 1 > F:
+            # Every node of C has at most r-1 outside in-neighbours, so W-MSR(r-1) is blocked with no adversary.
+            note += (f" for F = {F} (with F = r - 1 = {r - 1} the certificate replays without "
+                     f"adversaries: robustcheck replay RESULT.json -F {r - 1})")
+        A = frozenset()
+    initial = _between(D.n, LOW, REFERENCE, rng)
+    initial[list(C)] = LOW
+    adversary_list = sorted(A)
+    what = "trusted leaders" if trusted else "leaders"
+    if A:
+        blocking = (f"an F-local adversary set of {len(A)} outside C{' and the leaders' if trusted else ''} "
+                    f"holds {LOW:g}")
+    elif exists:
+        blocking = "no adversary is needed (each node of C has at most F in-neighbours outside C)"
+    else:
+        blocking = f"no adversaries ({note})"
+    description = (f"{prop.condition} fails: "
+                   f"C ({len(C)} agents) starts at {LOW:g} while the {what} hold x_r = {REFERENCE:g}; "
+                   f"{blocking}; W-MSR with F = {F}")
+    return Attack(kind=prop.name, description=description, F=F, adversaries=A,
+                  behavior=Behavior.hold([LOW] * len(adversary_list)), leaders=leaders,
+                  reference=Reference.constant(REFERENCE), initial=initial,
+                  pinned={"C": (C, LOW)}, exists=exists, note=note, plan="leaders")
+
+
+#: How each :attr:`~robustcheck.properties.Property.replayed_by` turns a counterexample into an attack.
+PLANS = {"pairs": _pair_attack, "leaders": _leader_attack}
 
 
 def replay(D: Digraph, result: Result, *, F: int | None = None, steps: int = 300, seed: int = 0,
@@ -340,7 +351,7 @@ def replay(D: Digraph, result: Result, *, F: int | None = None, steps: int = 300
     held = all(np.allclose(final[sorted(nodes)], value, rtol=0, atol=_RELATIVE * max(1.0, abs(value)))
                for nodes, value in attack.pinned.values() if nodes)
     m = sim.measurements
-    if attack.kind in ("r-robust", "rs-robust"):
+    if attack.plan == "pairs":
         gap = HIGH - LOW
         shown = held and m.final_spread >= gap * (1 - _RELATIVE)
         failure = (f"no consensus: S1 stays at {LOW:g} and S2 at {HIGH:g}; the normal agents' spread at step "
