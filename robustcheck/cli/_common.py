@@ -25,7 +25,7 @@ from ..text import printable, printable_set, printable_text
 __all__ = ["ArgumentParser", "add_graph_arguments", "add_quiet_argument", "load_from_args", "emit_json", "warn",
            "hint", "Text", "text_lines", "text_of", "write_text", "say", "printable", "printable_set", "printable_text",
            "command_line", "parse_labels", "time_limit", "workers", "dask_address", "delimiter",
-           "about_file", "stamp"]
+           "about_file", "stamp", "add_property_arguments", "property_flags", "check_property_flags"]
 
 T = TypeVar("T")
 
@@ -293,3 +293,43 @@ def stamp(output: T, args: argparse.Namespace, loaded: Any, argv: list[str]) -> 
         graph = {**getattr(output, "graph"), **source}  # noqa: B009 (T is any result dataclass)
         return dataclasses.replace(output, graph=graph, command=command)
     raise TypeError(f"cannot stamp a {type(output).__name__}")
+
+
+def add_property_arguments(p: argparse.ArgumentParser, names: list[str], help: str) -> None:
+    """``--property`` (one of ``names``) and the flags of the parameters those properties take (``-r``, ``-s``,
+    ``-F``, ``--set``), all from the property types' spec (:data:`robustcheck.properties.PARAMS`); the
+    leaders come from :func:`add_graph_arguments`."""
+    from ..properties import PARAMS, PROPERTIES
+
+    p.add_argument("--property", required=True, choices=names, help=help)
+    for param in PARAMS.values():
+        users = [name for name in names if param.name in PROPERTIES[name].parameters]
+        if param.name == "leaders" or not users:
+            continue
+        extra: dict[str, Any] = {"type": int} if param.kind == "int" else {"metavar": "LIST"}
+        p.add_argument(param.flag, dest=param.dest, help=param.help.format(users=", ".join(users)), **extra)
+
+
+def property_flags(args: argparse.Namespace) -> dict[str, Any]:
+    """The integer parameters given on the command line, by the API's names (None where not given)."""
+    from ..properties import PARAMS
+
+    return {p.name: getattr(args, p.dest, None) for p in PARAMS.values() if p.kind == "int"}
+
+
+def check_property_flags(args: argparse.Namespace) -> None:
+    """Refuse a missing or superfluous parameter flag of ``--property``, naming the flag (not the leaders:
+    each command handles those itself)."""
+    from ..properties import PARAMS, PROPERTIES
+
+    parameters = PROPERTIES[args.property].parameters
+    flags = {p.name: p.flag for p in PARAMS.values() if p.name != "leaders" and hasattr(args, p.dest)}
+    given = {name: getattr(args, PARAMS[name].dest) for name in flags}
+    takes = ", ".join(PARAMS[k].flag for k in parameters)
+    # A flag that does not apply is named first: "-F 1" on r-robust is a wrong flag, not a missing -r.
+    extra = [flag for key, flag in flags.items() if key not in parameters and given[key] is not None]
+    if extra:
+        raise InvalidParameter(f"property {args.property} does not take {' or '.join(extra)}; it takes {takes}")
+    for key, flag in flags.items():
+        if key in parameters and given[key] is None:
+            raise InvalidParameter(f"property {args.property} needs {flag} ({key})")

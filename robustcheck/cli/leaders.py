@@ -6,10 +6,11 @@ import argparse
 
 from ..errors import InvalidParameter
 from ..leaders import minimum_leaders
-from ..leaders.design import format_design
+from ..leaders.design import DESIGNABLE, format_design
 from ..properties import PROPERTIES
 from ._common import (
     add_graph_arguments,
+    add_property_arguments,
     emit_json,
     load_from_args,
     parse_labels,
@@ -35,9 +36,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "smaller set works. Exit status: 0 optimal, 1 no allowed set works, 3 limit reached "
                     "(bounds only), 2 error.")
     add_graph_arguments(p, leaders=False)
-    p.add_argument("--property", required=True, choices=["strong", "tlf"], help="the condition to achieve")
-    p.add_argument("-r", type=int, help="r (strong)")
-    p.add_argument("-F", type=int, help="F (tlf)")
+    add_property_arguments(p, DESIGNABLE, "the condition to achieve")
     p.add_argument("--fixed", metavar="LIST", help="labels that must be leaders (a,b or ranges 22..28)")
     p.add_argument("--candidates", metavar="LIST", help="labels allowed as leaders (default: every node)")
     p.add_argument("--solver", default="auto", choices=["auto", "sat", "highs", "cbc"],

@@ -6,14 +6,16 @@ import argparse
 from typing import Any
 
 from ..errors import InvalidParameter
-from ..properties import PROPERTIES
+from ..properties import PARAMS, PROPERTIES, property_names
 from ..repair.result import EXIT_STATUS, STATUSES, Repair, format_repair
 from ._common import (
     about_file,
     add_graph_arguments,
+    add_property_arguments,
     emit_json,
     load_from_args,
     parse_labels,
+    property_flags,
     stamp,
     text_of,
     time_limit,
@@ -25,7 +27,8 @@ from .report import add_report_arguments, check_report_target, write_cli_report
 
 __all__ = ["add_parser", "run", "format_repair", "EXIT_STATUS"]
 
-REPAIRABLE = ("r-robust", "rs-robust", "strong", "tlf")
+#: The properties repair can achieve: those whose type names a repair strategy.
+REPAIRABLE = tuple(property_names(lambda kind: kind.repaired_by is not None))
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -38,10 +41,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "repaired graph is re-verified. Statuses: " + statuses + ". Exit status: 0 optimal, "
                     "1 impossible, 3 upper bound only or limit reached, 2 error.")
     add_graph_arguments(p)
-    p.add_argument("--property", required=True, choices=REPAIRABLE, help="the property to achieve")
-    p.add_argument("-r", type=int, help="r (r-robust, rs-robust, strong)")
-    p.add_argument("-s", type=int, help="s (rs-robust)")
-    p.add_argument("-F", type=int, help="F (tlf)")
+    add_property_arguments(p, list(REPAIRABLE), "the property to achieve")
     p.add_argument("--candidates", metavar="FILE",
                    help="the arcs that may be added: an edge list 'u v [cost]' or 'u v {...}', a CSV with "
                         "source,target columns, or JSON (default: every arc not in the graph). For an undirected "
@@ -71,10 +71,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def _parse(args: argparse.Namespace, D: Any, leaders: Any) -> dict[str, Any]:
     kind = PROPERTIES[args.property]
-    given = {"r": args.r, "s": args.s, "F": args.F}
+    given = property_flags(args)
     for key, value in given.items():
         if value is not None and key not in kind.parameters:
-            warn(f"-{key} is ignored for --property {args.property}")
+            warn(f"{PARAMS[key].flag} is ignored for --property {args.property}")
             given[key] = None
     if "leaders" in kind.parameters:
         if leaders is None:

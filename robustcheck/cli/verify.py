@@ -13,10 +13,13 @@ from ..result import EXIT_CODES
 from ._common import (
     about_file,
     add_graph_arguments,
+    add_property_arguments,
+    check_property_flags,
     dask_address,
     emit_json,
     load_from_args,
     parse_labels,
+    property_flags,
     stamp,
     time_limit,
     warn,
@@ -33,11 +36,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("verify", help="decide a property of a graph file",
                        description="Decide a property. Exit status: 0 holds, 1 fails, 3 unknown (limit), 2 error.")
     add_graph_arguments(p)
-    p.add_argument("--property", required=True, choices=list(PROPERTIES), help="the property to decide")
-    p.add_argument("-r", type=int, help="r (r-reachable, r-robust, rs-robust, strong)")
-    p.add_argument("-s", type=int, help="s (rs-robust)")
-    p.add_argument("-F", type=int, help="F (tlf)")
-    p.add_argument("--set", metavar="LIST", help="the set S for r-reachable, as labels a,b,c")
+    add_property_arguments(p, list(PROPERTIES), "the property to decide")
     p.add_argument("--engine", default="auto", choices=list(ENGINE_NAMES), help="search engine (default: auto)")
     p.add_argument("--time-limit", type=time_limit, metavar="SECONDS", help="give 'unknown' after this long")
     p.add_argument("--workers", type=workers, metavar="N", help="split the proof into independent cubes on N local "
@@ -54,24 +53,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_report_arguments(p)
 
 
-#: The flag of each property parameter; the library's messages name the parameters as the API does.
-FLAGS = {"r": "-r", "s": "-s", "F": "-F", "S": "--set"}
-
-
 def check_flags(args: argparse.Namespace) -> None:
     """Refuse a missing or superfluous -r, -s, -F or --set, naming the flag (leaders are handled in :func:`run`)."""
-    parameters = PROPERTIES[args.property].parameters
-    given = {"r": args.r, "s": args.s, "F": args.F, "S": args.set}
-    takes = ", ".join(FLAGS.get(k, "--leaders") for k in parameters)
-    # A flag that does not apply is named first: "-F 1" on r-robust is a wrong flag, not a missing -r.
-    extra = [flag for key, flag in FLAGS.items() if key not in parameters and given[key] is not None]
-    if extra:
-        raise InvalidParameter(f"property {args.property} does not take {' or '.join(extra)}; it takes {takes}")
-    for key, flag in FLAGS.items():
-        if key in parameters and given[key] is None:
-            raise InvalidParameter(f"property {args.property} needs {flag} ({key})")
+    check_property_flags(args)
     if args.workers is not None and args.workers < 1:
         raise InvalidParameter(f"--workers must be at least 1 (got {args.workers})")
+
+
 def add_certify_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--certify", metavar="DIR", help="certify a 'holds': write the plain CNF and its DRAT proof into "
                    "DIR and check the proof with dratify (and drat-trim where on PATH); strong and tlf get an order "
@@ -96,11 +84,11 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         elif leaders is None:
             raise InvalidParameter(f"property {args.property} needs leaders: give --leaders, "
                                    "or mark nodes with the boolean attribute 'leader' in the file")
-        question = " ".join(f"{key} {value}" for key, value in (("r", args.r), ("s", args.s), ("F", args.F))
-                            if value is not None)
+        flags = property_flags(args)
+        question = " ".join(f"{key} {value}" for key, value in flags.items() if value is not None)
         with progress_for(args, "verify", clock_only=True) as bar, \
                 bar.ticking(f"{args.property} {question}  [engine {args.engine}]"):
-            result = verify(D, args.property, r=args.r, s=args.s, F=args.F, S=S, leaders=leaders,
+            result = verify(D, args.property, **flags, S=S, leaders=leaders,
                             engine=args.engine, time_limit=args.time_limit, workers=args.workers, dask=args.dask,
                             certify=args.certify if args.certify is not None else False,
                             certify_time_limit=args.certify_time_limit, graph_name=Path(loaded.path).stem)

@@ -43,7 +43,7 @@ from ..engines.base import Deadline
 from ..engines.solvers import milp_backend
 from ..errors import InternalError, InvalidParameter
 from ..graph import as_digraph
-from ..properties import PROPERTIES, LeaderProperty, make_property, property_type
+from ..properties import LeaderProperty, make_property, property_names, property_type
 from ..result import _short
 from ..text import joined_lines, printable, printable_set
 from .greedy import greedy_leaders
@@ -51,7 +51,11 @@ from .model import LeaderModel
 from .oracle import Oracle
 from .sat import SatLeaderSearch
 
-__all__ = ["LeaderDesign", "minimum_leaders", "format_design"]
+__all__ = ["LeaderDesign", "minimum_leaders", "format_design", "DESIGNABLE"]
+
+#: The properties a leader set is designed for: those defined w.r.t. leaders (the oracle peels by
+#: their threshold and barred followers).
+DESIGNABLE = property_names(lambda kind: issubclass(kind, LeaderProperty))
 
 
 @dataclass(frozen=True, repr=False)
@@ -285,9 +289,8 @@ def minimum_leaders(
     ('optimal', 2)
     """
     D = as_digraph(G)
-    designable = [name for name, kind in PROPERTIES.items() if issubclass(kind, LeaderProperty)]
-    if property not in designable:
-        raise InvalidParameter(f"leader design supports properties {' and '.join(designable)}, not {property!r}")
+    if property not in DESIGNABLE:
+        raise InvalidParameter(f"leader design supports properties {' and '.join(DESIGNABLE)}, not {property!r}")
     template = make_property(D, property, r=r, F=F, leaders=list(fixed))  # validates r/F and the labels
     assert isinstance(template, LeaderProperty)
     fixed_set = template.leaders

@@ -39,7 +39,7 @@ walks through one. The conventions are those of ``docs/definitions.md``.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Iterable, Mapping
+from collections.abc import Callable, Hashable, Iterable, Mapping
 from typing import Any
 
 from ..errors import InvalidParameter
@@ -52,7 +52,7 @@ from .reachable import RReachable
 __all__ = [
     "Property", "PairProperty", "LeaderProperty", "OrderWords", "Param", "PARAMS", "PARAMETERS", "Witness",
     "RReachable", "RRobust", "RSRobust", "StrongRobust", "TLFRobust",
-    "PROPERTIES", "register", "make_property", "property_type", "from_params", "all_pairs",
+    "PROPERTIES", "register", "property_names", "make_property", "property_type", "from_params", "all_pairs",
     "Quantity", "QUANTITIES", "register_quantity", "quantity",
 ]
 
@@ -95,6 +95,12 @@ for _q in (
              minimum=-1),
 ):
     register_quantity(_q)
+
+
+def property_names(test: Callable[[type[Property]], bool] | None = None) -> list[str]:
+    """The registered names, in order, of the types that pass ``test`` (all with None): e.g. the repairable
+    ones, ``property_names(lambda kind: kind.repaired_by is not None)``."""
+    return [name for name, kind in PROPERTIES.items() if test is None or test(kind)]
 
 
 def property_type(name: str) -> type[Property]:
