@@ -98,10 +98,13 @@ def choose_engine(D: Digraph, property_type: type[Property]) -> str:
     """The engine ``auto`` picks: the fastest exact engine for the property and the size.
 
     Leader properties go to peel (polynomial), r-reachable to exhaustive
-    (it looks at every member of S), pair properties to exhaustive on small
+    (it looks at every member of S), a property no engine has a decider of
+    its own for to naive (its candidates, one by one), pair properties to exhaustive on small
     graphs and to the portfolio above (:mod:`robustcheck.engines.portfolio`).
     """
     _load()
+    if not any(engine.specialises(property_type) for engine in _REGISTRY.values()):
+        return "naive"  # a type no engine knows: the brute force straight from its own definition
     if property_type is RReachable:
         return "exhaustive"
     if issubclass(property_type, LeaderProperty):

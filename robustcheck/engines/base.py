@@ -175,6 +175,8 @@ class Engine:
         self.parallel: set[type[Property] | str] = set()
         #: The optimizers (by quantity) that take ``lower=``, a bound the caller proved.
         self.takes_lower: set[str] = set()
+        #: A decider for every property type without one of its own (:meth:`decides_any`), or None.
+        self.any_property: Decider | None = None
 
     def decider(self, *property_types: type[Property], parallel: bool = False) -> Callable[[Decider], Decider]:
         """Decorator registering ``func(D, prop, deadline) -> Search`` for the given property types.
@@ -191,6 +193,15 @@ class Engine:
                     self.parallel.add(property_type)
             return func
         return register
+
+    def decides_any(self, func: Decider) -> Decider:
+        """Decorator registering a decider for every property type, registered or not, that has none here: one
+        that needs nothing but the type's own :meth:`~robustcheck.properties.Property.candidates` and
+        :meth:`~robustcheck.properties.Property.is_counterexample` (the naive engine)."""
+        if self.any_property is not None:
+            raise RuntimeError(f"engine {self.name} has two deciders for any property")
+        self.any_property = func
+        return func
 
     def optimizer(self, quantity: str, parallel: bool = False, lower: bool = False
                   ) -> Callable[[Optimizer], Optimizer]:
@@ -226,7 +237,9 @@ class Engine:
         EngineUnavailable
             When ``parallel`` asks for a split this decider cannot do.
         """
-        func: Callable[..., Search] = self.deciders[type(prop)]
+        func: Callable[..., Search] | None = self.deciders.get(type(prop), self.any_property)
+        if func is None:
+            raise EngineUnavailable(f"engine {self.name} does not support property {prop.name}")
         if parallel is None or not parallel.splits:
             return func(D, prop, deadline)
         if type(prop) not in self.parallel:
@@ -252,6 +265,10 @@ class Engine:
         return func(D, deadline, parallel=parallel, **fixed)
 
     def supports(self, property_type: type[Property]) -> bool:
+        return property_type in self.deciders or self.any_property is not None
+
+    def specialises(self, property_type: type[Property]) -> bool:
+        """Whether this engine has a decider of its own for the type (not only :meth:`decides_any`'s)."""
         return property_type in self.deciders
 
     def unavailable_reason(self) -> str | None:
