@@ -9,7 +9,7 @@ condition only gets easier as nodes are placed) and has
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 from ..graph import Digraph
 from ..properties import LeaderProperty, Property
@@ -19,8 +19,9 @@ __all__ = ["order_certificate"]
 
 def order_certificate(D: Digraph, prop: Property) -> dict[str, Any]:
     """The certification record of a strong or TLF ``holds``: an order checked by the definitions module."""
-    if prop.certified_by != "order" or not isinstance(prop, LeaderProperty):
+    if prop.certified_by != "order":
         raise TypeError(f"{prop.name} has no order certificate")
+    prop = cast(LeaderProperty, prop)  # the types certified by an order are the leader properties
     placed = set(prop.leaders)
     order: list[int] = []
     waiting = [i for i in range(D.n) if i not in placed]

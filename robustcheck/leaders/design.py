@@ -292,7 +292,7 @@ def minimum_leaders(
     if property not in DESIGNABLE:
         raise InvalidParameter(f"leader design supports properties {' and '.join(DESIGNABLE)}, not {property!r}")
     template = make_property(D, property, r=r, F=F, leaders=list(fixed))  # validates r/F and the labels
-    assert isinstance(template, LeaderProperty)
+    template = cast(LeaderProperty, template)  # DESIGNABLE holds leader properties only
     fixed_set = template.leaders
     allowed = frozenset(range(D.n)) if candidates is None else D.resolve(candidates, "--candidates")
     oracle = Oracle(D, template)
