@@ -12,15 +12,79 @@ from __future__ import annotations
 
 import re
 import unicodedata
-from dataclasses import replace
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from typing import Any, Protocol
 
 from .graph import Digraph
 from .properties import from_params
 from .verdict import Verdict, certification_text
 
-if TYPE_CHECKING:  # only the annotations name the result types (result.py renders itself with this module)
-    from .result import Bound, Measurement, Result
+# The shapes this module reads. result.py renders its types with this module, so this module names
+# no type of result.py: anything with these attributes prints (a Result, Bound or Measurement).
+
+class Result(Protocol):
+    """What :func:`format_result` reads of a :class:`robustcheck.result.Result`."""
+
+    @property
+    def params(self) -> Mapping[str, Any]: ...
+    @property
+    def verdict(self) -> Verdict: ...
+    @property
+    def certificate(self) -> Any: ...
+    @property
+    def engine(self) -> str: ...
+    @property
+    def seconds(self) -> float: ...
+    @property
+    def graph(self) -> Mapping[str, Any]: ...
+    @property
+    def certification(self) -> Mapping[str, Any] | None: ...
+    @property  # last: below it, "property" names this member
+    def property(self) -> str: ...
+
+
+class Bound(Protocol):
+    """What :func:`format_bound` reads of a :class:`robustcheck.result.Bound`."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def lower(self) -> int: ...
+    @property
+    def upper(self) -> int: ...
+    @property
+    def exact(self) -> bool: ...
+    @property
+    def witness(self) -> Mapping[str, Any] | None: ...
+    @property
+    def witness_params(self) -> Mapping[str, Any] | None: ...
+    @property
+    def engine(self) -> str | None: ...
+    @property
+    def seconds(self) -> float: ...
+    @property
+    def note(self) -> str | None: ...
+    @property
+    def proofs(self) -> Mapping[str, str] | None: ...
+    @property
+    def certification(self) -> Mapping[str, Any] | None: ...
+
+
+class Measurement(Protocol):
+    """What :func:`format_measurement` reads of a :class:`robustcheck.result.Measurement`."""
+
+    @property
+    def graph(self) -> Mapping[str, Any]: ...
+    @property
+    def values(self) -> Mapping[str, Bound]: ...
+    @property
+    def leaders(self) -> list[Any] | None: ...
+    @property
+    def seconds(self) -> float | None: ...
+    @property
+    def time_limit(self) -> float | None: ...
+    @property
+    def interrupted(self) -> bool: ...
 
 __all__ = ["format_result", "format_measurement", "format_bound", "graph_line", "joined_lines", "printable", "printable_set",
            "printable_text"]
@@ -170,15 +234,15 @@ def _sets(witness) -> str:
     return "; ".join(f"{k} = {printable_set(v)}" for k, v in witness.items())
 
 
-def _value_text(name: str, b, n: int) -> str:
+def _value_text(name: str, lower: int, upper: int) -> str:
     def one(v: int) -> str:
         return "none" if v == -1 and name in _NONE else str(v)
 
-    if b.exact:
-        return one(b.lower)
-    if b.lower == -1 and name in _NONE:
-        return f"at most {b.upper} (possibly none)"
-    return f"between {one(b.lower)} and {one(b.upper)}"
+    if lower == upper:
+        return one(lower)
+    if lower == -1 and name in _NONE:
+        return f"at most {upper} (possibly none)"
+    return f"between {one(lower)} and {one(upper)}"
 
 
 def _headline(name: str, b, m: Measurement | None) -> str:
@@ -197,9 +261,8 @@ def _headline(name: str, b, m: Measurement | None) -> str:
 
 def _bound_lines(name: str, b: Bound, m: Measurement | None) -> list[str]:
     """The lines of one value of ``measure``: value, exactness, engine, time, and the proof of each end."""
-    n = m.graph["nodes"] if m is not None else 0
     lines: list[str] = []
-    line = f"{name:8} = {_value_text(name, b, n)}"
+    line = f"{name:8} = {_value_text(name, b.lower, b.upper)}"
     line += "   exact" if b.exact else "   bounds only"
     line += f"  ({b.engine or '-'}, {b.seconds:.2f} s)"
     headline = _headline(name, b, m)
@@ -217,7 +280,7 @@ def _bound_lines(name: str, b: Bound, m: Measurement | None) -> list[str]:
         lines.append(f"{'':11}proof: {low}")
         return lines
     if low:
-        lines.append(f"{'':11}{'proof' if b.exact else 'at least ' + _value_text(name, replace(b, upper=b.lower), n)}: {low}")
+        lines.append(f"{'':11}{'proof' if b.exact else 'at least ' + _value_text(name, b.lower, b.lower)}: {low}")
     if b.witness is not None:
         params = ", ".join(f"{k}={v}" for k, v in (b.witness_params or {}).items() if k != "leaders")
         high = (high + ": " if high else f"counterexample at {params}: ") + _sets(b.witness)
