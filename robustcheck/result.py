@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from .setwriting import set_text, value_text
+from .text import format_bound, format_measurement, format_result
 from .verdict import EXIT_CODES, Verdict, certification_text
 
 __all__ = ["Verdict", "Result", "Bound", "Measurement", "EXIT_CODES", "set_text", "value_text", "certification_text"]
@@ -110,8 +111,6 @@ class Result:
 
     def __str__(self) -> str:
         """The words of ``robustcheck verify`` (:func:`robustcheck.text.format_result`)."""
-        from .text import format_result  # text imports this module
-
         return format_result(self, self.__dict__.get("_digraph")).rstrip("\n")
 
     def __repr__(self) -> str:
@@ -194,8 +193,6 @@ class Bound:
 
     def __str__(self) -> str:
         """The lines of this value in ``robustcheck measure`` (:func:`robustcheck.text.format_bound`)."""
-        from .text import format_bound  # text imports this module
-
         return format_bound(self).rstrip("\n")
 
     def __repr__(self) -> str:
@@ -254,8 +251,6 @@ class Measurement:
 
     def __str__(self) -> str:
         """The words of ``robustcheck measure`` (:func:`robustcheck.text.format_measurement`)."""
-        from .text import format_measurement  # text imports this module
-
         return format_measurement(self).rstrip("\n")
 
     def __repr__(self) -> str:
