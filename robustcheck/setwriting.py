@@ -1,6 +1,6 @@
 """How every output writes a set of labels and a JSON-ready value: ``{a, b, c}``, ``S1 = {..}; S2 = {..}``.
 
-Pure string helpers below ``properties.py`` and ``result.py``, which both use them.
+Pure string helpers below ``properties/`` and ``result.py``, which both use them.
 """
 
 from __future__ import annotations
