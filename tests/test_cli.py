@@ -109,7 +109,7 @@ BAD_INPUT = [
     ("unknown property", "sample.json", ("--property", "pretty",), "invalid choice: 'pretty'", False),
     ("unknown engine", "sample.json", R1 + ("--engine", "magic"), "invalid choice: 'magic'", False),
     ("engine lacks the property", "sample.json", ("--property", "r-reachable", "-r", "1", "--set", "1",
-                                                  "--engine", "naive"),
+                                                  "--engine", "peel"),
      "does not support property r-reachable", True),
     ("strong without leaders", "sample.json", ("--property", "strong", "-r", "1"), "needs leaders", True),
     ("tlf without leaders", "sample.json", ("--property", "tlf", "-F", "0"), "needs leaders", True),

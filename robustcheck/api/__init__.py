@@ -12,7 +12,7 @@ graph and takes node labels; every certificate is re-checked against
 :mod:`robustcheck.definitions` before it is returned.
 """
 
-from .core import decide, optimize, optimize_indices, verify
+from .core import Checked, check, decide, labelled, optimize, optimize_indices, verify
 from .measurement import measure
 from .named import (
     is_r_reachable,
@@ -27,7 +27,7 @@ from .named import (
 )
 
 __all__ = [
-    "verify", "decide", "optimize", "optimize_indices", "measure",
+    "Checked", "check", "labelled", "verify", "decide", "optimize", "optimize_indices", "measure",
     "is_r_reachable", "is_r_robust", "is_rs_robust", "is_strongly_robust", "is_tlf_robust",
     "r_robustness", "rs_robustness", "strong_robustness", "tlf_robustness",
 ]

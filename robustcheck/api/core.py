@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import dataclasses
 import os
-from collections.abc import Hashable, Iterable
-from dataclasses import replace
+from collections.abc import Hashable, Iterable, Mapping
+from dataclasses import dataclass, replace
 from typing import Any
 
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
@@ -34,7 +34,7 @@ from ..graph import Digraph, as_digraph
 from ..properties import Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Measurement, Result, Verdict
 
-__all__ = ["verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify",
+__all__ = ["Checked", "check", "labelled", "verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify",
            "certified_measurement"]
 
 _VERDICTS = {"violation": Verdict.FAILS, "none": Verdict.HOLDS, "limit": Verdict.UNKNOWN}
@@ -51,22 +51,43 @@ def _shrunk(D: Digraph, prop: Property, witness: Any, deadline: Deadline | None 
     return smaller
 
 
-def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float | None = None, *,
-           deadline: Deadline | None = None, shrink: bool = True, parallel: Parallel | None = None) -> Result:
-    """Decide a validated property on ``D``; see :func:`verify`.
+@dataclass(frozen=True)
+class Checked:
+    """The index-level answer of :func:`check`: re-checked, and shrunk where asked.
 
-    ``deadline`` (a running :class:`~robustcheck.engines.base.Deadline`) may
-    replace ``time_limit``. A pair counterexample is shrunk (module
-    docstring) unless ``shrink`` is false. ``parallel`` lets an engine that
-    can (pb, and the portfolio of ``auto``) split its proof into cubes on
-    local worker processes or a Dask cluster.
+    ``status`` is ``violation`` (``witness`` is a counterexample, node
+    indices), ``none`` (proved; ``witness`` may hold a proof object) or
+    ``limit``. :func:`decide` turns it into a labelled :class:`Result` at the
+    edge; measure, repair and leader design keep the indices.
     """
-    if deadline is not None and time_limit is not None:
-        raise InvalidParameter("give time_limit or deadline, not both")
+
+    status: str
+    witness: Mapping[str, Any] | None
+    engine: str
+    seconds: float
+    stats: Mapping[str, Any]
+
+    @property
+    def holds(self) -> bool:
+        return self.status == "none"
+
+    @property
+    def fails(self) -> bool:
+        return self.status == "violation"
+
+
+def check(D: Digraph, prop: Property, deadline: Deadline | None = None, *, engine: str = "auto",
+          shrink: bool = True, parallel: Parallel | None = None) -> Checked:
+    """Decide a validated property on ``D`` by node index: run the engine, re-check its answer, shrink it.
+
+    The one place an engine's answer is re-checked (:meth:`Property.check`,
+    by the definitions) and a pair counterexample shrunk (module docstring;
+    not with ``shrink=False``). ``parallel`` as for :func:`decide`.
+    """
     chosen = resolve_engine(engine, D, prop)
     if engine == "auto" and type(prop) not in chosen.parallel:
         parallel = None  # auto splits where its engine can (not on small graphs, where exhaustive is faster)
-    deadline = deadline or Deadline(time_limit)
+    deadline = deadline or Deadline(None)
     start = deadline.elapsed()
     search = chosen.decide(D, prop, deadline, parallel)
     seconds = deadline.elapsed() - start
@@ -74,15 +95,37 @@ def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float |
     witness = search.witness
     if search.status == "violation" and shrink:
         witness = _shrunk(D, prop, witness, deadline)
+    return Checked(search.status, witness, search.engine or chosen.name, seconds, dict(search.stats))
+
+
+def decide(D: Digraph, prop: Property, engine: str = "auto", time_limit: float | None = None, *,
+           deadline: Deadline | None = None, shrink: bool = True, parallel: Parallel | None = None) -> Result:
+    """Decide a validated property on ``D``; see :func:`verify`.
+
+    :func:`check`, with its answer by label. ``deadline`` (a running
+    :class:`~robustcheck.engines.base.Deadline`) may replace ``time_limit``.
+    A pair counterexample is shrunk (module docstring) unless ``shrink`` is
+    false. ``parallel`` lets an engine that can (pb, and the portfolio of
+    ``auto``) split its proof into cubes on local worker processes or a Dask
+    cluster.
+    """
+    if deadline is not None and time_limit is not None:
+        raise InvalidParameter("give time_limit or deadline, not both")
+    answer = check(D, prop, deadline or Deadline(time_limit), engine=engine, shrink=shrink, parallel=parallel)
+    return labelled(D, prop, answer)
+
+
+def labelled(D: Digraph, prop: Property, answer: Checked) -> Result:
+    """The :class:`Result` of :func:`check`'s answer: the edge where indices become labels."""
     return Result(
         property=prop.name,
         params=prop.params(D),
-        verdict=_VERDICTS[search.status],
-        certificate=prop.certificate(D, search.status, witness),
-        engine=search.engine or chosen.name,
-        seconds=seconds,
+        verdict=_VERDICTS[answer.status],
+        certificate=prop.certificate(D, answer.status, answer.witness),
+        engine=answer.engine,
+        seconds=answer.seconds,
         graph=D.summary(),
-        stats=dict(search.stats),
+        stats=dict(answer.stats),
     ).with_graph(D)
 
 

@@ -7,7 +7,7 @@ from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import replace
 from typing import Any, cast
 
-from ..api import decide
+from ..api import check, decide, labelled
 from ..engines.base import Deadline, check_time_limit
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
@@ -123,12 +123,6 @@ def _names(test: Any) -> str:
     """The repairable properties whose strategy passes ``test``, for a message: ``strong and tlf``."""
     names = [name for name, kind in PROPERTIES.items() if (st := _strategy(kind)) is not None and test(st)]
     return ", ".join(names[:-1]) + (" and " if len(names) > 1 else "") + names[-1] if names else "none"
-
-
-def _decide_engine(D: Digraph, prop: Property, final: bool = False) -> str:
-    strategy = _strategy(prop)
-    assert strategy is not None
-    return strategy.decide_engine(D, final)
 
 
 def _leader_costs(D: Digraph, prop: Property, leader_cost: Any, leader_candidates: Any) -> dict[int, float] | None:
@@ -295,7 +289,8 @@ def repair(
     if strategy.lists_candidates:
         problem.check_listable()  # the pair repair lists every candidate arc: refuse too many before any work
 
-    before = decide(D, prop, engine=_decide_engine(D, prop), time_limit=deadline.remaining())
+    answer = check(D, prop, Deadline(deadline.remaining()), engine=strategy.decide_engine(D))
+    before = labelled(D, prop, answer)
     stats["before seconds"] = round(before.seconds, 3)
 
     def finish(outcome: Outcome, after: Result | None, final_prop: Property) -> Repair:
@@ -353,20 +348,20 @@ def repair(
                               counterexample=witness), None, prop)
     if not problem.all_candidates and lc is None:
         everything = with_arcs(D, problem.arcs)
-        check = decide(everything, prop, engine=_decide_engine(D, prop), time_limit=deadline.remaining())
-        if check.fails:
-            witness = {key: everything.indices(value) for key, value in check.certificate.items()}
+        whole = check(everything, prop, Deadline(deadline.remaining()), engine=strategy.decide_engine(D))
+        if whole.fails:
+            witness = dict(whole.witness or {})
             if not prop.is_counterexample(D, witness):
                 raise InternalError("a counterexample of D + all candidates is not one of D (monotonicity)")
             return finish(Outcome("impossible", None, 0.0, "no repair exists", "impossible", "none",
                                   reason="even with every candidate arc added the graph fails, and by monotonicity "
                                          "(docs/definitions.md, Monotonicity 5) no subset can succeed",
                                   counterexample=witness), None, prop)
-        if not check.holds:
+        if not whole.holds:
             return finish(Outcome("unknown", None, 0.0, "a limit stopped the feasibility check", "none", "none"),
                           None, prop)
 
-    first = {key: D.indices(value) for key, value in before.certificate.items()}
+    first = answer.witness or {}
     outcome = strategy.search(problem, prop, deadline, method, master, lc, first)
     if outcome.status == "impossible" or outcome.arcs is None:
         return finish(outcome, None, prop)
@@ -379,7 +374,7 @@ def repair(
     if outcome.order is not None and final_prop is prop:
         after = _order_result(repaired, prop, outcome.order)
     else:
-        after = decide(repaired, final_prop, engine=_decide_engine(repaired, final_prop, final=True))
+        after = decide(repaired, final_prop, engine=strategy.decide_engine(repaired, final=True))
     stats["after seconds"] = round(after.seconds, 3)
     if not after.holds:
         raise InternalError(f"the repaired graph is not {final_prop.describe(D)}: the {after.engine} engine says "
