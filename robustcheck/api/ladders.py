@@ -1,0 +1,334 @@
+"""The ladders of :func:`~robustcheck.api.measurement.measure`: the engine calls that narrow r, s*(r) and F_total.
+
+A :class:`_Search` makes and times the engine calls of one measurement and
+enters each answer into its :class:`~robustcheck.api.ledger._Ledger`; one
+:class:`_Ladder` per quantity decides which level to ask next. What each
+answer proves is in docs/definitions.md, *Measured bounds*.
+
+Schedule
+--------
+Cheap proofs first (:func:`~robustcheck.api.ledger._cheap_facts`: *Measured
+bounds*, 9, 10 and the pairs of 8), then, quantity by quantity, a *ladder*
+between the proved lower end lo and the upper end hi:
+
+* a heuristic search for pairs (for r: a tabu search over bipartitions; for
+  s*(r) and F_total: a descent over pairs in P_r), within a fraction
+  :data:`HEURISTIC_SHARE` of the quantity's share;
+* then **lower steps** (decide the level lo + 1: ``none`` raises lo, a
+  counterexample lowers hi), cheapest first, interleaved with **upper
+  steps** (decide the level hi: a counterexample has a value below hi,
+  ``none`` makes the value exact). A lower step may use the rest of the
+  share: each level costs more than the one below it, and a step cut short
+  proves nothing, so retrying it with less time would be wasted (measured on
+  G(50, 0.5): a lower step capped at four times the previous one's cost was
+  cut after 28 s and its retry had 2 s left). An upper step's cap starts at
+  :data:`MIN_CALL` and doubles after each limit, and one is taken only while
+  all upper steps together stay within :data:`UPPER_FRACTION` of the time
+  the lower steps used, so the lower end, which only engines can prove, gets
+  most of the time (the heuristic usually finds the upper end; upper steps
+  capped at half the lower cap took two thirds of r's share on G(50, 0.5)).
+  When hi = lo + 1 the two steps coincide and get the rest of the share.
+* Without a time limit only upper steps run (a descending search from the
+  heuristic's pair, each answer's own value the next bound), which is the
+  fastest way to an exact value.
+
+With the exhaustive engine (small graphs) r and s*(r) are each found by one
+call of its optimizer, which is faster than several decisions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from ..engines import Deadline, resolve_engine
+from ..engines.heuristics import r_pairs as heuristic_r_pairs
+from ..engines.heuristics import rs_pairs
+from ..graph import Digraph
+from ..properties import Property, RRobust, RSRobust, StrongRobust, TLFRobust
+from ..result import Bound, Verdict
+from .core import decide, optimize_indices
+from .ledger import _Bounds, _f_total_bounds, _Ledger, _level, _r_bounds, _s_bounds, _s_bounds_inexact
+
+if TYPE_CHECKING:  # cycle: measurement imports this module, and Budget stays there (tests patch its Deadline)
+    from .measurement import Budget
+
+#: Fraction of a quantity's share its heuristic search may use (and its seconds without a limit).
+HEURISTIC_SHARE = 0.15
+HEURISTIC_SECONDS = 10.0
+#: Upper steps may use at most this fraction of the time the lower steps used (after a first try).
+UPPER_FRACTION = 0.25
+#: The smallest cap a step gets, in seconds.
+MIN_CALL = 0.05
+
+Progress = Callable[[dict[str, Any]], None]
+
+
+class _Search:
+    """Shared machinery: the engine calls of one measurement, timed and attributed to a quantity."""
+
+    def __init__(self, D: Digraph, engine: str, budget: Budget, progress: Progress | None) -> None:
+        self.D = D
+        self.engine = engine
+        self.budget = budget
+        self.ledger = _Ledger(D)
+        self.progress = progress
+        self.seconds: dict[str, float] = {}
+        self.engines: dict[str, str] = {}
+        self.calls = 0
+        self.overrun = 0.0
+        self.activity = ""
+        self.snapshot: Callable[[], dict[str, Any]] = dict
+        #: Ctrl-C ended the search; the deadline of the final shrinking of the witnesses.
+        self.interrupted = False
+        self.finishing: Deadline | None = None
+
+    def engine_of(self, name: str) -> str:
+        """The engine that searched ``name``, or the one that would have (no search was needed)."""
+        if name in self.engines:
+            return self.engines[name]
+        kinds: dict[str, type[Property]] = {"s": RSRobust, "F_total": RSRobust, "strong_r": StrongRobust,
+                                            "tlf_F": TLFRobust}
+        kind = kinds.get(name, RRobust)
+        return resolve_engine(self.engine, self.D, kind).name
+
+    def charge(self, name: str, seconds: float) -> None:
+        self.seconds[name] = self.seconds.get(name, 0.0) + seconds
+
+    def report(self, activity: str | None = None) -> None:
+        if activity is not None:
+            self.activity = activity
+        if self.progress is not None:
+            self.progress({"elapsed": self.budget.now(), "activity": self.activity, "bounds": self.snapshot()})
+
+    def decide(self, name: str, prop: Property, cap: float | None, step: str) -> str:
+        """Decide ``prop`` within ``cap`` seconds and record the answer; returns the status.
+
+        ``step`` names the step for the progress line: ``lower`` (proving
+        the level) or ``upper`` (looking for a counterexample at it).
+        """
+        what = "proving" if step == "lower" else "looking for a counterexample to"
+        self.report(f"{name}: {what} {prop.describe()}")
+        start = self.budget.now()
+        asked = None if cap is None else max(MIN_CALL, cap - self.overrun)
+        result = decide(self.D, prop, engine=self.engine, deadline=self.budget.call(asked), shrink=False)
+        self.calls += 1
+        cost = self.budget.now() - start
+        self.charge(name, cost)
+        if result.verdict is Verdict.UNKNOWN and asked is not None:
+            # An engine stops between chunks of work, a little after its deadline; ask for less next time.
+            self.overrun = max(self.overrun, min(cost - asked, 0.1 * asked))
+        self.engines[name] = result.engine
+        a, b = _pair_levels(prop)
+        if result.verdict is Verdict.HOLDS:
+            self.ledger.prove(a, b, f"{result.engine} proved D {_level(a, b)} (no counterexample exists)")
+        elif result.verdict is Verdict.FAILS:
+            cert = result.certificate
+            S1, S2 = (self.D.resolve(cert[k], "the counterexample") for k in ("S1", "S2"))
+            self.ledger.add_pair(S1, S2, f"{result.engine}, deciding {prop.describe()}", (a, b))
+        self.report()
+        return "none" if result.verdict is Verdict.HOLDS else "violation" if result.verdict is Verdict.FAILS else "limit"
+
+
+def _pair_levels(prop: Property) -> tuple[int, int]:
+    if isinstance(prop, RSRobust):
+        return prop.r, prop.s
+    assert isinstance(prop, RRobust)
+    return prop.r, 1
+
+
+class _Ladder:
+    """Alternating lower and upper steps between the proved ends of one quantity (module docstring, *Schedule*)."""
+
+    name = ""
+
+    def __init__(self, search: _Search) -> None:
+        self.search = search
+        self.cap_up = MIN_CALL
+        self.spent_low = 0.0
+        self.spent_up = 0.0
+        self.heuristics_done = False
+
+    # what each quantity defines
+    def bounds(self) -> _Bounds:
+        raise NotImplementedError
+
+    def at(self, level: int) -> Property:
+        """The property that holds iff the quantity is at least ``level``."""
+        raise NotImplementedError
+
+    def heuristics(self, deadline: Deadline) -> None:
+        """Add heuristic pairs to the ledger."""
+
+    def ready(self) -> bool:
+        return True
+
+    def whole(self, deadline: Deadline) -> bool:
+        """Solve at once with the engine's optimizer when that is faster; True if it did."""
+        return False
+
+    # the schedule
+    def exact(self) -> bool:
+        b = self.bounds()
+        return b.lower >= b.upper
+
+    def run(self, share: float | None) -> int:
+        """Work on the quantity for at most ``share`` seconds (None: until exact); returns the engine calls made."""
+        s = self.search
+        budget = s.budget
+        calls = s.calls
+        end = None if share is None else budget.now() + share
+        left = lambda: None if end is None else end - budget.now()
+        if not self.exact() and self.whole(budget.call(left())):
+            return s.calls - calls
+        if not self.heuristics_done and not self.exact():
+            self.heuristics_done = True
+            start = budget.now()
+            s.report(f"{self.name}: heuristic search")
+            self.heuristics(budget.call(HEURISTIC_SECONDS if share is None else share * HEURISTIC_SHARE))
+            s.charge(self.name, budget.now() - start)
+            s.report()
+        while not self.exact() and not budget.expired():
+            rest = left()
+            if rest is not None and rest <= 0:
+                break
+            b = self.bounds()
+            if rest is None:
+                s.decide(self.name, self.at(b.upper), None, "upper")  # descending only
+                continue
+            if b.upper - b.lower == 1:
+                if s.decide(self.name, self.at(b.upper), rest, "lower") == "limit":
+                    break
+                continue
+            allowance = UPPER_FRACTION * self.spent_low - self.spent_up
+            if self.spent_up == 0 or allowance >= self.cap_up:
+                # An upper step, when the upper steps' part of the time allows its cap.
+                cap = min(rest, self.cap_up)
+                start = budget.now()
+                status = s.decide(self.name, self.at(b.upper), cap, "upper")
+                self.spent_up += budget.now() - start
+                if status == "limit":
+                    self.cap_up = 2 * cap
+                continue
+            # A lower step, with the rest of the share: a level costs more than the one below it,
+            # and a step cut short proves nothing, so it is not retried with less.
+            start = budget.now()
+            status = s.decide(self.name, self.at(b.lower + 1), rest, "lower")
+            self.spent_low += budget.now() - start
+            if status == "limit":
+                break
+        return s.calls - calls
+
+
+def _uses_optimizer(search: _Search, prop: type[Property]) -> bool:
+    return resolve_engine(search.engine, search.D, prop).name == "exhaustive"
+
+
+class _RLadder(_Ladder):
+    name = "r"
+
+    def bounds(self) -> _Bounds:
+        return _r_bounds(self.search.ledger)
+
+    def at(self, level: int) -> Property:
+        return RRobust(r=level)
+
+    def heuristics(self, deadline: Deadline) -> None:
+        for S1, S2 in heuristic_r_pairs(self.search.D, deadline):
+            self.search.ledger.add_pair(S1, S2, "a tabu search over bipartitions")
+
+    def whole(self, deadline: Deadline) -> bool:
+        s = self.search
+        if not _uses_optimizer(s, RRobust):
+            return False
+        s.report("r: exhaustive optimizer")
+        start = s.budget.now()
+        bound = optimize_indices(s.D, "r", engine=s.engine, deadline=deadline, shrink=False)
+        s.calls += 1
+        s.charge("r", s.budget.now() - start)
+        s.engines["r"] = bound.engine
+        _record_optimum(s, bound, lambda v: (v, 1))
+        return True
+
+
+class _SLadder(_Ladder):
+    name = "s"
+
+    def R(self) -> int | None:
+        b = _r_bounds(self.search.ledger)
+        return b.lower if b.lower == b.upper else None
+
+    def ready(self) -> bool:
+        return self.R() is not None
+
+    def bounds(self) -> _Bounds:
+        R = self.R()
+        if R is None:
+            return _s_bounds_inexact(self.search.ledger)
+        return _s_bounds(self.search.ledger, R)
+
+    def at(self, level: int) -> Property:
+        R = self.R()
+        assert R is not None
+        return RSRobust(r=R, s=level)
+
+    def heuristics(self, deadline: Deadline) -> None:
+        R = self.R()
+        L = self.search.ledger
+        assert R is not None
+        starts = sorted(L.entries, key=lambda e: (e.rs_value(R) is None, e.rs_value(R) or 0, abs(e.r_value - R), e.size))
+        for S1, S2 in rs_pairs(self.search.D, R, [e.pair for e in starts[:8]], deadline):
+            L.add_pair(S1, S2, f"a descent over pairs in P_{R}", (R, 1))
+
+    def whole(self, deadline: Deadline) -> bool:
+        s = self.search
+        R = self.R()
+        if R is None or not _uses_optimizer(s, RSRobust):
+            return False
+        s.report("s: exhaustive optimizer")
+        start = s.budget.now()
+        # R = r(D) is exact, so D is R-robust, s*(R) >= 1: the optimizer gets that proof (docs/definitions.md, *Measured bounds*, 7).
+        bound = optimize_indices(s.D, "s", engine=s.engine, deadline=deadline, shrink=False, r=R,
+                                 lower=1 if R >= 1 and s.D.n >= 2 else None)
+        s.calls += 1
+        s.charge("s", s.budget.now() - start)
+        s.engines["s"] = bound.engine
+        _record_optimum(s, bound, lambda v: (R, v))
+        return True
+
+
+class _FTotalLadder(_Ladder):
+    name = "F_total"
+
+    def bounds(self) -> _Bounds:
+        return _f_total_bounds(self.search.ledger)
+
+    def at(self, level: int) -> Property:
+        return RSRobust(r=level + 1, s=level + 1)
+
+    def heuristics(self, deadline: Deadline) -> None:
+        L = self.search.ledger
+        while not deadline.expired():
+            b = self.bounds()
+            if b.lower >= b.upper:
+                return
+            r = b.upper + 1  # refuting (hi+1, hi+1) lowers the upper end
+            starts = sorted(L.entries, key=lambda e: (e.rs_value(r) is None, e.rs_value(r) or 0, e.size))
+            before = b.upper
+            for S1, S2 in rs_pairs(self.search.D, r, [e.pair for e in starts[:8]], deadline):
+                L.add_pair(S1, S2, f"a descent over pairs in P_{r}", (r, 1))
+            if self.bounds().upper >= before:
+                return
+
+
+def _record_optimum(s: _Search, bound: Bound, level: Callable[[int], tuple[int, int]]) -> None:
+    """Enter an optimizer's proved lower bound and its witness into the ledger."""
+    a, b = level(bound.lower)
+    if a >= 1 and b >= 1:
+        s.ledger.prove(a, b, f"{bound.engine} proved D {_level(a, b)} (search over every pair)")
+    if bound.witness is not None and bound.witness_params is not None:
+        S1, S2 = (s.D.resolve(bound.witness[k], "the counterexample") for k in ("S1", "S2"))
+        params = bound.witness_params
+        s.ledger.add_pair(S1, S2, f"the {bound.engine} optimizer",
+                          (int(params["r"]), int(params.get("s", 1))))
+
