@@ -1,6 +1,7 @@
 """The report's figures: the graph with the certificate, and a replay's trajectories.
 
-matplotlib is imported inside the functions, so importing robustcheck (and
+matplotlib is imported at the top of this module, and this module only where a
+figure is drawn (inside the report's functions), so importing robustcheck (and
 running the command line without ``--report``) never pays for it. Figures
 are built on :class:`matplotlib.figure.Figure` directly, never through
 ``pyplot``, so no global backend or figure state is touched; the Agg canvas
@@ -19,8 +20,18 @@ from collections.abc import Collection, Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
+import matplotlib
+import networkx as nx
+import numpy as np
+from matplotlib.collections import LineCollection, PolyCollection
+from matplotlib.colors import to_rgb
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
+
 from ..cli._common import printable
 from ..graph import Digraph
+from ..theorems import recognise_circulant
 
 __all__ = ["ROLE_COLOURS", "MATRIX_THRESHOLD", "render", "graph_figure", "trajectory_figure", "node_order",
            "node_blocks"]
@@ -75,8 +86,6 @@ def _plain(text: Any, limit: int = TITLE_CHARS) -> str:
 
 def render(figure: Any) -> dict[str, bytes]:
     """PNG and SVG bytes of ``figure``, without dates or software stamps."""
-    import matplotlib
-
     out = {}
     with matplotlib.rc_context(_RC):  # type: ignore[arg-type]
         for fmt, metadata in (("png", {"Software": None}),
@@ -88,11 +97,7 @@ def render(figure: Any) -> dict[str, bytes]:
 
 
 def _new_figure(width: float, height: float) -> Any:
-    import matplotlib
-
     with matplotlib.rc_context(_RC):  # type: ignore[arg-type]
-        from matplotlib.figure import Figure
-
         return Figure(figsize=(width, height), layout=None)
 
 
@@ -118,8 +123,6 @@ def node_order(D: Digraph, roles: Mapping[str, Sequence[Hashable]]) -> list[int]
 
 def _layout(D: Digraph) -> tuple[list[tuple[float, float]], str]:
     """Node positions and the name of the layout used."""
-    from ..theorems import recognise_circulant
-
     n = D.n
     if n == 1:
         return [(0.0, 0.0)], "single node"
@@ -131,8 +134,6 @@ def _layout(D: Digraph) -> tuple[list[tuple[float, float]], str]:
                      for t in range(n)]
         sign = "" if circ.kind == "directed" else "±"
         return positions, f"circular layout: the circulant C_{n}({sign}1..{sign}{circ.k}) in file order"
-    import networkx as nx
-
     G = nx.Graph()
     G.add_nodes_from(range(n))
     G.add_edges_from((j, i) for i in range(n) for j in D.in_neighbors[i])
@@ -165,9 +166,6 @@ def graph_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], *, adversa
 
 def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: Sequence[Hashable],
              title: str, new: Collection[tuple[int, int]] = ()) -> tuple[Any, str]:
-    from matplotlib.collections import LineCollection, PolyCollection
-    from matplotlib.lines import Line2D
-
     n = D.n
     positions, layout_name = _layout(D)
     figure = _new_figure(7.5, 7.0)
@@ -177,13 +175,52 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
     if title:
         figure.suptitle(_plain(title), fontsize=12)
     node_role = [_node_role(i, D, roles) for i in range(n)]
-    sets = {key: D.indices(roles[key]) for key in SET_ORDER if key in roles}
+    counted, ordinary, repaired = _arc_groups(D, roles, new)
+    arrows = D.directed and D.arc_count <= ARROW_LIMIT
+    size = 260 if n <= 40 else (120 if n <= 100 else 50)
+    scale = _Scale.of(positions, size)
+    thin = 0.4 if D.arc_count > 800 else 0.8
+    for arcs, colour_of, width, alpha, z in ((ordinary, lambda k: "#9A9A9A", thin, 0.45, 1),
+                                            (counted, lambda k: ROLE_COLOURS[k], 1.6, 0.95, 2),
+                                            (repaired, lambda k: ROLE_COLOURS["added"], 2.4, 1.0, 2.5)):
+        if arcs:
+            colours = [colour_of(key) for *_, key in arcs]
+            _draw_arcs(ax, positions, arcs, colours, arrows, scale, width=width, alpha=alpha, zorder=z)
+    leaders = set(roles.get("leaders", ()))
+    bad = set(adversaries)
+    _draw_nodes(ax, D, positions, node_role, leaders, bad, size)
+    if n <= 100:
+        font = 9 if n <= 40 else 6
+        for i in range(n):
+            ax.text(positions[i][0], positions[i][1], _plain(D.labels[i], LABEL_CHARS), ha="center", va="center",
+                    fontsize=font, zorder=4)
+    ax.set_xlim(*scale.xlim)
+    ax.set_ylim(*scale.ylim)
+    handles = _drawing_legend(roles, leaders, bad, counted, repaired)
+    if handles:
+        figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 3), frameon=False, fontsize=9)
+    caption = (f"{layout_name}; " + ("arrows point from sender to receiver; " if arrows else "")
+               + "coloured arcs enter a certificate set from outside it (the in-neighbours counted in the tables)"
+               + ("; thick black arcs are the arcs the repair added" if repaired else "")
+               + ("; leaders are squares" if leaders else "")
+               + ("; red rings mark the agents that misbehaved in the replay" if bad else "") + ".")
+    return figure, caption
 
-    # An arc j -> i counts for a certificate when i is in a set and j is outside it:
-    # those are exactly the "in-neighbours outside the set" of the tables.
-    counted: list[tuple[int, int, str | None]] = []
-    ordinary: list[tuple[int, int, str | None]] = []
-    repaired: list[tuple[int, int, str | None]] = []
+
+_Arc = tuple[int, int, "str | None"]
+
+
+def _arc_groups(D: Digraph, roles: Mapping[str, Sequence[Hashable]], new: Collection[tuple[int, int]]
+                ) -> tuple[list[_Arc], list[_Arc], list[_Arc]]:
+    """The arcs that count for a certificate (with the set's key), the ordinary ones, and those a repair added.
+
+    An arc j -> i counts for a certificate when i is in a set and j is outside it:
+    those are exactly the "in-neighbours outside the set" of the tables.
+    """
+    sets = {key: D.indices(roles[key]) for key in SET_ORDER if key in roles}
+    counted: list[_Arc] = []
+    ordinary: list[_Arc] = []
+    repaired: list[_Arc] = []
     for j, i in D.arcs():
         if (j, i) in new:
             repaired.append((j, i, "added"))
@@ -192,50 +229,66 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
         (counted if key else ordinary).append((j, i, key))
     if not D.directed:
         # draw each undirected pair once, coloured if either direction counts
-        seen: dict[tuple[int, int], tuple[int, int, str | None]] = {}
+        seen: dict[tuple[int, int], _Arc] = {}
         for j, i, key in counted + ordinary:
             pair = (min(i, j), max(i, j))
             if pair not in seen or (seen[pair][2] is None and key):
                 seen[pair] = (j, i, key)
         counted = [arc for arc in seen.values() if arc[2]]
         ordinary = [arc for arc in seen.values() if not arc[2]]
-    thin = 0.4 if D.arc_count > 800 else 0.8
-    arrows = D.directed and D.arc_count <= ARROW_LIMIT
-    size = 260 if n <= 40 else (120 if n <= 100 else 50)
-    xs, ys = [p[0] for p in positions], [p[1] for p in positions]
-    pad = 0.12 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
-    xlim, ylim = (min(xs) - pad, max(xs) + pad), (min(ys) - pad, max(ys) + pad)
-    # With an equal aspect the tighter of the two axes sets the scale; the axes are
-    # 0.96 x 0.86 of a 7.5 x 7.0 inch figure, and a point is 1/72 inch.
-    per_point = max((xlim[1] - xlim[0]) / (0.96 * 7.5), (ylim[1] - ylim[0]) / (0.86 * 7.0)) / 72
-    radius = (math.sqrt(size) / 2 + 1.5) * per_point
-    head_length, head_width = 7 * per_point, 2.6 * per_point
-    for arcs, colour_of, width, alpha, z in ((ordinary, lambda k: "#9A9A9A", thin, 0.45, 1),
-                                            (counted, lambda k: ROLE_COLOURS[k], 1.6, 0.95, 2),
-                                            (repaired, lambda k: ROLE_COLOURS["added"], 2.4, 1.0, 2.5)):
-        if not arcs:
-            continue
-        colours = [colour_of(key) for *_, key in arcs]
-        if not arrows:
-            ax.add_collection(LineCollection([(positions[j], positions[i]) for j, i, _ in arcs], colors=colours,
-                                             linewidths=width, alpha=alpha, zorder=z))
-            continue
-        # Arrows as one line collection and one polygon collection: thousands of
-        # separate arrow patches would take seconds to render.
-        segments, heads = [], []
-        for j, i, _ in arcs:
-            (x0, y0), (x1, y1) = positions[j], positions[i]
-            length = math.hypot(x1 - x0, y1 - y0) or 1.0
-            ux, uy = (x1 - x0) / length, (y1 - y0) / length
-            tip = (x1 - ux * radius, y1 - uy * radius)
-            base = (tip[0] - ux * head_length, tip[1] - uy * head_length)
-            segments.append(((x0 + ux * radius, y0 + uy * radius), base))
-            heads.append((tip, (base[0] - uy * head_width, base[1] + ux * head_width),
-                          (base[0] + uy * head_width, base[1] - ux * head_width)))
-        ax.add_collection(LineCollection(segments, colors=colours, linewidths=width, alpha=alpha, zorder=z))
-        ax.add_collection(PolyCollection(heads, facecolors=colours, edgecolors="none", alpha=alpha, zorder=z))
-    leaders = set(roles.get("leaders", ()))
-    bad = set(adversaries)
+    return counted, ordinary, repaired
+
+
+@dataclass(frozen=True)
+class _Scale:
+    """The drawing's limits, and the node radius and arrowhead size in data units."""
+
+    xlim: tuple[float, float]
+    ylim: tuple[float, float]
+    radius: float
+    head_length: float
+    head_width: float
+
+    @staticmethod
+    def of(positions: Sequence[tuple[float, float]], size: float) -> _Scale:
+        xs, ys = [p[0] for p in positions], [p[1] for p in positions]
+        pad = 0.12 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
+        xlim, ylim = (min(xs) - pad, max(xs) + pad), (min(ys) - pad, max(ys) + pad)
+        # With an equal aspect the tighter of the two axes sets the scale; the axes are
+        # 0.96 x 0.86 of a 7.5 x 7.0 inch figure, and a point is 1/72 inch.
+        per_point = max((xlim[1] - xlim[0]) / (0.96 * 7.5), (ylim[1] - ylim[0]) / (0.86 * 7.0)) / 72
+        radius = (math.sqrt(size) / 2 + 1.5) * per_point
+        return _Scale(xlim, ylim, radius, 7 * per_point, 2.6 * per_point)
+
+
+def _draw_arcs(ax: Any, positions: Sequence[tuple[float, float]], arcs: list[_Arc], colours: list[str], arrows: bool,
+               scale: _Scale, *, width: float, alpha: float, zorder: float) -> None:
+    """One group of arcs: plain segments, or (``arrows``) segments ending at the node's rim with a head."""
+    if not arrows:
+        ax.add_collection(LineCollection([(positions[j], positions[i]) for j, i, _ in arcs], colors=colours,
+                                         linewidths=width, alpha=alpha, zorder=zorder))
+        return
+    # Arrows as one line collection and one polygon collection: thousands of
+    # separate arrow patches would take seconds to render.
+    radius, head_length, head_width = scale.radius, scale.head_length, scale.head_width
+    segments, heads = [], []
+    for j, i, _ in arcs:
+        (x0, y0), (x1, y1) = positions[j], positions[i]
+        length = math.hypot(x1 - x0, y1 - y0) or 1.0
+        ux, uy = (x1 - x0) / length, (y1 - y0) / length
+        tip = (x1 - ux * radius, y1 - uy * radius)
+        base = (tip[0] - ux * head_length, tip[1] - uy * head_length)
+        segments.append(((x0 + ux * radius, y0 + uy * radius), base))
+        heads.append((tip, (base[0] - uy * head_width, base[1] + ux * head_width),
+                      (base[0] + uy * head_width, base[1] - ux * head_width)))
+    ax.add_collection(LineCollection(segments, colors=colours, linewidths=width, alpha=alpha, zorder=zorder))
+    ax.add_collection(PolyCollection(heads, facecolors=colours, edgecolors="none", alpha=alpha, zorder=zorder))
+
+
+def _draw_nodes(ax: Any, D: Digraph, positions: Sequence[tuple[float, float]], node_role: list[str],
+                leaders: set[Hashable], bad: set[Hashable], size: float) -> None:
+    """Followers as circles, leaders as squares, filled by role; misbehaving agents ringed."""
+    n = D.n
     for marker, chosen in (("o", [i for i in range(n) if D.labels[i] not in leaders]),
                            ("s", [i for i in range(n) if D.labels[i] in leaders])):
         if not chosen:
@@ -246,14 +299,11 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
         widths = [3.0 if D.labels[i] in bad else 0.8 for i in chosen]
         ax.scatter([positions[i][0] for i in chosen], [positions[i][1] for i in chosen], s=size, c=fill,
                    marker=marker, edgecolors=edge, linewidths=widths, zorder=3)
-    if n <= 100:
-        font = 9 if n <= 40 else 6
-        for i in range(n):
-            ax.text(positions[i][0], positions[i][1], _plain(D.labels[i], LABEL_CHARS), ha="center", va="center",
-                    fontsize=font, zorder=4)
-    ax.set_xlim(*xlim)
-    ax.set_ylim(*ylim)
 
+
+def _drawing_legend(roles: Mapping[str, Sequence[Hashable]], leaders: set[Hashable], bad: set[Hashable],
+                    counted: list[_Arc], repaired: list[_Arc]) -> list[Any]:
+    """The legend entries of a drawing: its sets, leaders, misbehaving agents and the kinds of arc drawn."""
     handles = []
     for key in (*SET_ORDER, "order"):
         if key in roles:
@@ -272,21 +322,11 @@ def _drawing(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: S
             handles.append(Line2D([], [], color=ROLE_COLOURS[key], linewidth=1.6, label=f"arc into {key} from outside"))
     if repaired:
         handles.append(Line2D([], [], color=ROLE_COLOURS["added"], linewidth=2.4, label="arc added by the repair"))
-    if handles:
-        figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 3), frameon=False, fontsize=9)
-    caption = (f"{layout_name}; " + ("arrows point from sender to receiver; " if arrows else "")
-               + "coloured arcs enter a certificate set from outside it (the in-neighbours counted in the tables)"
-               + ("; thick black arcs are the arcs the repair added" if repaired else "")
-               + ("; leaders are squares" if leaders else "")
-               + ("; red rings mark the agents that misbehaved in the replay" if bad else "") + ".")
-    return figure, caption
+    return handles
 
 
 def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversaries: Sequence[Hashable],
                    title: str, new: Collection[tuple[int, int]] = ()) -> tuple[Any, str]:
-    import numpy as np
-    from matplotlib.colors import to_rgb
-
     n = D.n
     order = node_order(D, roles)
     position = {node: p for p, node in enumerate(order)}
@@ -316,8 +356,6 @@ def _matrix_figure(D: Digraph, roles: Mapping[str, Sequence[Hashable]], adversar
     ax.set_xlim(-0.5 - 1.05 * 0.025 * n, n - 0.5)
     ax.set_ylim(n - 0.5, -0.5 - 1.05 * 0.025 * n)
     ticks, names, start = [], [], 0
-    from matplotlib.patches import Rectangle
-
     strip = 0.025 * n
     for key, block in node_blocks(D, roles):
         size = len(block)
@@ -365,8 +403,6 @@ class LineStyle:
 
     def handle(self, label: str) -> Any:
         """A legend entry drawn in this style."""
-        from matplotlib.lines import Line2D
-
         return Line2D([], [], color=self.color, linestyle=self.linestyle, linewidth=self.linewidth,
                       alpha=self.alpha, zorder=self.zorder, label=label)
 
@@ -379,8 +415,6 @@ def trajectory_figure(replay: Mapping[str, Any], sets: Mapping[str, Sequence[Has
     when ``sets`` names one: S1, S2 or C), leaders dashed green, misbehaving
     agents dotted red, and x_r solid black (a step function).
     """
-    from matplotlib.lines import Line2D
-
     trajectory = replay["trajectory"]
     steps = list(trajectory["steps"])
     agents = list(trajectory["agents"])
