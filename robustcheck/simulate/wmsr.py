@@ -43,8 +43,9 @@ Measurements (:class:`Measurements`), with ``tol``:
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -442,36 +443,74 @@ def simulate(
     if isinstance(initial, tuple):
         initial = check_range(*initial)
     normal = [i for i in range(n) if i not in L and i not in A]
-    if not normal:
-        raise InvalidParameter("every agent is a leader or an adversary: there is no normal agent to simulate")
     following = L - A
-    if following and reference is None:
-        raise InvalidParameter("leaders need a reference x_r (reference)")
-    width = max(D.in_degrees[i] for i in normal) + 1
-    if weights is not None and alpha is not None:
-        raise InvalidParameter("give either alpha (random weights) or fixed weights, not both")
-    if weights is not None and len(weights.own) != n:
-        raise InvalidParameter(f"the weights are for {len(weights.own)} agents, the graph has {n}")
-    if alpha is not None and not (alpha > 0 and alpha * width <= 1):
-        raise InvalidParameter(f"alpha must be in (0, 1/{width}] so that weights >= alpha can sum to 1 "
-                               f"(the largest |J_i| of a normal agent is {width}), got {alpha}")
+    width = _check_agents(D, normal, following, reference, weights, alpha)
 
     init_seed, behavior_seed, weight_seed = np.random.SeedSequence(seed).spawn(3)
     rng_weights = np.random.default_rng(weight_seed)
-    if isinstance(initial, tuple):
-        x0 = uniform_initial(n, initial[0], initial[1], np.random.default_rng(init_seed))
-    else:
-        x0 = np.asarray(initial, dtype=float)
-        if x0.shape != (n,) or not np.isfinite(x0).all():
-            raise InvalidParameter(f"initial values must be {n} finite numbers, got shape {x0.shape}")
-
+    x0 = _initial_values(n, initial, init_seed)
     xr = reference.values(steps) if (reference is not None and L) else None
     adversary_list = sorted(A)
     behavior_rng = np.random.default_rng(behavior_seed)
     states = behavior.states(steps, [D.labels[a] for a in adversary_list], behavior_rng)
 
-    # Row k of the received-value table is normal agent normal[k]; column 0 is
-    # its own value, then its in-neighbours; index n points at a +inf pad.
+    table, size = _received_table(D, normal, width)
+    fixed = weights.table(normal, table) if weights is not None else None
+    byzantine = None
+    sent = None
+    if behavior.byzantine and A:
+        arc_rows, arc_cols = np.nonzero(np.isin(table[:, 1:], adversary_list))
+        arc_cols = arc_cols + 1
+        arc_values = behavior.arc_values(steps, arc_rows.size, behavior_rng)
+        byzantine = (arc_rows, arc_cols, arc_values)
+        sent = (table[arc_rows, arc_cols], np.asarray(normal)[arc_rows], arc_values)
+
+    step = partial(wmsr_step, F=F, alpha=alpha, rng=rng_weights, fixed=fixed)
+    values = _trajectory(x0, steps, table, size, step, normal, following, xr, adversary_list, states, byzantine)
+    intervals = reference.intervals(steps) if xr is not None and reference is not None else []
+    measurements = measure_run(values, normal, xr, intervals, tol)
+    model = adversary_model(D.in_neighbors, F, A, normal)
+    return Simulation(D=D, F=F, leader_indices=L, adversary_indices=A, behavior=behavior, steps=steps, values=values,
+                      reference=xr, reference_pieces=reference if xr is not None else None,
+                      measurements=measurements, model=model, seed=seed,
+                      weights=(weights.describe() if weights is not None else
+                               "uniform" if alpha is None else f"random, alpha = {alpha:g}"), sent=sent)
+
+
+def _check_agents(D: Digraph, normal: Sequence[int], following: frozenset[int], reference: Reference | None,
+                  weights: ArcWeights | None, alpha: float | None) -> int:
+    """Refuse a run with no normal agent, leaders without x_r, or weights that cannot apply; returns the
+    table width, the largest |J_i| of a normal agent."""
+    if not normal:
+        raise InvalidParameter("every agent is a leader or an adversary: there is no normal agent to simulate")
+    if following and reference is None:
+        raise InvalidParameter("leaders need a reference x_r (reference)")
+    width = max(D.in_degrees[i] for i in normal) + 1
+    if weights is not None and alpha is not None:
+        raise InvalidParameter("give either alpha (random weights) or fixed weights, not both")
+    if weights is not None and len(weights.own) != D.n:
+        raise InvalidParameter(f"the weights are for {len(weights.own)} agents, the graph has {D.n}")
+    if alpha is not None and not (alpha > 0 and alpha * width <= 1):
+        raise InvalidParameter(f"alpha must be in (0, 1/{width}] so that weights >= alpha can sum to 1 "
+                               f"(the largest |J_i| of a normal agent is {width}), got {alpha}")
+    return width
+
+
+def _initial_values(n: int, initial: np.ndarray | tuple[float, float], init_seed: np.random.SeedSequence
+                    ) -> np.ndarray:
+    """x[0]: seeded uniform values in a (low, high) range, or the n finite values given."""
+    if isinstance(initial, tuple):
+        return uniform_initial(n, initial[0], initial[1], np.random.default_rng(init_seed))
+    x0 = np.asarray(initial, dtype=float)
+    if x0.shape != (n,) or not np.isfinite(x0).all():
+        raise InvalidParameter(f"initial values must be {n} finite numbers, got shape {x0.shape}")
+    return x0
+
+
+def _received_table(D: Digraph, normal: Sequence[int], width: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row k of the received-value table is normal agent normal[k]; column 0 is its own value, then its
+    in-neighbours; index n points at a +inf pad. Also |J_i| of each row."""
+    n = D.n
     table = np.full((len(normal), width), n, dtype=np.intp)
     size = np.empty(len(normal), dtype=np.intp)
     for k, i in enumerate(normal):
@@ -479,16 +518,16 @@ def simulate(
         table[k, 0] = i
         table[k, 1:1 + len(sources)] = sources
         size[k] = len(sources) + 1
-    fixed = weights.table(normal, table) if weights is not None else None
-    arc_rows = arc_cols = None
-    arc_values = None
-    sent = None
-    if behavior.byzantine and A:
-        arc_rows, arc_cols = np.nonzero(np.isin(table[:, 1:], adversary_list))
-        arc_cols = arc_cols + 1
-        arc_values = behavior.arc_values(steps, arc_rows.size, behavior_rng)
-        sent = (table[arc_rows, arc_cols], np.asarray(normal)[arc_rows], arc_values)
+    return table, size
 
+
+def _trajectory(x0: np.ndarray, steps: int, table: np.ndarray, size: np.ndarray,
+                step: Callable[[np.ndarray, np.ndarray], np.ndarray], normal: Sequence[int],
+                following: frozenset[int], xr: np.ndarray | None, adversary_list: list[int], states: np.ndarray,
+                byzantine: tuple[np.ndarray, np.ndarray, np.ndarray] | None) -> np.ndarray:
+    """x[0..T]: normal agents by ``step`` (W-MSR), leaders following x_r, misbehaving agents their states
+    (and, when Byzantine, the value of each of their arcs, ``byzantine``: rows, columns, values per step)."""
+    n = x0.size
     values = np.empty((steps + 1, n))
     current = np.append(x0, np.inf)
     follow_idx = np.fromiter(following, dtype=np.intp, count=len(following))
@@ -501,24 +540,16 @@ def simulate(
     values[0] = current[:n]
     for t in range(steps):
         received = current[table]
-        if arc_values is not None:
+        if byzantine is not None:
+            arc_rows, arc_cols, arc_values = byzantine
             received[arc_rows, arc_cols] = arc_values[t]
-        update = wmsr_step(received, size, F, alpha, rng_weights, fixed)
-        current[normal_idx] = update
+        current[normal_idx] = step(received, size)
         if follow_idx.size and xr is not None:
             current[follow_idx] = xr[t + 1]
         if adv_idx.size:
             current[adv_idx] = states[t + 1]
         values[t + 1] = current[:n]
-
-    intervals = reference.intervals(steps) if xr is not None and reference is not None else []
-    measurements = measure_run(values, normal, xr, intervals, tol)
-    model = adversary_model(D.in_neighbors, F, A, normal)
-    return Simulation(D=D, F=F, leader_indices=L, adversary_indices=A, behavior=behavior, steps=steps, values=values,
-                      reference=xr, reference_pieces=reference if xr is not None else None,
-                      measurements=measurements, model=model, seed=seed,
-                      weights=(weights.describe() if weights is not None else
-                               "uniform" if alpha is None else f"random, alpha = {alpha:g}"), sent=sent)
+    return values
 
 
 def downsample(steps: int, limit: int = 200) -> np.ndarray:
