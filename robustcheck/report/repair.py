@@ -85,11 +85,57 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     candidates = data.get("candidates") or {}
     weighted = bool(candidates.get("weighted")) or "leader costs" in candidates
     kind = "edges" if data.get("undirected") is True else "arcs"  # an undirected repair adds edges (both arcs)
-    question = [("property", f"{data['property']} ({description})"),
-                ("parameters", ", ".join(f"{k} = {value_text(v)}" for k, v in params.items()) or "none"),
-                (f"{kind} that may be added", str(candidates.get("given", "")) +
-                 (f" (from {candidates['file']})" if candidates.get("file") else "")),
-                ("goal", "least total cost" if weighted else f"fewest {kind}")]
+    before = data["before"]
+    before_view = _explained(before, D, data["property"]) if before.get("verdict") in ("fails", "holds") else None
+    after = data.get("after")
+    after_view = _explained(after, repaired, data["property"]) if after else None
+    impossible = _impossible_view(data, D, status, params)
+    roles = _figure_roles(before, before_view, impossible, leaders, new_leaders)
+    headline = _headline(data, status, description, len(arcs), assessment)
+    title = (f"{description}: " if len(description) <= 40 else "") + status.upper() + (
+        f", {len(arcs)} arc(s) added" if arcs else "")
+    figure, caption = graph_figure(repaired if arcs else D, roles, title=title, added=added)
+    replay_view = _replay_views(data.get("replay"), D, files, roles)
+    return {
+        "kind": "repair",
+        "title": f"robustcheck repair: making the graph {description}",
+        "status": status,
+        "headline": headline,
+        "headline_claimed": headline.startswith(_AS_CLAIMED),
+        "graph_facts": graph_facts(data, D, leaders),
+        "question": _question(data, description, params, candidates, weighted, kind),
+        "answer": _answer(data, status, kind),
+        "command": data.get("command"),
+        "arcs": [{"source": a["source"], "target": a["target"], "cost": _number(a.get("cost"))}
+                 for a in arcs[:ARCS_SHOWN_MAX]],
+        "arcs_omitted": max(0, len(arcs) - ARCS_SHOWN_MAX),
+        "weighted": weighted,
+        "verdicts": _verdicts(before, after),
+        "before": before_view,
+        "after": after_view,
+        "impossible": impossible,
+        "reason": data.get("reason"),
+        "proof": _proof_view(data),
+        "graph_figure": figure_entry("graph", figure, caption, files,
+                                      "the repaired graph with the added arcs in black"),
+        "stats": [(str(k), value_text(v)) for k, v in (data.get("stats") or {}).items()],
+        "replay": replay_view,
+        **_claims(assessment),
+    }
+
+
+def _question(data: Mapping[str, Any], description: str, params: Mapping[str, Any], candidates: Mapping[str, Any],
+              weighted: bool, kind: str) -> list[tuple[str, str]]:
+    """The rows saying what was asked: the property, its parameters, what may be added, and the goal."""
+    return [("property", f"{data['property']} ({description})"),
+            ("parameters", ", ".join(f"{k} = {value_text(v)}" for k, v in params.items()) or "none"),
+            (f"{kind} that may be added", str(candidates.get("given", "")) +
+             (f" (from {candidates['file']})" if candidates.get("file") else "")),
+            ("goal", "least total cost" if weighted else f"fewest {kind}")]
+
+
+def _answer(data: Mapping[str, Any], status: str, kind: str) -> list[tuple[str, str]]:
+    """The rows of the answer: status, size and cost, the proved bounds, method and time."""
     bounds = (_number(data.get("lower")) if status == "optimal"
               else f"between {_number(data.get('lower'))} and {_number(data.get('upper'))}")
     answer = [("status", status.upper()), (f"{kind} added", _number(data.get("size"))),
@@ -97,78 +143,74 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
               ("method", str(data.get("method", ""))), ("time", f"{float(data.get('seconds', 0.0)):.3f} s")]
     if data.get("leaders_added"):
         answer.insert(2, ("leaders added", value_text(data["leaders_added"])))
-    before = data["before"]
-    before_view = _explained(before, D, data["property"]) if before.get("verdict") in ("fails", "holds") else None
-    after = data.get("after")
-    after_view = _explained(after, repaired, data["property"]) if after else None
-    impossible = None
+    return answer
+
+
+def _impossible_view(data: Mapping[str, Any], D: Digraph, status: str, params: Mapping[str, Any]
+                     ) -> dict[str, Any] | None:
+    """An impossible target's surviving counterexample, explained as a failing verdict of D."""
+    if status != "impossible" or not data.get("counterexample"):
+        return None
+    pseudo = {"property": data["property"], "params": params, "verdict": "fails",
+              "certificate": data["counterexample"], "engine": "repair"}
+    return _explained(pseudo, D, data["property"])
+
+
+def _figure_roles(before: Mapping[str, Any], before_view: dict[str, Any] | None, impossible: dict[str, Any] | None,
+                  leaders: Any, new_leaders: Any) -> dict[str, Any]:
+    """The sets coloured in the figure: the original (or surviving) counterexample's, and every leader."""
     roles: dict[str, Any] = {}
     if before_view is not None and before.get("verdict") == "fails":
         roles = dict(before_view["roles"])
-    if status == "impossible" and data.get("counterexample"):
-        pseudo = {"property": data["property"], "params": params, "verdict": "fails",
-                  "certificate": data["counterexample"], "engine": "repair"}
-        impossible = _explained(pseudo, D, data["property"])
+    if impossible is not None:
         roles = dict(impossible["roles"])
     if leaders is not None or new_leaders:
         roles["leaders"] = tuple(list(leaders or []) + list(new_leaders))
-    headline = _headline(data, status, description, len(arcs), assessment)
-    headline_claimed = headline.startswith(_AS_CLAIMED)
-    title = (f"{description}: " if len(description) <= 40 else "") + status.upper() + (
-        f", {len(arcs)} arc(s) added" if arcs else "")
-    figure, caption = graph_figure(repaired if arcs else D, roles, title=title, added=added)
+    return roles
+
+
+def _replay_views(replay: Mapping[str, Any] | None, D: Digraph, files: dict[str, bytes],
+                  roles: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The original attack before and after the repair (``--replay``), their figures added to ``files``."""
+    if not replay:
+        return None
+    replay_view = {"before": replay_context(replay["before"], D, files, roles, True),
+                   "after": _after_replay(replay["after"], files, roles)}
+    # the figure of the original replay is named trajectory-before
+    if replay_view["before"].get("figure"):
+        entry = replay_view["before"]["figure"]
+        files["trajectory-before.png"] = files.pop("trajectory.png")
+        files["trajectory-before.svg"] = files.pop("trajectory.svg")
+        entry.update(png="trajectory-before.png", svg="trajectory-before.svg")
+    if replay_view["after"].get("pending"):
+        replay_view["after"]["figure"] = figure_entry("trajectory", replay_view["after"].pop("pending"),
+                                                       replay_view["after"].pop("caption"), files,
+                                                       "trajectories of the replay after the repair")
+    return replay_view
+
+
+def _verdicts(before: Mapping[str, Any], after: Mapping[str, Any] | None) -> list[tuple[str, str]]:
+    return [("before (original graph)", f"{before.get('verdict', '').upper()} (engine {before.get('engine')})"),
+            ("after (repaired graph)", "—" if not after else
+             f"{after.get('verdict', '').upper()} (engine {after.get('engine')})")]
+
+
+def _proof_view(data: Mapping[str, Any]) -> dict[str, Any]:
+    """What proves the lower bound, with at most :data:`CUTS_SHOWN_MAX` of its cuts."""
     proof = data.get("proof") or {}
     cuts = proof.get("cuts") or []
-    replay = data.get("replay")
-    replay_view = None
-    if replay:
-        replay_view = {"before": replay_context(replay["before"], D, files, roles, True),
-                       "after": _after_replay(replay["after"], files, roles)}
-        # the figure of the original replay is named trajectory-before
-        if replay_view["before"].get("figure"):
-            entry = replay_view["before"]["figure"]
-            files["trajectory-before.png"] = files.pop("trajectory.png")
-            files["trajectory-before.svg"] = files.pop("trajectory.svg")
-            entry.update(png="trajectory-before.png", svg="trajectory-before.svg")
-        if replay_view["after"].get("pending"):
-            replay_view["after"]["figure"] = figure_entry("trajectory", replay_view["after"].pop("pending"),
-                                                           replay_view["after"].pop("caption"), files,
-                                                           "trajectories of the replay after the repair")
-    return {
-        "kind": "repair",
-        "title": f"robustcheck repair: making the graph {description}",
-        "status": status,
-        "headline": headline,
-        "headline_claimed": headline_claimed,
-        "graph_facts": graph_facts(data, D, leaders),
-        "question": question,
-        "answer": answer,
-        "command": data.get("command"),
-        "arcs": [{"source": a["source"], "target": a["target"], "cost": _number(a.get("cost"))}
-                 for a in arcs[:ARCS_SHOWN_MAX]],
-        "arcs_omitted": max(0, len(arcs) - ARCS_SHOWN_MAX),
-        "weighted": weighted,
-        "verdicts": [("before (original graph)",
-                      f"{before.get('verdict', '').upper()} (engine {before.get('engine')})"),
-                     ("after (repaired graph)", "—" if not after else
-                      f"{after.get('verdict', '').upper()} (engine {after.get('engine')})")],
-        "before": before_view,
-        "after": after_view,
-        "impossible": impossible,
-        "reason": data.get("reason"),
-        "proof": {"lower": _number(data.get("lower")), "text": proof.get("lower bound", ""),
-                  "kind": proof.get("kind", ""), "upper": proof.get("upper bound"),
-                  "count": proof.get("cut count", len(cuts)), "note": proof.get("note"),
-                  "cuts": [value_text(c) for c in cuts[:CUTS_SHOWN_MAX]],
-                  "more": max(0, len(cuts) - CUTS_SHOWN_MAX)},
-        "graph_figure": figure_entry("graph", figure, caption, files,
-                                      "the repaired graph with the added arcs in black"),
-        "stats": [(str(k), value_text(v)) for k, v in (data.get("stats") or {}).items()],
-        "replay": replay_view,
-        "claims": [{"statement": c.statement, "status": c.shown, "claimed": not c.proved}
-                   for c in (assessment.claims if assessment is not None else ())],
-        "claimed": assessment is not None and bool(assessment.unproved),
-    }
+    return {"lower": _number(data.get("lower")), "text": proof.get("lower bound", ""),
+            "kind": proof.get("kind", ""), "upper": proof.get("upper bound"),
+            "count": proof.get("cut count", len(cuts)), "note": proof.get("note"),
+            "cuts": [value_text(c) for c in cuts[:CUTS_SHOWN_MAX]],
+            "more": max(0, len(cuts) - CUTS_SHOWN_MAX)}
+
+
+def _claims(assessment: Assessment | None) -> dict[str, Any]:
+    """How each statement is known (``claims``), and whether any is only claimed by the file (``claimed``)."""
+    return {"claims": [{"statement": c.statement, "status": c.shown, "claimed": not c.proved}
+                       for c in (assessment.claims if assessment is not None else ())],
+            "claimed": assessment is not None and bool(assessment.unproved)}
 
 
 #: How a headline that only repeats the file's claims begins (the status line then says it is claimed).
