@@ -27,9 +27,13 @@ from collections.abc import Hashable, Iterable
 from dataclasses import replace
 from typing import Any
 
+from ..certify.core import certifiable, certify
+from ..certify.order import order_certificate
+from ..certify.prove import require_checker
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
 from ..errors import EngineUnavailable, InternalError, InvalidParameter
+from ..executor import check_dask_address, worker_count
 from ..graph import Digraph, as_digraph
 from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Measurement, Result, Verdict
@@ -165,9 +169,6 @@ def verify(
 
 def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None:
     """Refuse certification before the search when it cannot be done: no checker installed, no such directory."""
-    from ..certify.core import certifiable
-    from ..certify.prove import require_checker
-
     if certifiable(prop):
         require_checker()
     if not isinstance(directory, bool) and not os.path.isdir(directory):
@@ -177,9 +178,6 @@ def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None
 def certified(D: Digraph, prop: Property, result: Result, directory: str | os.PathLike | None,
               time_limit: float | None = None, graph_name: str | None = None) -> Result:
     """``result`` with its certification record when it is a ``holds`` (others are returned unchanged)."""
-    from ..certify.core import certifiable, certify
-    from ..certify.order import order_certificate
-
     if not result.holds:
         return result
     if certifiable(prop):
@@ -198,8 +196,6 @@ def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
     (:func:`robustcheck.executor.worker_count`); ``dask`` must be a scheduler
     address (:func:`robustcheck.executor.check_dask_address`).
     """
-    from ..executor import check_dask_address, worker_count
-
     if workers is not None:
         workers = worker_count(workers)
     if dask is not None:
@@ -378,9 +374,6 @@ def certified_measurement(D: Digraph, m: Measurement, directory: str | os.PathLi
     needs a proof and is left alone; so is s when r(D) is only bounded. The
     counterexamples above the values are re-checked as always.
     """
-    from ..certify.core import certify
-    from ..properties import make_property
-
     values = dict(m.values)
     targets: list[tuple[str, dict[str, int]]] = []
     if "r" in values:
