@@ -217,38 +217,15 @@ def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
     wanted = _wanted(only, L is not None)
     budget = budget or Budget(time_limit)
     search = _Search(D, engine, budget, progress)
-    needs_r = any(name in wanted for name in ("r", "s", "F_local"))
     for name in wanted:  # refuse an engine that cannot answer before any work
         if name in ("r", "s", "F_total", "F_local"):
             resolve_engine(engine, D, RSRobust if name in ("s", "F_total") else RRobust)
     _cheap_facts(D, search.ledger)
-    workers: dict[str, Any] = {}
-    if needs_r:
-        workers["r"] = _RLadder(search)
-    if "s" in wanted:
-        workers["s"] = _SLadder(search)
-    if "F_total" in wanted:
-        workers["F_total"] = _FTotalLadder(search)
-    for name in ("strong_r", "tlf_F"):
-        if name in wanted:
-            assert L is not None
-            workers[name] = _LeaderQuantity(search, name, L)
+    workers = _workers(search, wanted, L)
     search.snapshot = lambda: _snapshot(search, workers, wanted)
     try:
         search.report("cheap bounds")
-        while not budget.expired():
-            calls = 0
-            for name, worker in workers.items():
-                # Readiness is checked at each turn: s*(r(D)) can start as soon as r(D) became exact.
-                if budget.expired() or not worker.ready() or worker.exact():
-                    continue
-                remaining = budget.remaining()
-                later = list(workers)[list(workers).index(name):]
-                weights = [WEIGHTS[q] for q in later if workers[q].ready() and not workers[q].exact()]
-                share = None if remaining is None else remaining * WEIGHTS[name] / sum(weights)
-                calls += worker.run(share)
-            if calls == 0 or budget.remaining() is None:
-                break  # without a limit every quantity ran to the end in one round
+        _take_turns(budget, workers)
     except KeyboardInterrupt:  # Ctrl-C: what the ledger proved so far is still proved
         search.interrupted = True
     # the witnesses are shrunk within the time left (not at all after Ctrl-C)
@@ -260,6 +237,39 @@ def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
     if search.interrupted:
         raise Interrupted(result)
     return result
+
+
+def _workers(search: _Search, wanted: Sequence[str], L: frozenset[int] | None) -> dict[str, Any]:
+    """One ladder (or leader quantity) per quantity that needs a search, in the order they take turns."""
+    workers: dict[str, Any] = {}
+    if any(name in wanted for name in ("r", "s", "F_local")):
+        workers["r"] = _RLadder(search)
+    if "s" in wanted:
+        workers["s"] = _SLadder(search)
+    if "F_total" in wanted:
+        workers["F_total"] = _FTotalLadder(search)
+    for name in ("strong_r", "tlf_F"):
+        if name in wanted:
+            assert L is not None
+            workers[name] = _LeaderQuantity(search, name, L)
+    return workers
+
+
+def _take_turns(budget: Budget, workers: dict[str, Any]) -> None:
+    """Rounds of turns, each quantity's share by :data:`WEIGHTS` (module docstring, *Budget*)."""
+    while not budget.expired():
+        calls = 0
+        for name, worker in workers.items():
+            # Readiness is checked at each turn: s*(r(D)) can start as soon as r(D) became exact.
+            if budget.expired() or not worker.ready() or worker.exact():
+                continue
+            remaining = budget.remaining()
+            later = list(workers)[list(workers).index(name):]
+            weights = [WEIGHTS[q] for q in later if workers[q].ready() and not workers[q].exact()]
+            share = None if remaining is None else remaining * WEIGHTS[name] / sum(weights)
+            calls += worker.run(share)
+        if calls == 0 or budget.remaining() is None:
+            break  # without a limit every quantity ran to the end in one round
 
 
 def _snapshot(search: _Search, workers: dict[str, Any], wanted: Sequence[str]) -> dict[str, tuple[int, int]]:
