@@ -136,42 +136,78 @@ def _greedy_uniform(problem: Problem, prop: LeaderProperty, placed_from: frozens
 
 def _greedy_general(problem: Problem, prop: LeaderProperty, placed_from: frozenset[int]) -> tuple[list[Arc], list[int]]:
     """Heap greedy for costs or restricted candidates (each node's cheapest unlock refreshed lazily)."""
-    n, base = problem.n, problem.base
-    t, f, leaders = prop.threshold, _fed_at(prop), prop.leaders
-    out = problem.D.out_neighbors
-    cand_out: list[list[int]] = [[] for _ in range(n)]
-    for j, i in problem.arcs:
-        cand_out[j].append(i)
-    placed = set(placed_from)
-    count = [len(base[i] & placed) for i in range(n)]
-    fed = [len(base[i] & leaders) for i in range(n)]
-    order: list[int] = []
-    arcs: list[Arc] = []
-    version = [0] * n
-    heap: list[tuple[float, int, int]] = []
-    dirty = {i for i in range(n) if i not in placed}
+    return _HeapGreedy(problem, prop, placed_from).run()
 
-    def unlock(i: int) -> tuple[float, list[Arc]] | None:
+
+class _HeapGreedy:
+    """The state of :func:`_greedy_general`: placed nodes, each node's counts, and a heap of unlock costs.
+
+    A node's entry in the heap is current while its ``version`` is; a node whose
+    counts changed is ``dirty`` and gets a fresh entry before the next pick.
+    """
+
+    def __init__(self, problem: Problem, prop: LeaderProperty, placed_from: frozenset[int]) -> None:
+        n, base = problem.n, problem.base
+        self.problem, self.n = problem, n
+        self.t, self.f, self.leaders = prop.threshold, _fed_at(prop), prop.leaders
+        self.out = problem.D.out_neighbors
+        self.cand_out: list[list[int]] = [[] for _ in range(n)]
+        for j, i in problem.arcs:
+            self.cand_out[j].append(i)
+        self.placed = set(placed_from)
+        self.count = [len(base[i] & self.placed) for i in range(n)]
+        self.fed = [len(base[i] & self.leaders) for i in range(n)]
+        self.order: list[int] = []
+        self.arcs: list[Arc] = []
+        self.version = [0] * n
+        self.heap: list[tuple[float, int, int]] = []
+        self.dirty = {i for i in range(n) if i not in self.placed}
+        self.ready = [i for i in range(n) if i not in self.placed and self.free(i)]
+        self.in_ready = set(self.ready)
+
+    def unlock(self, i: int) -> tuple[float, list[Arc]] | None:
+        """The cheapest arcs that free i: from placed nodes, or (TLF) from leaders; None if none do."""
         options = []
-        found = problem.cheapest_into(i, t - count[i], lambda j: j in placed)
+        placed, leaders = self.placed, self.leaders
+        found = self.problem.cheapest_into(i, self.t - self.count[i], lambda j: j in placed)
         if found is not None:
             options.append(found)
-        if f is not None:
-            found = problem.cheapest_into(i, f - fed[i], lambda j: j in leaders)
+        if self.f is not None:
+            found = self.problem.cheapest_into(i, self.f - self.fed[i], lambda j: j in leaders)
             if found is not None:
                 options.append(found)
         return min(options, key=lambda o: o[0]) if options else None
 
-    def free(i: int) -> bool:
-        return count[i] >= t or (f is not None and fed[i] >= f)
+    def free(self, i: int) -> bool:
+        return self.count[i] >= self.t or (self.f is not None and self.fed[i] >= self.f)
 
-    ready = [i for i in range(n) if i not in placed and free(i)]
-    in_ready = set(ready)
-    while len(placed) < n:
+    def run(self) -> tuple[list[Arc], list[int]]:
+        placed, n = self.placed, self.n
+        while len(placed) < n:
+            self._place_ready()
+            if len(placed) == n:
+                break
+            self._refresh()
+            i = self._cheapest_stalled()
+            found = self.unlock(i)
+            assert found is not None
+            for j, _ in found[1]:
+                self.count[i] += 1
+                if j in self.leaders:
+                    self.fed[i] += 1
+            self.arcs.extend(found[1])
+            self.in_ready.add(i)
+            self.ready.append(i)
+        return self.arcs, self.order
+
+    def _place_ready(self) -> None:
+        """Place every free node, and the nodes that become free as they are placed."""
+        placed, ready, in_ready, dirty, count = self.placed, self.ready, self.in_ready, self.dirty, self.count
+        free, out, cand_out = self.free, self.out, self.cand_out
         while ready:
             i = ready.pop()
             placed.add(i)
-            order.append(i)
+            self.order.append(i)
             dirty.discard(i)
             for u in out[i]:
                 if u not in placed:
@@ -183,32 +219,26 @@ def _greedy_general(problem: Problem, prop: LeaderProperty, placed_from: frozens
             for u in cand_out[i]:
                 if u not in placed:
                     dirty.add(u)
-        if len(placed) == n:
-            break
-        for i in dirty:
-            if i in placed or i in in_ready:
+
+    def _refresh(self) -> None:
+        """A fresh heap entry for every dirty stalled node."""
+        for i in self.dirty:
+            if i in self.placed or i in self.in_ready:
                 continue
-            found = unlock(i)
-            version[i] += 1
+            found = self.unlock(i)
+            self.version[i] += 1
             if found is not None:
-                heapq.heappush(heap, (found[0], version[i], i))
-        dirty.clear()
+                heapq.heappush(self.heap, (found[0], self.version[i], i))
+        self.dirty.clear()
+
+    def _cheapest_stalled(self) -> int:
+        """The stalled node cheapest to unlock (stale heap entries are skipped)."""
         while True:
-            if not heap:
+            if not self.heap:
                 raise InternalError("the greedy repair is stuck (the feasibility check should prevent this)")
-            _, v, i = heapq.heappop(heap)
-            if i not in placed and i not in in_ready and v == version[i]:
-                break
-        found = unlock(i)
-        assert found is not None
-        for j, _ in found[1]:
-            count[i] += 1
-            if j in leaders:
-                fed[i] += 1
-        arcs.extend(found[1])
-        in_ready.add(i)
-        ready.append(i)
-    return arcs, order
+            _, v, i = heapq.heappop(self.heap)
+            if i not in self.placed and i not in self.in_ready and v == self.version[i]:
+                return i
 
 
 def greedy_order(problem: Problem, prop: LeaderProperty, deadline: Deadline,
