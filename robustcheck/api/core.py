@@ -27,11 +27,14 @@ from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
+from ..certify.core import certifiable, certification, certify
+from ..certify.prove import require_checker
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..engines.heuristics import shrink_pair
 from ..errors import EngineUnavailable, InternalError, InvalidParameter
+from ..executor import check_dask_address, worker_count
 from ..graph import Digraph, as_digraph
-from ..properties import Property, Quantity, RRobust, make_property, quantity
+from ..properties import QUANTITIES, Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Measurement, Result, Verdict
 
 __all__ = ["Checked", "check", "labelled", "verify", "decide", "optimize", "optimize_indices", "parallel_for", "certified", "prepare_certify",
@@ -208,9 +211,6 @@ def verify(
 
 def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None:
     """Refuse certification before the search when it cannot be done: no checker installed, no such directory."""
-    from ..certify.core import certifiable
-    from ..certify.prove import require_checker
-
     if certifiable(prop):
         require_checker()
     if not isinstance(directory, bool) and not os.path.isdir(directory):
@@ -220,8 +220,6 @@ def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None
 def certified(D: Digraph, prop: Property, result: Result, directory: str | os.PathLike | None,
               time_limit: float | None = None, graph_name: str | None = None) -> Result:
     """``result`` with its certification record when it is a ``holds`` (others are returned unchanged)."""
-    from ..certify.core import certification
-
     if not result.holds:
         return result
     record = certification(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
@@ -235,8 +233,6 @@ def parallel_for(workers: int | None, dask: str | None) -> Parallel | None:
     (:func:`robustcheck.executor.worker_count`); ``dask`` must be a scheduler
     address (:func:`robustcheck.executor.check_dask_address`).
     """
-    from ..executor import check_dask_address, worker_count
-
     if workers is not None:
         workers = worker_count(workers)
     if dask is not None:
@@ -415,18 +411,14 @@ def certified_measurement(D: Digraph, m: Measurement, directory: str | os.PathLi
     needs a proof and is left alone; so is s when r(D) is only bounded. The
     counterexamples above the values are re-checked as always.
     """
-    from ..certify.core import certify
-    from ..properties import make_property
-
     values = dict(m.values)
-    targets: list[tuple[str, dict[str, int]]] = []
+    targets: list[tuple[str, dict[str, Any]]] = []
     if "r" in values:
         targets.append(("r", {"r": values["r"].lower}))
     if "s" in values and values["s"].lower >= 1 and "r" in values and values["r"].exact:
         targets.append(("s", {"r": values["r"].lower, "s": values["s"].lower}))
     for key, params in targets:
-        name = "r-robust" if key == "r" else "rs-robust"
-        prop = make_property(D, name, r=params["r"], s=params.get("s"))
+        prop = QUANTITIES[key].property.build(D, **params)  # r: D is L-robust; s: D is (r, L)-robust
         record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
         values[key] = dataclasses.replace(values[key], certification={**record, "params": params})
     return dataclasses.replace(m, values=values)
