@@ -39,15 +39,15 @@ call of its optimizer, which is faster than several decisions.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
 from ..engines.heuristics import rs_pairs
 from ..graph import Digraph
-from ..properties import Property, RRobust, RSRobust, StrongRobust, TLFRobust
-from ..result import Bound, Verdict
-from .core import decide, optimize_indices
+from ..properties import QUANTITIES, PairProperty, Property, RRobust, RSRobust
+from ..result import Bound
+from .core import check, optimize_indices
 from .ledger import _Bounds, _f_total_bounds, _Ledger, _level, _r_bounds, _s_bounds, _s_bounds_inexact
 
 if TYPE_CHECKING:  # cycle: measurement imports this module, and Budget stays there (tests patch its Deadline)
@@ -87,9 +87,8 @@ class _Search:
         """The engine that searched ``name``, or the one that would have (no search was needed)."""
         if name in self.engines:
             return self.engines[name]
-        kinds: dict[str, type[Property]] = {"s": RSRobust, "F_total": RSRobust, "strong_r": StrongRobust,
-                                            "tlf_F": TLFRobust}
-        kind = kinds.get(name, RRobust)
+        # F_total is (F+1, F+1)-robustness and F_local (2F+1)-robustness: the properties of s and r.
+        kind = QUANTITIES[{"F_total": "s", "F_local": "r"}.get(name, name)].property
         return resolve_engine(self.engine, self.D, kind).name
 
     def charge(self, name: str, seconds: float) -> None:
@@ -111,30 +110,29 @@ class _Search:
         self.report(f"{name}: {what} {prop.describe()}")
         start = self.budget.now()
         asked = None if cap is None else max(MIN_CALL, cap - self.overrun)
-        result = decide(self.D, prop, engine=self.engine, deadline=self.budget.call(asked), shrink=False)
+        answer = check(self.D, prop, self.budget.call(asked), engine=self.engine, shrink=False)
         self.calls += 1
         cost = self.budget.now() - start
         self.charge(name, cost)
-        if result.verdict is Verdict.UNKNOWN and asked is not None:
+        if answer.status == "limit" and asked is not None:
             # An engine stops between chunks of work, a little after its deadline; ask for less next time.
             self.overrun = max(self.overrun, min(cost - asked, 0.1 * asked))
-        self.engines[name] = result.engine
+        self.engines[name] = answer.engine
         a, b = _pair_levels(prop)
-        if result.verdict is Verdict.HOLDS:
-            self.ledger.prove(a, b, f"{result.engine} proved D {_level(a, b)} (no counterexample exists)")
-        elif result.verdict is Verdict.FAILS:
-            cert = result.certificate
-            S1, S2 = (self.D.resolve(cert[k], "the counterexample") for k in ("S1", "S2"))
-            self.ledger.add_pair(S1, S2, f"{result.engine}, deciding {prop.describe()}", (a, b))
+        if answer.holds:
+            self.ledger.prove(a, b, f"{answer.engine} proved D {_level(a, b)} (no counterexample exists)")
+        elif answer.fails:
+            assert answer.witness is not None
+            self.ledger.add_pair(answer.witness["S1"], answer.witness["S2"],
+                                 f"{answer.engine}, deciding {prop.describe()}", (a, b))
         self.report()
-        return "none" if result.verdict is Verdict.HOLDS else "violation" if result.verdict is Verdict.FAILS else "limit"
+        return answer.status
 
 
 def _pair_levels(prop: Property) -> tuple[int, int]:
-    if isinstance(prop, RSRobust):
-        return prop.r, prop.s
-    assert isinstance(prop, RRobust)
-    return prop.r, 1
+    """The (r, s) of a pair property: r-robust is (r, 1)-robust (docs/definitions.md, *Facts*)."""
+    pair = cast(PairProperty, prop)
+    return pair.r, pair.pair_s
 
 
 class _Ladder:

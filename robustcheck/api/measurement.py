@@ -83,18 +83,20 @@ class Budget:
 
 
 
-# -- leader quantities ------------------------------------------------------------------------
+# -- quantities measured by one optimizer call (strong_r, tlf_F, and any registered one) ----------------
 
-class _LeaderQuantity:
-    """strong_r or tlf_F: one optimizer call at its turn; until then the bounds true of every digraph.
+class _OneCall:
+    """A quantity measured by one optimizer call at its turn (strong_r, tlf_F, or any quantity registered with
+    :func:`robustcheck.properties.register_quantity`); until then, the bounds true of every digraph.
 
     ``bound`` is never None, so a measurement whose time ran out before this
-    quantity's turn still reports it (as its widest proved bounds).
+    quantity's turn still reports it (as its widest proved bounds). ``fixed``
+    holds the quantity's fixed parameters (the leaders, as indices).
     """
 
-    def __init__(self, search: _Search, name: str, leaders: frozenset[int]) -> None:
-        self.search, self.name, self.leaders = search, name, leaders
-        self.bound: Bound = _leader_start(search.D, name, leaders, search.engine_of(name))
+    def __init__(self, search: _Search, name: str, fixed: dict[str, Any]) -> None:
+        self.search, self.name, self.fixed = search, name, fixed
+        self.bound: Bound = _start(search.D, name, fixed, search.engine_of(name))
         self.ran = False
 
     def ready(self) -> bool:
@@ -107,9 +109,8 @@ class _LeaderQuantity:
         s = self.search
         s.report(f"{self.name}: searching")
         start = s.budget.now()
-        bound = optimize_indices(s.D, self.name, engine=s.engine, deadline=s.budget.call(share),
-                                 leaders=self.leaders)
-        self.bound = replace(bound, proofs=_leader_proofs(s.D, self.name, bound, self.leaders))
+        bound = optimize_indices(s.D, self.name, engine=s.engine, deadline=s.budget.call(share), **self.fixed)
+        self.bound = replace(bound, proofs=_proofs(s.D, self.name, bound, self.fixed))
         self.ran = True
         s.charge(self.name, s.budget.now() - start)
         s.calls += 1
@@ -117,28 +118,32 @@ class _LeaderQuantity:
         return 1
 
 
-def _leader_start(D: Digraph, name: str, leaders: frozenset[int], engine: str) -> Bound:
-    """The bounds of ``name`` before any search: floor..n (n..n when L = V, by convention)."""
-    floor = 0 if name == "strong_r" else -1
-    lower = D.n if len(leaders) == D.n else floor
-    bound = Bound(name, lower, D.n, None, None, engine, 0.0,
-                  None if lower == D.n else "limit reached: proved bounds only")
-    return replace(bound, proofs=_leader_proofs(D, name, bound, leaders))
+def _everyone_leads(D: Digraph, fixed: dict[str, Any]) -> bool:
+    """L = V: a leader property holds vacuously, and its quantity is n by convention."""
+    return "leaders" in fixed and len(fixed["leaders"]) == D.n
 
 
-def _leader_proofs(D: Digraph, name: str, bound: Bound, leaders: frozenset[int]) -> dict[str, str]:
-    make = (lambda v: StrongRobust(r=v, leaders=leaders)) if name == "strong_r" else \
-        (lambda v: TLFRobust(F=v, leaders=leaders))
-    floor = 0 if name == "strong_r" else -1
-    if len(leaders) == D.n:
+def _start(D: Digraph, name: str, fixed: dict[str, Any], engine: str) -> Bound:
+    """The bounds of ``name`` before any search: minimum..maximum (n..n when L = V, by convention)."""
+    q = QUANTITIES[name]
+    top = q.maximum(D.n)
+    lower = top if _everyone_leads(D, fixed) else q.minimum
+    bound = Bound(name, lower, top, None, None, engine, 0.0,
+                  None if lower == top else "limit reached: proved bounds only")
+    return replace(bound, proofs=_proofs(D, name, bound, fixed))
+
+
+def _proofs(D: Digraph, name: str, bound: Bound, fixed: dict[str, Any]) -> dict[str, str]:
+    q = QUANTITIES[name]
+    if _everyone_leads(D, fixed):
         lower = upper = f"L = V: the property holds vacuously, and {name} = n by convention ({_DEFS}, *Edge cases*)"
         return {"lower": lower, "upper": upper}
-    if bound.lower <= floor:
-        lower = f"{name} >= {floor} by definition"
+    if bound.lower <= q.minimum:
+        lower = f"{name} >= {q.minimum} by definition"
     else:
-        lower = f"{bound.engine} proved D {make(bound.lower).describe()}"
+        lower = f"{bound.engine} proved D {q.at(bound.lower, **fixed).describe()}"
     if bound.witness is not None:
-        upper = f"a counterexample to {make(bound.upper + 1).describe()} (found by {bound.engine})"
+        upper = f"a counterexample to {q.at(bound.upper + 1, **fixed).describe()} (found by {bound.engine})"
     else:
         upper = f"{name} <= {bound.upper}, the largest value it can take"
     return {"lower": lower, "upper": upper}
@@ -146,22 +151,30 @@ def _leader_proofs(D: Digraph, name: str, bound: Bound, leaders: frozenset[int])
 
 # -- measure -------------------------------------------------------------------------------------
 
+def _registered() -> tuple[str, ...]:
+    """Quantities registered beyond the built-in ones, that measure can take (no fixed parameter but the leaders)."""
+    return tuple(name for name, q in QUANTITIES.items()
+                 if name not in MEASURED and set(q.fixed) <= {"leaders"})
+
+
 def _wanted(only: Iterable[str] | None, leaders: bool) -> tuple[str, ...]:
-    names = MEASURED if leaders else MEASURED[:4]
+    names: tuple[str, ...] = MEASURED if leaders else MEASURED[:4]
     if only is None:
         return names
     if isinstance(only, str):
         only = only.split(",")
     asked = [name.strip() for name in only if name.strip()]
-    unknown = [name for name in asked if name not in MEASURED]
+    known = MEASURED + _registered()
+    unknown = [name for name in asked if name not in known]
     if unknown:
-        raise InvalidParameter(f"only: unknown quantity {brief(unknown[0])}; choose from {', '.join(MEASURED)}")
+        raise InvalidParameter(f"only: unknown quantity {brief(unknown[0])}; choose from {', '.join(known)}")
+    names += tuple(name for name in _registered() if leaders or "leaders" not in QUANTITIES[name].fixed)
     needs_leaders = [name for name in asked if name not in names]
     if needs_leaders:
         raise InvalidParameter(f"{needs_leaders[0]} needs leaders")
     if not asked:
         raise InvalidParameter("only needs at least one quantity")
-    return tuple(name for name in MEASURED if name in asked)
+    return tuple(name for name in known if name in asked)
 
 
 def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
@@ -248,10 +261,10 @@ def _workers(search: _Search, wanted: Sequence[str], L: frozenset[int] | None) -
         workers["s"] = _SLadder(search)
     if "F_total" in wanted:
         workers["F_total"] = _FTotalLadder(search)
-    for name in ("strong_r", "tlf_F"):
-        if name in wanted:
-            assert L is not None
-            workers[name] = _LeaderQuantity(search, name, L)
+    for name in wanted:
+        if name in ("strong_r", "tlf_F") or name in _registered():
+            fixed = {"leaders": L} if "leaders" in QUANTITIES[name].fixed else {}
+            workers[name] = _OneCall(search, name, fixed)
     return workers
 
 
@@ -265,8 +278,8 @@ def _take_turns(budget: Budget, workers: dict[str, Any]) -> None:
                 continue
             remaining = budget.remaining()
             later = list(workers)[list(workers).index(name):]
-            weights = [WEIGHTS[q] for q in later if workers[q].ready() and not workers[q].exact()]
-            share = None if remaining is None else remaining * WEIGHTS[name] / sum(weights)
+            weights = [WEIGHTS.get(q, 1.0) for q in later if workers[q].ready() and not workers[q].exact()]
+            share = None if remaining is None else remaining * WEIGHTS.get(name, 1.0) / sum(weights)
             calls += worker.run(share)
         if calls == 0 or budget.remaining() is None:
             break  # without a limit every quantity ran to the end in one round
@@ -312,7 +325,7 @@ def _witness(D: Digraph, b: _Bounds, above: Property | None = None,
 
 def _final(search: _Search, workers: dict[str, Any], name: str) -> Bound:
     D, L = search.D, search.ledger
-    if name in ("strong_r", "tlf_F"):
+    if isinstance(workers.get(name), _OneCall):
         bound = workers[name].bound
         if bound is None:  # its turn never came (Ctrl-C, or no time left): the bounds that hold by definition
             q = QUANTITIES[name]
