@@ -13,7 +13,7 @@ from __future__ import annotations
 import builtins
 import html
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Any
 
 from .setwriting import set_text, value_text
@@ -130,31 +130,17 @@ class Result:
         return _html_table(f"robustcheck: {self.property}", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``verify --json``."""
-        out = asdict(self)
-        out["verdict"] = self.verdict.value
-        out["seconds"] = round(self.seconds, 6)
-        if self.command is None:
-            del out["command"]
-        if self.certification is None:
-            del out["certification"]
-        return out
+        """The JSON object of ``verify --json`` (its declaration: :data:`robustcheck.resultfile.schema.RESULT`)."""
+        from .resultfile.schema import RESULT
+
+        return RESULT.write(self)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Result:
         """Inverse of :meth:`to_dict` (for ``replay`` and ``report``)."""
-        return cls(
-            property=data["property"],
-            params=dict(data["params"]),
-            verdict=Verdict(data["verdict"]),
-            certificate=data.get("certificate"),
-            engine=data["engine"],
-            seconds=float(data["seconds"]),
-            graph=dict(data["graph"]),
-            stats=dict(data.get("stats") or {}),
-            command=data.get("command"),
-            certification=data.get("certification"),
-        )
+        from .resultfile.schema import RESULT
+
+        return cls(**RESULT.read(data))
 
 
 @dataclass(frozen=True, repr=False)
@@ -214,23 +200,10 @@ class Bound:
         return _html_table(f"robustcheck: {self.name}", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        out = {
-            "value": self.value,
-            "exact": self.exact,
-            "lower": self.lower,
-            "upper": self.upper,
-            "witness": self.witness,
-            "witness_params": dict(self.witness_params) if self.witness_params is not None else None,
-            "engine": self.engine,
-            "seconds": round(self.seconds, 6),
-        }
-        if self.note:
-            out["note"] = self.note
-        if self.proofs is not None:
-            out["proofs"] = dict(self.proofs)
-        if self.certification is not None:
-            out["certification"] = dict(self.certification)
-        return out
+        """One value's object in ``measure --json`` (its declaration: :data:`robustcheck.resultfile.schema.BOUND`)."""
+        from .resultfile.schema import BOUND
+
+        return BOUND.write(self)
 
 
 @dataclass(frozen=True, repr=False)
@@ -272,21 +245,7 @@ class Measurement:
         return _html_table(f"robustcheck measurement ({self.graph.get('nodes')} nodes)", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {
-            "graph": dict(self.graph),
-            "nodes": self.graph["nodes"],
-            "edges": self.graph["edges"],
-        }
-        if self.leaders is not None:
-            out["leaders"] = self.leaders
-        for name, bound in self.values.items():
-            out[name] = bound.to_dict()
-        if self.seconds is not None:
-            out["seconds"] = round(self.seconds, 6)
-        if self.time_limit is not None:
-            out["time_limit"] = self.time_limit
-        if self.interrupted:
-            out["interrupted"] = True
-        if self.command is not None:
-            out["command"] = self.command
-        return out
+        """The JSON object of ``measure --json`` (its declaration: :data:`robustcheck.resultfile.schema.MEASUREMENT`)."""
+        from .resultfile.schema import MEASUREMENT
+
+        return MEASUREMENT.write(self)

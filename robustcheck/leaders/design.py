@@ -120,32 +120,11 @@ class LeaderDesign:
         return _html_table(f"robustcheck leader design: {self.property}", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``robustcheck leaders --json``."""
-        out = {
-            "property": self.property,
-            "params": dict(self.params),
-            "status": self.status,
-            "leaders": self.leaders,
-            "size": None if self.leaders is None else len(self.leaders),
-            "lower": self.lower,
-            "upper": self.upper,
-            "certificate": self.certificate,
-            "greedy": self.greedy,
-            "proof": {
-                "lower bound": self.stats.get("lower bound proof"),
-                "model": self.stats.get("method"),
-                # each cut: a re-checked counterexample every valid leader set must defuse
-                "cuts": self.cuts,
-            },
-            "counterexample": self.counterexample,
-            "backend": self.backend,
-            "seconds": round(self.seconds, 6),
-            "stats": dict(self.stats),
-            "graph": dict(self.graph),
-        }
-        if self.command is not None:
-            out["command"] = self.command
-        return out
+        """The JSON object of ``robustcheck leaders --json`` (its declaration:
+        :data:`robustcheck.resultfile.schema.DESIGN`)."""
+        from ..resultfile.schema import DESIGN
+
+        return DESIGN.write(self)
 
 
 def format_design(design: LeaderDesign) -> str:

@@ -236,34 +236,8 @@ class Repair:
         return _html_table(f"robustcheck repair: {self.property}", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``robustcheck repair --json``."""
-        out: dict[str, Any] = {
-            "kind": "repair",
-            "property": self.property,
-            "params": dict(self.params),
-            "description": self.description,
-            "status": self.status,
-            "arcs": None if self.arcs is None else [dict(a) for a in self.arcs],
-            "size": None if self.arcs is None else len(self.arcs),
-            "leaders_added": self.leaders_added,
-            "cost": number(self.cost),
-            "lower": number(self.lower),
-            "upper": number(self.upper),
-            "proof": dict(self.proof),
-            "method": self.method,
-            "exact": self.exact,
-            "before": dict(self.before),
-            "after": None if self.after is None else dict(self.after),
-            "counterexample": None if self.counterexample is None else dict(self.counterexample),
-            "reason": self.reason,
-            "candidates": dict(self.candidates),
-            "master": self.master,
-            "engine": self.engine,
-            "seconds": round(self.seconds, 6),
-            "stats": dict(self.stats),
-            "graph": dict(self.graph),
-            "undirected": self.undirected,
-        }
-        if self.command is not None:
-            out["command"] = self.command
-        return out
+        """The JSON object of ``robustcheck repair --json`` (its declaration:
+        :data:`robustcheck.resultfile.schema.REPAIR`)."""
+        from ..resultfile.schema import REPAIR
+
+        return REPAIR.write(self)

@@ -17,11 +17,11 @@ from typing import Any
 from ..errors import InvalidParameter
 from ..graph import Digraph
 from ..result import value_text
-from ..resultfile import CLAIMED, Assessment
+from ..resultfile import CLAIMED, Assessment, is_repair, validate_result
 from ._context import NOT_REPROVED, figure_entry, graph_facts, replay_context, set_tables
 from .explain import describe, explain, resolve_labels
 
-__all__ = ["is_repair", "check_repair", "repair_context"]
+__all__ = ["is_repair", "repair_context"]
 
 #: Above this many certificate members the node-by-node tables are left out (the JSON has everything).
 TABLE_MEMBERS_MAX = 300
@@ -29,18 +29,6 @@ TABLE_MEMBERS_MAX = 300
 ARCS_SHOWN_MAX = 1000
 #: The proof section lists at most this many cuts.
 CUTS_SHOWN_MAX = 60
-
-
-def is_repair(data: Mapping[str, Any]) -> bool:
-    """True for the JSON object of ``robustcheck repair --json``."""
-    return data.get("kind") == "repair"
-
-
-def check_repair(data: Any) -> None:
-    """Raise InvalidParameter unless ``data`` has the keys a repair report reads."""
-    missing = [key for key in ("property", "params", "status", "arcs", "before", "graph", "proof") if key not in data]
-    if missing:
-        raise InvalidParameter(f"not a repair result (missing {', '.join(missing)})")
 
 
 def _number(value: Any) -> str:
@@ -71,7 +59,9 @@ def repair_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes],
     from ..resultfile import repaired_graph
     from .figures import graph_figure
 
-    check_repair(data)
+    if not is_repair(data):
+        raise InvalidParameter("not a repair result (kind is not 'repair')")
+    validate_result(data, "the repair result")  # the one schema (robustcheck.resultfile), not a weaker copy of it
     status = data["status"]
     params = data.get("params") or {}
     # The property's own description from its parameters, never the file's free text ``description``.

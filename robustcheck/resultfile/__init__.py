@@ -48,20 +48,21 @@ from .claims import (
     repaired_graph,
     reprove,
 )
-from .schema import MEASURED
+from .schema import DESIGN, MEASURED, MEASUREMENT, RECORDS, REPAIR, REPAIR_STATUSES, REPAIRABLE, RESULT, Field, Record
 from .validate import (
-    REPAIR_STATUSES,
-    REPAIRABLE,
     check_certification,
     check_result,
     is_measurement,
     is_repair,
     load_result,
     parse_result,
+    record_kind,
+    validate_design,
     validate_result,
 )
 
 __all__ = ["is_measurement", "is_repair", "parse_result", "load_result", "validate_result", "check_result",
            "load_result_graph", "result_graph_path", "repaired_graph", "check_certification", "Claim", "Assessment",
            "assess", "reprove", "MEASURED", "CHECKED", "COMPUTED", "REPROVED", "CLAIMED", "TRIVIAL", "STATUS_TEXT",
-           "REPAIRABLE", "REPAIR_STATUSES"]
+           "REPAIRABLE", "REPAIR_STATUSES", "record_kind", "validate_design", "Field", "Record", "RECORDS",
+           "RESULT", "MEASUREMENT", "REPAIR", "DESIGN"]

@@ -1,4 +1,13 @@
-"""Loading a saved result: JSON with robustcheck's limits, then the schema, then the checks across fields."""
+"""Loading a saved result: JSON with robustcheck's limits, the declared schema (:mod:`.schema`), then the checks
+across fields, the only checks written by hand.
+
+A file names its record with ``kind`` (``result``, ``measurement``,
+``repair``; ``design`` is a leader design, which no command reads back).
+Files written before robustcheck recorded ``kind`` have none, except a
+repair's: they are recognised by their shape, as earlier versions did (a
+``property`` key: ``verify --json``; an ``r`` bound object and no
+``property``: ``measure --json``), and load unchanged.
+"""
 
 from __future__ import annotations
 
@@ -9,28 +18,19 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..errors import GraphInputError
-from .schema import _MAX_TRAJECTORY, _SHA256, _VERDICTS, MEASURED, _Checker, _shown
-
-
-def _check_graph(c: _Checker, value: Any) -> Mapping[str, Any]:
-    from ..io import FORMATS
-
-    graph = c.obj(value, "graph")
-    c.integer(graph.get("nodes"), "graph.nodes", 1)
-    if "edges" in graph:
-        c.integer(graph["edges"], "graph.edges", 0)
-    if "directed" in graph:
-        c.boolean(graph["directed"], "graph.directed")
-    if graph.get("sha256") is not None and not (isinstance(graph["sha256"], str) and _SHA256.match(graph["sha256"])):
-        raise c.fail("graph.sha256", f"must be 64 hexadecimal digits, got {_shown(graph['sha256'])}")
-    c.text(graph.get("file"), "graph.file", optional=True)
-    if graph.get("format") is not None and (not isinstance(graph["format"], str) or graph["format"] not in FORMATS):
-        raise c.fail("graph.format", f"must be one of {', '.join(FORMATS)}, got {_shown(graph['format'])}")
-    if "undirected" in graph:
-        c.boolean(graph["undirected"], "graph.undirected")
-    if "header" in graph:
-        c.boolean(graph["header"], "graph.header")
-    return graph
+from .schema import (
+    _SHA256,
+    DESIGN,
+    GRAPH,
+    MEASURED,
+    MEASUREMENT,
+    RECORDS,
+    REPAIR,
+    RESULT,
+    _Checker,
+    _label_key,
+    _shown,
+)
 
 
 def _check_params(c: _Checker, name: str, params: Any, n: int) -> None:
@@ -78,71 +78,10 @@ def _check_certificate(c: _Checker, name: str, verdict: str, certificate: Any, n
         c.labels(certificate[key], f"certificate.{key}", limit=n)
 
 
-def _check_replay(c: _Checker, replay: Any, n: int, name: str = "replay") -> None:
-    replay = c.obj(replay, name)
-    for key in ("attack", "behavior", "failure", "kind", "note"):
-        c.text(replay.get(key), f"{name}.{key}", optional=True)
-    for key in ("F", "steps"):
-        if replay.get(key) is not None:
-            c.integer(replay[key], f"{name}.{key}", -1 if key == "F" else 0)
-    for key in ("adversaries", "leaders"):
-        if replay.get(key) is not None:
-            c.labels(replay[key], f"{name}.{key}", limit=n)
-    for key in ("failure_shown", "attack_exists"):
-        if replay.get(key) is not None:
-            c.boolean(replay[key], f"{name}.{key}")
-    reference = replay.get("reference")
-    if reference is not None:
-        if not isinstance(reference, list):
-            raise c.fail(f"{name}.reference", f"must be a list of [step, value] pairs, got {_shown(reference)}")
-        for position, pair in enumerate(reference):
-            if not (isinstance(pair, list) and len(pair) == 2):
-                raise c.fail(f"{name}.reference[{position}]", f"must be a [step, value] pair, got {_shown(pair)}")
-            c.integer(pair[0], f"{name}.reference[{position}][0]", 0)
-            c.number(pair[1], f"{name}.reference[{position}][1]")
-    if replay.get("measured") is not None:
-        measured = c.obj(replay["measured"], f"{name}.measured")
-        for key in ("final_spread", "max_error"):
-            c.number(measured.get(key), f"{name}.measured.{key}", optional=True)
-        if measured.get("converged_step") is not None:
-            c.integer(measured["converged_step"], f"{name}.measured.converged_step", 0)
-        if measured.get("in_hull") is not None:
-            c.boolean(measured["in_hull"], f"{name}.measured.in_hull")
-    if replay.get("adversary_model") is not None:
-        model = c.obj(replay["adversary_model"], f"{name}.adversary_model")
-        for key in ("f_total", "f_local"):
-            if model.get(key) is not None:
-                c.boolean(model[key], f"{name}.adversary_model.{key}")
-    if replay.get("pinned") is not None:
-        for pin, entry in c.obj(replay["pinned"], f"{name}.pinned").items():
-            entry = c.obj(entry, f"{name}.pinned.{pin}")
-            c.labels(entry.get("nodes", []), f"{name}.pinned.{pin}.nodes", limit=n)
-            c.number(entry.get("value"), f"{name}.pinned.{pin}.value", optional=True)
-    if replay.get("trajectory") is not None:
-        trajectory = c.obj(replay["trajectory"], f"{name}.trajectory")
-        steps = trajectory.get("steps", [])
-        if not isinstance(steps, list) or len(steps) > _MAX_TRAJECTORY:
-            raise c.fail(f"{name}.trajectory.steps", f"must be a list of at most {_MAX_TRAJECTORY} steps")
-        for position, step in enumerate(steps):
-            c.integer(step, f"{name}.trajectory.steps[{position}]", 0)
-        agents = c.labels(trajectory.get("agents", []), f"{name}.trajectory.agents", limit=n)
-        values = trajectory.get("values", [])
-        if not isinstance(values, list) or len(values) != len(steps):
-            raise c.fail(f"{name}.trajectory.values", "must be a list with one row per step")
-        for position, row in enumerate(values):
-            if not isinstance(row, list) or len(row) != len(agents):
-                raise c.fail(f"{name}.trajectory.values[{position}]", "must be a list with one value per agent")
-            for column, value in enumerate(row):
-                c.number(value, f"{name}.trajectory.values[{position}][{column}]")
-        if trajectory.get("roles") is not None:
-            for key, role in c.obj(trajectory["roles"], f"{name}.trajectory.roles").items():
-                c.text(role, f"{name}.trajectory.roles.{key}")
-
 
 def _check_bound(c: _Checker, key: str, bound: Any) -> None:
-    bound = c.obj(bound, key)
-    lower = c.integer(bound.get("lower"), f"{key}.lower", -1)
-    upper = c.integer(bound.get("upper"), f"{key}.upper", -1)
+    """How the fields of a measured value agree (its declared fields, :data:`~.schema.BOUND`, are checked)."""
+    lower, upper = bound["lower"], bound["upper"]
     if lower > upper:
         raise c.fail(key, f"has lower = {lower} above upper = {upper}")
     exact = bound.get("exact", lower == upper)
@@ -152,41 +91,28 @@ def _check_bound(c: _Checker, key: str, bound: Any) -> None:
     value = bound.get("value", lower if exact else None)
     if value != (lower if exact else None) or isinstance(value, bool):
         raise c.fail(f"{key}.value", f"must be {lower if exact else 'null'} (from lower and upper), got {_shown(value)}")
-    witness = bound.get("witness")
-    if witness is not None:
-        for name, members in c.obj(witness, f"{key}.witness").items():
-            c.labels(members, f"{key}.witness.{name}")
-    if bound.get("witness_params") is not None:
-        params = c.obj(bound["witness_params"], f"{key}.witness_params")
-        for name, value in params.items():
-            if name == "leaders":
-                c.labels(value, f"{key}.witness_params.leaders")
-            else:
-                c.integer(value, f"{key}.witness_params.{name}", 0)
-    elif witness is not None:
+    if bound.get("witness") is not None and bound.get("witness_params") is None:
         raise c.fail(key, "has a witness but no witness_params")
-    c.text(bound.get("engine"), f"{key}.engine", optional=True)
-    c.number(bound.get("seconds"), f"{key}.seconds", optional=True, low=0)
-    c.text(bound.get("note"), f"{key}.note", optional=True)
     if bound.get("certification") is not None:
-        if key not in ("r", "s"):
-            raise c.fail(f"{key}.certification", "is recorded only for the lower bounds of r and s")
-        record = c.obj(bound["certification"], f"{key}.certification")
-        check_certification(c.at(key), record, "r-robust" if key == "r" else "rs-robust", None, 0)
-        params = c.obj(record.get("params"), f"{key}.certification.params")
-        wanted = ("r",) if key == "r" else ("r", "s")
-        if sorted(params) != sorted(wanted):
-            raise c.fail(f"{key}.certification.params", f"must give {' and '.join(wanted)}, got {_shown(params)}")
-        for name in wanted:
-            c.integer(params[name], f"{key}.certification.params.{name}", 0)
-        if record.get("certified") and params[wanted[-1]] != lower:
-            raise c.fail(f"{key}.certification.params.{wanted[-1]}", f"must be the lower bound {lower}, "
-                         f"got {_shown(params[wanted[-1]])}")
+        _check_bound_certification(c, key, bound["certification"], lower)
 
 
-#: What ``repair`` can make true, and the statuses of its answer (those of robustcheck.repair.STATUSES).
-REPAIRABLE = ("r-robust", "rs-robust", "strong", "tlf")
-REPAIR_STATUSES = ("optimal", "upper-bound", "unknown", "impossible")
+def _check_bound_certification(c: _Checker, key: str, record: Any, lower: int) -> None:
+    if key not in ("r", "s"):
+        raise c.fail(f"{key}.certification", "is recorded only for the lower bounds of r and s")
+    record = c.obj(record, f"{key}.certification")
+    check_certification(c.at(key), record, "r-robust" if key == "r" else "rs-robust", None, 0)
+    params = c.obj(record.get("params"), f"{key}.certification.params")
+    wanted = ("r",) if key == "r" else ("r", "s")
+    if sorted(params) != sorted(wanted):
+        raise c.fail(f"{key}.certification.params", f"must give {' and '.join(wanted)}, got {_shown(params)}")
+    for name in wanted:
+        c.integer(params[name], f"{key}.certification.params.{name}", 0)
+    if record.get("certified") and params[wanted[-1]] != lower:
+        raise c.fail(f"{key}.certification.params.{wanted[-1]}", f"must be the lower bound {lower}, "
+                     f"got {_shown(params[wanted[-1]])}")
+
+
 #: Costs are floats (the nearest to exact sums of whole units, robustcheck.repair.problem.scale_costs) and a
 #: file's sum of them is in another order; compared with this relative slack.
 _COST_SLACK = 1e-5
@@ -199,34 +125,6 @@ def _close(a: float, b: float) -> bool:
 def is_repair(data: Mapping[str, Any]) -> bool:
     """True for the JSON object of ``robustcheck repair --json`` (``kind`` is ``repair``)."""
     return isinstance(data, Mapping) and data.get("kind") == "repair"
-
-
-def _check_arcs(c: _Checker, value: Any, field: str, n: int) -> list[Mapping[str, Any]]:
-    if not isinstance(value, list):
-        raise c.fail(field, f"must be a list of arcs, got {_shown(value)}")
-    if len(value) > n * (n - 1):
-        raise c.fail(field, f"lists {len(value)} arcs, more than the {n * (n - 1)} a graph on {n} nodes can have")
-    seen: dict[tuple[Any, Any], int] = {}
-    for position, arc in enumerate(value):
-        arc = c.obj(arc, f"{field}[{position}]")
-        for end in ("source", "target"):
-            if end not in arc:
-                raise c.fail(f"{field}[{position}]", f"must have a {end}")
-            c.label(arc[end], f"{field}[{position}].{end}")
-        c.number(arc.get("cost"), f"{field}[{position}].cost", low=0)
-        key = (_label_key(arc["source"]), _label_key(arc["target"]))
-        if key[0] == key[1]:
-            raise c.fail(f"{field}[{position}]", f"is the self-loop {_shown(arc['source'])} -> itself")
-        if key in seen:
-            raise c.fail(f"{field}[{position}]", f"repeats the arc {_shown(arc['source'])} -> "
-                                                 f"{_shown(arc['target'])} of {field}[{seen[key]}]")
-        seen[key] = position
-    return value
-
-
-def _label_key(label: Any) -> tuple[str, Any]:
-    """A label as a dictionary key that keeps the text "1" apart from the number 1 (two nodes)."""
-    return ("text", label) if isinstance(label, str) else ("number", label)
 
 
 def _label_set(labels: Any) -> frozenset[tuple[str, Any]]:
@@ -242,51 +140,35 @@ def _check_sets(c: _Checker, value: Any, field: str, keys: tuple[str, ...], n: i
 
 
 def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
-    """The fields of ``repair --json`` (robustcheck/repair/result.py, ``Repair.to_dict``) and how they agree."""
-    name = data.get("property")
-    if not isinstance(name, str) or name not in REPAIRABLE:
-        raise c.fail("property", f"of a repair must be one of {', '.join(REPAIRABLE)}, got {_shown(name)}")
-    for key in ("params", "status", "arcs", "cost", "lower", "upper", "proof", "before", "after", "candidates",
-                "seconds"):
-        if key not in data:
-            raise GraphInputError(c.source, f"is not a repair result (missing {key})")
-    status = data["status"]
-    if not isinstance(status, str) or status not in REPAIR_STATUSES:
-        raise c.fail("status", f"must be one of {', '.join(REPAIR_STATUSES)}, got {_shown(status)}")
-    params = data["params"]
+    """``repair --json`` (robustcheck/repair/result.py, ``Repair.to_dict``): the declared fields (:data:`REPAIR`),
+    then how they agree."""
+    REPAIR.check(c, data, n)
+    name, params = data["property"], data["params"]
     _check_params(c, name, params, n)
     leader_kind = "leaders" in params
-    for key in ("description", "method", "reason", "master", "engine"):
-        c.text(data.get(key), key, optional=True)
-    if data.get("exact") is not None:
-        c.boolean(data["exact"], "exact")
-    c.number(data["seconds"], "seconds", low=0)
-    if data.get("stats") is not None:
-        c.obj(data["stats"], "stats")
-    arcs = None if data["arcs"] is None else _check_arcs(c, data["arcs"], "arcs", n)
-    if "undirected" in data:
-        c.boolean(data["undirected"], "undirected")
-    if data.get("size") is not None or "size" in data:
-        size = data.get("size")
-        if (arcs is None and size is not None) or (arcs is not None and (
-                isinstance(size, bool) or not isinstance(size, int) or size != len(arcs))):
-            raise c.fail("size", f"must be the number of arcs ({'null' if arcs is None else len(arcs)}), "
+    arcs = data["arcs"]
+    if "size" in data:
+        size, wanted = data["size"], None if arcs is None else len(arcs)
+        if size != wanted or (wanted is not None and (isinstance(size, bool) or not isinstance(size, int))):
+            raise c.fail("size", f"must be the number of arcs ({'null' if wanted is None else wanted}), "
                                  f"got {_shown(size)}")
-    added = data.get("leaders_added")
-    if added is not None:
-        if not leader_kind:
-            raise c.fail("leaders_added", f"must be null for {name} (only strong and tlf take new leaders)")
-        c.labels(added, "leaders_added", limit=n)
-    for key in ("cost", "upper"):
-        c.number(data[key], key, optional=True, low=0)
-    c.number(data["lower"], "lower", low=0)
-    proof = c.obj(data["proof"], "proof")
-    for key in ("lower bound", "kind", "upper bound", "note"):
-        c.text(proof.get(key), f"proof.{key}", optional=True)
-    if proof.get("cut count") is not None:
-        c.integer(proof["cut count"], "proof.cut count", 0)
-    keys: tuple[str, ...] = ("C",) if leader_kind else ("S1", "S2")
-    cuts = proof.get("cuts")
+    if data.get("leaders_added") is not None and not leader_kind:
+        raise c.fail("leaders_added", f"must be null for {name} (only strong and tlf take new leaders)")
+    _check_repair_sets(c, data, ("C",) if leader_kind else ("S1", "S2"), n)
+    candidates = data["candidates"]
+    if candidates.get("arcs") is not None and candidates.get("count") not in (None, len(candidates["arcs"])):
+        raise c.fail("candidates.count", f"is {candidates['count']} but candidates.arcs lists "
+                                         f"{len(candidates['arcs'])} arcs")
+    if candidates.get("leader costs") is not None and not leader_kind:
+        raise c.fail("candidates.leader costs", f"must be absent for {name} (only strong and tlf take new leaders)")
+    before = _check_repair_verdict(c, data, "before", n)
+    after = _check_repair_verdict(c, data, "after", n)
+    _check_repair_status(c, data, before, after)
+
+
+def _check_repair_sets(c: _Checker, data: Mapping[str, Any], keys: tuple[str, ...], n: int) -> None:
+    """The cuts of the lower-bound proof and the surviving counterexample: each has exactly the property's sets."""
+    cuts = data["proof"].get("cuts")
     if cuts is not None:
         if not isinstance(cuts, list):
             raise c.fail("proof.cuts", f"must be a list of counterexamples, got {_shown(cuts)}")
@@ -294,64 +176,42 @@ def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
             _check_sets(c, cut, f"proof.cuts[{position}]", keys, n)
     if data.get("counterexample") is not None:
         _check_sets(c, data["counterexample"], "counterexample", keys, n)
-    candidates = c.obj(data["candidates"], "candidates")
-    c.text(candidates.get("given"), "candidates.given", optional=True)
-    c.text(candidates.get("file"), "candidates.file", optional=True)
-    if candidates.get("weighted") is not None:
-        c.boolean(candidates["weighted"], "candidates.weighted")
-    if candidates.get("count") is not None:
-        c.integer(candidates["count"], "candidates.count", 0, n * (n - 1))
-    if candidates.get("arcs") is not None:
-        listed = _check_arcs(c, candidates["arcs"], "candidates.arcs", n)
-        if candidates.get("count") is not None and candidates["count"] != len(listed):
-            raise c.fail("candidates.count", f"is {candidates['count']} but candidates.arcs lists {len(listed)} arcs")
-    if candidates.get("leader costs") is not None:
-        if not leader_kind:
-            raise c.fail("candidates.leader costs", f"must be absent for {name} (only strong and tlf take new leaders)")
-        for label, value in c.obj(candidates["leader costs"], "candidates.leader costs").items():
-            c.number(value, f"candidates.leader costs.{label}", low=0)
-    # the verdicts on the original and on the repaired graph
-    verdicts = {}
-    for key in ("before", "after"):
-        if data[key] is None:
-            if key == "before":
-                raise c.fail("before", "must be the verdict on the original graph (a verify --json object), got null")
-            continue
-        sub = c.at(key)
-        result = c.obj(data[key], key)
-        def missing(k: str, key: str = key) -> GraphInputError:
-            return c.fail(key, f"is not a verify result (missing {k})")
 
-        if _check_verdict(sub, result, n, missing) != name:
-            raise c.fail(f"{key}.property", f"must be the repair's property {name}, got {_shown(result['property'])}")
-        for level in ("r", "s", "F"):
-            if result["params"].get(level) != params.get(level):
-                raise c.fail(f"{key}.params.{level}", f"must be the repair's {level} = {params.get(level)}, got "
-                                                      f"{_shown(result['params'].get(level))}")
-        if leader_kind:
-            # before: the repair's leaders; after: those and the new ones (robustcheck/repair/core.py)
-            wanted_leaders = _label_set(params["leaders"]) | (
-                _label_set(data.get("leaders_added")) if key == "after" else frozenset())
-            if _label_set(result["params"].get("leaders")) != wanted_leaders:
-                raise c.fail(f"{key}.params.leaders", "must be the repair's leaders"
-                             + (" and the new ones (leaders_added)" if key == "after" else "")
-                             + f", got {_shown(result['params'].get('leaders'))}")
-        if result.get("graph") is not None:
-            graph = _check_graph(sub, result["graph"])
-            if graph["nodes"] != n:
-                raise c.fail(f"{key}.graph.nodes", f"must be the graph's {n} nodes, got {_shown(graph['nodes'])}")
-        verdicts[key] = result["verdict"]
-    before, after = verdicts["before"], verdicts.get("after")
-    if data.get("replay") is not None:
-        replay = c.obj(data["replay"], "replay")
-        _check_replay(c, replay.get("before"), n, "replay.before")
-        _check_replay(c, replay.get("after"), n, "replay.after")
-        for key in ("sets_held", "attack_defeated"):
-            if replay["after"].get(key) is not None:
-                c.boolean(replay["after"][key], f"replay.after.{key}")
-        c.text(replay["after"].get("statement"), "replay.after.statement", optional=True)
-    # how the fields agree (robustcheck/repair/core.py: what each status carries)
-    cost, lower, upper = data["cost"], data["lower"], data["upper"]
+
+def _check_repair_verdict(c: _Checker, data: Mapping[str, Any], key: str, n: int) -> str | None:
+    """A repair's verdict on the original (``before``) or the repaired graph (``after``), at the repair's level."""
+    result, name, params = data[key], data["property"], data["params"]
+    if result is None:
+        if key == "before":
+            raise c.fail("before", "must be the verdict on the original graph (a verify --json object), got null")
+        return None
+    result = c.obj(result, key)
+
+    def missing(k: str) -> GraphInputError:
+        return c.fail(key, f"is not a verify result (missing {k})")
+
+    if _check_verdict(c.at(key), result, n, missing) != name:
+        raise c.fail(f"{key}.property", f"must be the repair's property {name}, got {_shown(result['property'])}")
+    for level in ("r", "s", "F"):
+        if result["params"].get(level) != params.get(level):
+            raise c.fail(f"{key}.params.{level}", f"must be the repair's {level} = {params.get(level)}, got "
+                                                  f"{_shown(result['params'].get(level))}")
+    if "leaders" in params:
+        # before: the repair's leaders; after: those and the new ones (robustcheck/repair/core.py)
+        wanted_leaders = _label_set(params["leaders"]) | (
+            _label_set(data.get("leaders_added")) if key == "after" else frozenset())
+        if _label_set(result["params"].get("leaders")) != wanted_leaders:
+            raise c.fail(f"{key}.params.leaders", "must be the repair's leaders"
+                         + (" and the new ones (leaders_added)" if key == "after" else "")
+                         + f", got {_shown(result['params'].get('leaders'))}")
+    if result.get("graph") is not None and result["graph"]["nodes"] != n:
+        raise c.fail(f"{key}.graph.nodes", f"must be the graph's {n} nodes, got {_shown(result['graph']['nodes'])}")
+    return str(result["verdict"])
+
+
+def _check_repair_status(c: _Checker, data: Mapping[str, Any], before: str | None, after: str | None) -> None:
+    """What each status carries (robustcheck/repair/core.py), and that the costs add up."""
+    status, arcs = data["status"], data["arcs"]
 
     def disagree(field: str, problem: str) -> GraphInputError:
         return c.fail(field, f"{problem} (status {status})")
@@ -359,9 +219,7 @@ def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
     if after is not None and after != "holds":
         raise c.fail("after.verdict", f"must be 'holds' (a repair is re-verified), got {_shown(after)}")
     if status == "impossible":
-        for key, value in (("arcs", arcs), ("cost", cost), ("upper", upper), ("after", data["after"])):
-            if value is not None:
-                raise disagree(key, "must be null: an impossible target has no repair")
+        _nothing_but(disagree, data, ("arcs", "cost", "upper", "after"), "an impossible target has no repair")
         if before != "fails":
             raise disagree("before.verdict", f"must be 'fails': a graph that {before} is not impossible to repair")
         return
@@ -372,24 +230,30 @@ def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
     if status in ("optimal", "upper-bound") and arcs is None:
         raise disagree("arcs", "must list the arcs of the repair")
     if arcs is None:
-        for key, value in (("cost", cost), ("upper", upper), ("after", data["after"]), ("leaders_added", added)):
-            if value is not None:
-                raise disagree(key, "must be null when no repair is known (arcs is null)")
+        _nothing_but(disagree, data, ("cost", "upper", "after", "leaders_added"), "no repair is known (arcs is null)",
+                     when=True)
         return
     if after is None:
         raise disagree("after", "must be the verdict on the repaired graph")
+    _check_costs(c, data, before, disagree)
+
+
+def _nothing_but(disagree: Callable[[str, str], GraphInputError], data: Mapping[str, Any], keys: tuple[str, ...],
+                 why: str, when: bool = False) -> None:
+    """Each of ``keys`` is null (``why`` says why)."""
+    for key in keys:
+        if data.get(key) is not None:
+            raise disagree(key, f"must be null when {why}" if when else f"must be null: {why}")
+
+
+def _check_costs(c: _Checker, data: Mapping[str, Any], before: str | None,
+                 disagree: Callable[[str, str], GraphInputError]) -> None:
+    """A known repair's cost: its upper bound, the sum of its arcs and new leaders, at least the lower bound."""
+    status, arcs, added = data["status"], data["arcs"], data.get("leaders_added")
+    cost, lower, upper = data["cost"], data["lower"], data["upper"]
     if cost is None or upper is None or not _close(cost, upper):
         raise disagree("upper", f"must be the repair's cost {_shown(cost)}, got {_shown(upper)}")
-    leader_costs = candidates.get("leader costs") or {}
-    if added and not leader_costs:
-        raise c.fail("leaders_added", "lists new leaders, but candidates.leader costs gives none their cost")
-    by_text = {str(label): value for label, value in leader_costs.items()}
-    spent = 0.0
-    for label in added or ():
-        if str(label) not in by_text:
-            raise c.fail("leaders_added", f"names {_shown(label)}, which candidates.leader costs does not price")
-        spent += float(by_text[str(label)])
-    total = sum(float(arc["cost"]) for arc in arcs) + spent
+    total = sum(float(arc["cost"]) for arc in arcs) + _leader_spending(c, data)
     if not _close(total, cost):
         raise c.fail("cost", f"is {_shown(cost)}, but the arcs{' and new leaders' if added else ''} cost {total:g}")
     if lower > cost and not _close(lower, cost):
@@ -400,13 +264,49 @@ def _check_repair(c: _Checker, data: Mapping[str, Any], n: int) -> None:
         raise disagree("arcs", "must be empty: the original graph already holds, so no arc is needed")
 
 
+def _leader_spending(c: _Checker, data: Mapping[str, Any]) -> float:
+    """What the new leaders cost, each priced by the candidates."""
+    added = data.get("leaders_added")
+    leader_costs = data["candidates"].get("leader costs") or {}
+    if added and not leader_costs:
+        raise c.fail("leaders_added", "lists new leaders, but candidates.leader costs gives none their cost")
+    by_text = {str(label): value for label, value in leader_costs.items()}
+    spent = 0.0
+    for label in added or ():
+        if str(label) not in by_text:
+            raise c.fail("leaders_added", f"names {_shown(label)}, which candidates.leader costs does not price")
+        spent += float(by_text[str(label)])
+    return spent
+
+
+def _shaped_kind(data: Mapping[str, Any]) -> str:
+    """The kind of a file saved without ``kind`` (before robustcheck recorded it), from its shape."""
+    if "property" in data:
+        return "result"
+    return "measurement" if isinstance(data.get("r"), Mapping) and "lower" in data["r"] else ""
+
+
+def record_kind(data: Any) -> str | None:
+    """The kind of a saved record: its ``kind`` field, or for an older file the one its shape shows; None if neither."""
+    if not isinstance(data, Mapping):
+        return None
+    kind = data.get("kind")
+    if kind is not None:
+        return kind if isinstance(kind, str) else None
+    return _shaped_kind(data) or None
+
+
 def is_measurement(data: Mapping[str, Any]) -> bool:
-    """True for the JSON object of ``measure --json`` (no ``property`` key, bounds as objects)."""
-    return "property" not in data and isinstance(data.get("r"), Mapping) and "lower" in data["r"]
+    """True for the JSON object of ``measure --json`` (``kind`` is ``measurement``; without ``kind``, no
+    ``property`` key and bounds as objects)."""
+    return record_kind(data) == "measurement"
 
 
 def validate_result(data: Any, source: str = "the result") -> dict[str, Any]:
     """Check ``data`` against the schema of a saved result and return it; the one place that does.
+
+    The record is the one its ``kind`` names; a file without ``kind``
+    (saved by an earlier robustcheck) is recognised by its shape.
 
     Raises
     ------
@@ -416,58 +316,70 @@ def validate_result(data: Any, source: str = "the result") -> dict[str, Any]:
     c = _Checker(source)
     if not isinstance(data, dict):
         raise GraphInputError(source, "is not a robustcheck result (expected a JSON object)")
-    if "error" in data and "graph" not in data:
-        raise GraphInputError(source, f"records an error, not a result: {_shown(data['error'])}")
-    if "property" not in data and "r" not in data:
-        raise GraphInputError(source, "is not a robustcheck result (neither 'property' of verify --json nor 'r' "
-                                      "of measure --json)")
+    kind = data.get("kind")
+    if kind is None:
+        if "error" in data and "graph" not in data:
+            raise GraphInputError(source, f"records an error, not a result: {_shown(data['error'])}")
+        if "property" not in data and "r" not in data:
+            raise GraphInputError(source, "is not a robustcheck result (neither 'property' of verify --json nor 'r' "
+                                          "of measure --json)")
+        kind = "result" if "property" in data else "measurement"
+    elif kind == "design":
+        raise c.fail("kind", "is 'design': a leader design (leaders --json) is not a result report, replay and "
+                             "check-proof read")
+    elif not isinstance(kind, str) or kind not in RECORDS:
+        raise c.fail("kind", f"must be one of {', '.join(k for k in RECORDS if k != 'design')} or absent, got "
+                             f"{_shown(kind)}")
     if not isinstance(data.get("graph"), dict) or "nodes" not in data["graph"]:
         raise GraphInputError(source, "is not a robustcheck result (no 'graph' object with 'nodes')")
-    n = _check_graph(c, data["graph"])["nodes"]
+    n = GRAPH.check(c, data["graph"], 0, field="graph")["nodes"]
     c.text(data.get("command"), "command", optional=True)
-    if "property" not in data:  # measure --json
-        if not isinstance(data.get("r"), dict):
-            raise c.fail("r", f"must be the bound object of measure --json, got {_shown(data.get('r'))}")
-        if data.get("leaders") is not None:
-            c.labels(data["leaders"], "leaders", limit=n)
-        for key in MEASURED:
-            if key in data:
-                _check_bound(c, key, data[key])
-        if ("strong_r" in data or "tlf_F" in data) and data.get("leaders") is None:
-            raise c.fail("leaders", "must be given with strong_r and tlf_F")
-        return data
-    if data.get("kind") is not None:
-        if data["kind"] != "repair":
-            raise c.fail("kind", f"must be 'repair' (the output of repair --json) or absent, got {_shown(data['kind'])}")
+    if kind == "measurement":
+        _check_measurement(c, data, n)
+    elif kind == "repair":
         _check_repair(c, data, n)
-        return data
-    _check_verdict(c, data, n, lambda key: GraphInputError(source, f"is not a robustcheck result (missing {key})"))
-    if data.get("replay") is not None:
-        _check_replay(c, data["replay"], n)
+    else:
+        _check_verdict(c, data, n, lambda key: GraphInputError(source, f"is not a robustcheck result (missing {key})"))
+    return data
+
+
+def _check_measurement(c: _Checker, data: Mapping[str, Any], n: int) -> None:
+    """``measure --json``: the declared fields (:data:`MEASUREMENT`), each bound's agreement, and the leaders."""
+    if not isinstance(data.get("r"), dict):
+        raise c.fail("r", f"must be the bound object of measure --json, got {_shown(data.get('r'))}")
+    MEASUREMENT.check(c, data, n)
+    for key in MEASURED:
+        if key in data:
+            _check_bound(c, key, data[key])
+    if ("strong_r" in data or "tlf_F" in data) and data.get("leaders") is None:
+        raise c.fail("leaders", "must be given with strong_r and tlf_F")
+
+
+def validate_design(data: Any, source: str = "the design") -> dict[str, Any]:
+    """Check the JSON object of ``leaders --json`` against its declaration (:data:`~.schema.DESIGN`) and return it.
+
+    Raises
+    ------
+    GraphInputError
+        One line naming ``source`` and the field.
+    """
+    c = _Checker(source)
+    if not isinstance(data, dict) or not isinstance(data.get("graph"), dict):
+        raise GraphInputError(source, "is not a leader design (no 'graph' object)")
+    n = GRAPH.check(c, data["graph"], 0, field="graph")["nodes"]
+    DESIGN.check(c, data, n)
     return data
 
 
 def _check_verdict(c: _Checker, data: Mapping[str, Any], n: int, missing: Callable[[str], GraphInputError]) -> str:
     """The fields of a ``verify --json`` object (at the top level, or a repair's before and after); its property."""
-    from ..properties import PROPERTIES
-
-    name = data.get("property")
-    if not isinstance(name, str) or name not in PROPERTIES:
-        raise c.fail("property", f"must be one of {', '.join(PROPERTIES)}, got {_shown(name)}")
-    for key in ("params", "verdict", "engine", "seconds"):
-        if key not in data:
-            raise missing(key)
-    if not isinstance(data["verdict"], str) or data["verdict"] not in _VERDICTS:
-        raise c.fail("verdict", f"must be one of {', '.join(_VERDICTS)}, got {_shown(data['verdict'])}")
+    RESULT.check(c, data, n, missing)
+    name = data["property"]
     _check_params(c, name, data["params"], n)
     _check_certificate(c, name, data["verdict"], data.get("certificate"), n)
-    c.text(data["engine"], "engine")
-    c.number(data["seconds"], "seconds", low=0)
-    if data.get("stats") is not None:
-        c.obj(data["stats"], "stats")
     if data.get("certification") is not None:
         check_certification(c, data["certification"], name, data["verdict"], n)
-    return name
+    return str(name)
 
 
 #: The one encoding a DRAT certification record may name (robustcheck.certify.encode.ENCODING).
