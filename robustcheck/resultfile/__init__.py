@@ -8,7 +8,13 @@ order:
    (:func:`robustcheck.io._common.parse_json`), then :func:`validate_result`,
    the one schema: every field the commands read has its type and range
    checked, with a one-line error naming the file and the field. Extra keys
-   are allowed (a later robustcheck may add some).
+   are allowed (a later robustcheck may add some). Each saved record is
+   declared once (:mod:`.schema`: :data:`RESULT`, :data:`MEASUREMENT`,
+   :data:`REPAIR`, :data:`DESIGN` and the records nested in them); the
+   objects' ``to_dict`` and the type checks follow the declaration, and
+   :mod:`.validate` adds the checks across fields. The record is the one the
+   file's ``kind`` names; a file saved before ``kind`` was written is
+   recognised by its shape (:func:`record_kind`).
 2. :func:`load_result_graph`: the graph. Only a file the user named on the
    command line (``--graph``), or the file the result names *inside the
    result file's own folder*, is ever read (a result cannot make robustcheck
@@ -28,6 +34,10 @@ order:
    :mod:`robustcheck.api` within a time limit; a claim the engine refutes is
    refused, one it confirms becomes :data:`REPROVED`, one it cannot decide in
    time stays claimed.
+
+The modules: :mod:`.schema` (the declarations and their generic checks),
+:mod:`.validate` (loading, and the checks across fields), :mod:`.binding`
+(the result's graph), :mod:`.claims` (what the file claims, re-checked).
 
 Every refusal is a :class:`~robustcheck.errors.GraphInputError` (the file is
 bad) or :class:`~robustcheck.errors.InvalidParameter` (it does not fit the
