@@ -38,13 +38,17 @@ def saved() -> dict[str, dict[str, Any]]:
     assert fails.fails and holds.holds
     fixed = rc.repair(G, "r-robust", r=2)
     assert fixed.status == "optimal"
+    from robustcheck.simulate.replay import replay
+
+    replayed = replay(rc.graph.as_digraph(G), fails, steps=20)
     return {"fails": _json(fails.to_dict()), "holds": _json(holds.to_dict()),
-            "measurement": _json(rc.measure(G).to_dict()), "repair": _json(fixed.to_dict())}
+            "measurement": _json(rc.measure(G).to_dict()), "repair": _json(fixed.to_dict()),
+            "replayed": _json(fails.to_dict() | {"replay": replayed.to_dict()})}
 
 
 def test_each_record_is_written_with_its_kind_first(saved):
-    assert [saved[name]["kind"] for name in ("fails", "holds", "measurement", "repair")] == \
-        ["result", "result", "measurement", "repair"]
+    assert [saved[name]["kind"] for name in ("fails", "holds", "measurement", "repair", "replayed")] == \
+        ["result", "result", "measurement", "repair", "result"]
     assert all(next(iter(data)) == "kind" for data in saved.values())
 
 
@@ -58,7 +62,7 @@ def test_a_result_is_written_as_the_repair_module_writes_its_verdicts():
     assert list(result.to_dict())[1:] == list(_result_dict(result))
 
 
-@pytest.mark.parametrize("name", ["fails", "holds", "measurement", "repair"])
+@pytest.mark.parametrize("name", ["fails", "holds", "measurement", "repair", "replayed"])
 def test_every_record_round_trips_through_the_writer_and_the_loader(saved, name):
     data = saved[name]
     text = json.dumps(data)
@@ -85,6 +89,12 @@ def test_a_leader_design_round_trips_through_its_declaration():
     assert resultfile.validate_design(copy.deepcopy(data), "design.json") == data
     with pytest.raises(GraphInputError, match="design.json: kind is 'design'"):
         resultfile.validate_result(data, "design.json")
+
+
+def test_a_replay_is_written_in_the_order_of_its_declaration(saved):
+    written = [f.key for f in schema.REPLAY.fields if f.written]
+    assert list(saved["replayed"]["replay"]) == written
+    assert saved["replayed"]["replay"]["kind"] == "r-robust"  # the attack's kind: a nested record has no record kind
 
 
 def test_the_bounds_of_a_measurement_are_written_by_their_own_declaration():
@@ -124,7 +134,7 @@ def _typed_fields(record: Record, data: dict[str, Any], path: tuple[str, ...] = 
 
 def _cases(saved: dict[str, dict[str, Any]]):
     declared = {"fails": schema.RESULT, "holds": schema.RESULT, "measurement": schema.MEASUREMENT,
-                "repair": schema.REPAIR}
+                "repair": schema.REPAIR, "replayed": schema.RESULT}
     for name, record in declared.items():
         for path, f in _typed_fields(record, saved[name]):
             yield name, path, f
@@ -148,7 +158,8 @@ def test_the_loader_refuses_a_wrong_type_in_each_declared_field_naming_it(saved)
     # every record's typed fields were tried, nested ones included
     assert {("fails", "seconds"), ("fails", "graph.nodes"), ("measurement", "r.lower"),
             ("measurement", "leaders"), ("repair", "candidates.count"), ("repair", "before.engine"),
-            ("repair", "proof.cut count")} <= checked
+            ("repair", "proof.cut count"), ("replayed", "replay.F"), ("replayed", "replay.measured.in_hull"),
+            ("replayed", "replay.adversary_model.f_total")} <= checked
 
 
 def test_the_design_loader_refuses_a_wrong_type_in_each_declared_field():

@@ -104,31 +104,36 @@ class Replay:
     certificate: Any = None
 
     def to_dict(self, limit: int = 200) -> dict[str, Any]:
-        """The replay JSON contract (see the module docstring of ``robustcheck.cli.replay``)."""
+        """The replay JSON contract (see the module docstring of ``robustcheck.cli.replay``); its keys, their
+        order and types are declared in :data:`robustcheck.resultfile.schema.REPLAY`."""
+        from types import SimpleNamespace
+
+        from ..resultfile.schema import REPLAY
+
         sim, attack, D = self.simulation, self.attack, self.simulation.D
         m = sim.measurements
-        return {
-            "attack": attack.description,
-            "F": attack.F,
-            "adversaries": D.label_list(attack.adversaries),
-            "behavior": attack.behavior.describe() if attack.adversaries else "none",
-            "leaders": D.label_list(attack.leaders),
-            "reference": attack.reference.to_list() if attack.reference is not None and attack.leaders else [],
-            "steps": sim.steps,
-            "measured": {"final_spread": m.final_spread, "max_error": m.max_error,
-                         "converged_step": m.converged_step, "in_hull": m.in_hull},
-            "failure_shown": self.failure_shown,
-            "failure": self.failure,
-            "trajectory": trajectory_dict(sim, limit),
-            "kind": attack.kind,
-            "attack_exists": attack.exists,
-            "adversary_model": dict(sim.model),
-            "certificate": self.certificate,
-            "pinned": {name: {"nodes": D.label_list(nodes), "value": value}
-                       for name, (nodes, value) in attack.pinned.items()},
-            "note": attack.note,
-            "weights": sim.weights,
-        }
+        return REPLAY.write(SimpleNamespace(
+            attack=attack.description,
+            F=attack.F,
+            adversaries=D.label_list(attack.adversaries),
+            behavior=attack.behavior.describe() if attack.adversaries else "none",
+            leaders=D.label_list(attack.leaders),
+            reference=attack.reference.to_list() if attack.reference is not None and attack.leaders else [],
+            steps=sim.steps,
+            measured={"final_spread": m.final_spread, "max_error": m.max_error,
+                      "converged_step": m.converged_step, "in_hull": m.in_hull},
+            failure_shown=self.failure_shown,
+            failure=self.failure,
+            trajectory=trajectory_dict(sim, limit),
+            kind=attack.kind,
+            attack_exists=attack.exists,
+            adversary_model=dict(sim.model),
+            certificate=self.certificate,
+            pinned={name: {"nodes": D.label_list(nodes), "value": value}
+                    for name, (nodes, value) in attack.pinned.items()},
+            note=attack.note,
+            weights=sim.weights,
+        ))
 
 
 def _between(n: int, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
