@@ -250,7 +250,8 @@ class Record:
             data = c.obj(data, field)
             c = c.at(field)
         elif not isinstance(data, dict):
-            raise c.fail("", f"is not {self.name} (expected a JSON object)")
+            raise GraphInputError(c.source, f"{c.prefix[:-1] + ' ' if c.prefix else ''}is not {self.name} "
+                                            "(expected a JSON object)")
         if missing is None:
             def missing(key: str) -> GraphInputError:
                 if field is None and not c.prefix:
