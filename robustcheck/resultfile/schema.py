@@ -427,6 +427,12 @@ def _properties() -> Iterable[str]:
     return PROPERTIES
 
 
+def _designable() -> Iterable[str]:
+    from ..leaders.design import DESIGNABLE
+
+    return DESIGNABLE
+
+
 def _rounded(seconds: float) -> float:
     return round(seconds, 6)
 
@@ -604,7 +610,7 @@ REPAIR = Record("a repair result", (
 
 #: ``leaders --json`` (robustcheck.leaders.design.LeaderDesign).
 DESIGN = Record("a leader design", (
-    Field("property", "text", need="required", choices=("strong", "tlf"), words="of a leader design "),
+    Field("property", "text", need="required", choices=_designable, words="of a leader design "),
     Field("params", "object", need="required", null=False),
     Field("status", "text", need="required", choices=("optimal", "infeasible", "unknown")),
     Field("leaders", "labels", need="required", limit=True),
