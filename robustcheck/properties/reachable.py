@@ -24,6 +24,7 @@ class RReachable(Property):
     parameters: ClassVar[tuple[str, ...]] = ("r", "S")
     counterexample_keys: ClassVar[tuple[str, ...]] = ("S",)
     proof_keys: ClassVar[tuple[str, ...] | str | None] = "node"
+    holds_needs_proof: ClassVar[bool] = True  # the reaching node
     not_replayable: ClassVar[str] = (
         "an r-reachable counterexample is not replayable: one set that is not r-reachable does not by itself "
         "stop consensus (the agents outside it may simply agree with it); verify r-robust instead")
