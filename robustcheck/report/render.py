@@ -33,13 +33,13 @@ from ..properties import PROPERTIES, property_type
 from ..result import certification_text, value_text
 from ..resultfile import (
     CLAIMED,
-    MEASURED,
     REPROVED,
     Assessment,
     assess,
     is_measurement,
     load_result,
     load_result_graph,
+    measured,
     validate_result,
 )
 from ..text import printable
@@ -156,7 +156,7 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
     leaders = resolve_labels(D, data["leaders"], "the leader set") if data.get("leaders") is not None else None
     rows: list[dict[str, Any]] = []
     witnesses: list[dict[str, Any]] = []
-    for key, (meaning, property_name) in MEASURED.items():
+    for key, (meaning, property_name) in measured().items():
         bound = data.get(key)
         if not isinstance(bound, Mapping):
             continue

@@ -58,7 +58,19 @@ from .claims import (
     repaired_graph,
     reprove,
 )
-from .schema import DESIGN, MEASURED, MEASUREMENT, RECORDS, REPAIR, REPAIR_STATUSES, REPAIRABLE, RESULT, Field, Record
+from .schema import (
+    DESIGN,
+    MEASURED,
+    MEASUREMENT,
+    RECORDS,
+    REPAIR,
+    REPAIR_STATUSES,
+    REPAIRABLE,
+    RESULT,
+    Field,
+    Record,
+    measured,
+)
 from .validate import (
     check_certification,
     check_result,
@@ -73,6 +85,6 @@ from .validate import (
 
 __all__ = ["is_measurement", "is_repair", "parse_result", "load_result", "validate_result", "check_result",
            "load_result_graph", "result_graph_path", "repaired_graph", "check_certification", "Claim", "Assessment",
-           "assess", "reprove", "MEASURED", "CHECKED", "COMPUTED", "REPROVED", "CLAIMED", "TRIVIAL", "STATUS_TEXT",
+           "assess", "reprove", "MEASURED", "measured", "CHECKED", "COMPUTED", "REPROVED", "CLAIMED", "TRIVIAL", "STATUS_TEXT",
            "REPAIRABLE", "REPAIR_STATUSES", "record_kind", "validate_design", "Field", "Record", "RECORDS",
            "RESULT", "MEASUREMENT", "REPAIR", "DESIGN"]

@@ -9,7 +9,7 @@ from typing import Any
 from ..errors import InvalidParameter
 from ..graph import Digraph
 from ..result import set_text
-from .schema import MEASURED, _shown
+from .schema import _shown, measured
 from .validate import is_measurement, is_repair
 
 #: Claim statuses: how a statement of the result is known to be true.
@@ -79,39 +79,28 @@ class Assessment:
 
 
 def _property(D: Digraph, name: str, params: Mapping[str, Any], witness_level: bool = False) -> Any:
-    from ..properties import from_params
+    from ..properties import PARAMS, from_params
 
     given = dict(params)
-    for key in ("leaders", "set"):
-        if key in given:
-            what = "the leader set" if key == "leaders" else "the set S"
-            given[key] = [D.labels[i] for i in D.resolve_each(given[key], what, by_text=True)]
+    for p in PARAMS.values():
+        if p.kind == "set" and p.key in given:
+            given[p.key] = [D.labels[i] for i in D.resolve_each(given[p.key], p.what, by_text=True)]
     return from_params(D, name, given, witness_level=witness_level)
 
 
 def _verdict_claims(data: Mapping[str, Any], D: Digraph, unproved: str) -> tuple[Claim, ...]:
-    from ..properties import LeaderProperty, PairProperty, RReachable
-
+    """The claim of a verdict, its certificate re-checked by the property's type (which asks the definitions)."""
     name, verdict, certificate = data["property"], data["verdict"], data.get("certificate")
     prop = _property(D, name, data["params"])
     described = prop.describe(D)
     if verdict == "unknown":
         return ()
-    statement = f"the graph is {'' if verdict == 'holds' else 'not '}{described}"
-    if isinstance(prop, RReachable):
-        statement = (f"the set S = {set_text(D.label_list(prop.S))} is {'' if verdict == 'holds' else 'not '}"
-                     f"{prop.r}-reachable")
-    claim = Claim("verdict", "verdict", statement, CHECKED, name, data["params"], verdict == "holds")
+    claim = Claim("verdict", "verdict", prop.statement(D, verdict == "holds"), CHECKED, name, data["params"],
+                  verdict == "holds")
     if verdict == "fails":
-        if isinstance(prop, RReachable):
-            witness: dict[str, Any] = {"S": prop.S}
-        elif certificate is None:
+        witness = prop.witness_from(D, "fails", certificate, prefix="the certificate's ")
+        if witness is None:
             raise InvalidParameter(f"the result says the graph is not {described} but carries no counterexample")
-        elif isinstance(prop, PairProperty):
-            witness = {key: D.resolve(certificate[key], f"the certificate's {key}", by_text=True)
-                       for key in ("S1", "S2")}
-        else:
-            witness = {"C": D.resolve(certificate["C"], "the certificate's C", by_text=True)}
         if not prop.is_counterexample(D, witness):
             shown = "; ".join(f"{k} = {set_text(D.label_list(v))}" for k, v in witness.items())
             raise InvalidParameter(f"the counterexample does not check: {shown} is not a counterexample to "
@@ -120,16 +109,11 @@ def _verdict_claims(data: Mapping[str, Any], D: Digraph, unproved: str) -> tuple
     # holds
     if certificate is None:
         return (replace(claim, status=unproved),)
-    if isinstance(prop, RReachable):
-        node = D.resolve([certificate], "the witness", by_text=True)
-        if not prop.is_proof(D, {"node": next(iter(node))}):
-            raise InvalidParameter(f"the witness does not check: node {certificate!r} is not a node of S with "
-                                   f"{prop.r} in-neighbours outside S in this graph")
-        return (claim,)
-    assert isinstance(prop, LeaderProperty)
-    order = D.resolve_each(certificate["order"], "the order certificate", by_text=True)
-    if not prop.is_proof(D, {"order": order}):
-        raise InvalidParameter(f"the order certificate does not check: it does not prove the graph {described}")
+    witness = prop.witness_from(D, "holds", certificate)
+    if witness is None or not prop.is_proof(D, witness):
+        raise InvalidParameter(f"the {'witness' if prop.proof_keys == 'node' else 'proof certificate'} "
+                               f"{_shown(certificate)} does not check: it does not prove {prop.statement(D, True)} "
+                               "in this graph")
     return (claim,)
 
 
@@ -143,7 +127,9 @@ def _bound_claims(data: Mapping[str, Any], D: Digraph, key: str, unproved: str) 
     leaders = data.get("leaders")
     r_value = data["r"].get("value") if isinstance(data.get("r"), Mapping) else None
     # (property, params at a level, the least and greatest value the quantity can take)
-    if key in ("r", "strong_r", "tlf_F"):
+    # s, F_total and F_local are read off the (r, s) and r levels below; every other quantity is its
+    # property at a level, with the fixed parameters (the leaders) of the measurement.
+    if key in QUANTITIES and key != "s":
         q = QUANTITIES[key]
         name = q.property.name
         fixed = {"leaders": leaders} if "leaders" in q.fixed else {}
@@ -152,7 +138,7 @@ def _bound_claims(data: Mapping[str, Any], D: Digraph, key: str, unproved: str) 
         def at(v: int) -> dict[str, Any]:
             return {level_key: v, **fixed}
     elif key == "s":
-        name, least, most = "rs-robust", 0, n
+        name, least, most = QUANTITIES["s"].property.name, 0, n
         if r_value is None:
             # With r(D) only bounded, s's bounds must hold for every value r(D) can take: s >= 1 always
             # (r(D)-robust implies (r(D),1)-robust), and a counterexample to (r_lo, b)-robustness shows
@@ -168,11 +154,11 @@ def _bound_claims(data: Mapping[str, Any], D: Digraph, key: str, unproved: str) 
             def at(v: int) -> dict[str, Any]:
                 return {"r": r_value, "s": v}
     elif key == "F_total":
-        name, least, most = "rs-robust", -1, (1 if n == 1 else (n + 1) // 2) - 1
+        name, least, most = QUANTITIES["s"].property.name, -1, (1 if n == 1 else (n + 1) // 2) - 1
         def at(v: int) -> dict[str, Any]:
             return {"r": v + 1, "s": v + 1}
     else:  # F_local
-        name, least, most = "r-robust", -1, ((1 if n == 1 else (n + 1) // 2) - 1) // 2
+        name, least, most = QUANTITIES["r"].property.name, -1, ((1 if n == 1 else (n + 1) // 2) - 1) // 2
         def at(v: int) -> dict[str, Any]:
             return {"r": 2 * v + 1}
     if lower < least or upper > most:
@@ -336,7 +322,7 @@ def assess(data: Mapping[str, Any], D: Digraph, *, fresh: bool = False) -> Asses
     if data.get("leaders") is not None:
         D.resolve(data["leaders"], "the leader set", by_text=True)
     claims: list[Claim] = []
-    for key in MEASURED:
+    for key in measured():
         if isinstance(data.get(key), Mapping):
             claims += _bound_claims(data, D, key, unproved)
     return Assessment(tuple(claims))

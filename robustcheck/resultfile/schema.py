@@ -10,15 +10,26 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import GraphInputError
+from ..properties import QUANTITIES
 
-#: Measured value -> (meaning, property whose counterexample is its witness).
+
+def measured() -> dict[str, tuple[str, str]]:
+    """:data:`MEASURED` and every quantity registered beyond it (robustcheck.properties.register_quantity),
+    each with its meaning and the property whose counterexample is its witness (read at each call: the
+    registry can grow after this module is imported)."""
+    extra = {name: (q.meaning, q.property.name) for name, q in QUANTITIES.items() if name not in MEASURED}
+    return {**MEASURED, **extra}
+
+
+#: Measured value -> (meaning, property whose counterexample is its witness): F_total is read off
+#: (F+1, F+1)-robustness (the property of s), F_local off (2F+1)-robustness (the property of r).
 MEASURED = {
-    "r": ("r(D): the largest r for which D is r-robust", "r-robust"),
-    "s": ("s*(r(D)): the largest s for which D is (r(D), s)-robust", "rs-robust"),
-    "F_total": ("F-total: the largest F with D (F+1, F+1)-robust", "rs-robust"),
-    "F_local": ("F-local: the largest F with D (2F+1)-robust", "r-robust"),
-    "strong_r": ("the largest r with D strongly r-robust w.r.t. the leaders", "strong"),
-    "tlf_F": ("the largest F with D TLF robust w.r.t. the leaders", "tlf"),
+    "r": ("r(D): the largest r for which D is r-robust", QUANTITIES["r"].property.name),
+    "s": ("s*(r(D)): the largest s for which D is (r(D), s)-robust", QUANTITIES["s"].property.name),
+    "F_total": ("F-total: the largest F with D (F+1, F+1)-robust", QUANTITIES["s"].property.name),
+    "F_local": ("F-local: the largest F with D (2F+1)-robust", QUANTITIES["r"].property.name),
+    "strong_r": ("the largest r with D strongly r-robust w.r.t. the leaders", QUANTITIES["strong_r"].property.name),
+    "tlf_F": ("the largest F with D TLF robust w.r.t. the leaders", QUANTITIES["tlf_F"].property.name),
 }
 
 _VERDICTS = ("holds", "fails", "unknown")
@@ -189,7 +200,7 @@ class Field:
     encode: Callable[[Any], Any] | None = None
     omit: Callable[[Any], bool] | None = None
     written: bool = True
-    spread: tuple[str, ...] = ()
+    spread: tuple[str, ...] | Callable[[], tuple[str, ...]] = ()
     decode: Callable[[Any], Any] | None = None
 
     def __post_init__(self) -> None:
@@ -261,7 +272,7 @@ class Record:
             raise c.fail("kind", f"must be {self.kind!r} in {self.name}, got {_shown(data['kind'])}")
         for f in self.fields:
             if f.spread:
-                for key in f.spread:
+                for key in (f.spread() if callable(f.spread) else f.spread):
                     if key in data:
                         check_value(c, f, data[key], key, n)
                 continue
@@ -543,15 +554,22 @@ MEASUREMENT = Record("a robustcheck measurement", (
     Field("nodes", "integer", null=False, low=1, get=lambda m: m.graph["nodes"]),
     Field("edges", "integer", null=False, low=0, get=lambda m: m.graph["edges"]),
     Field("leaders", "labels", limit=True, omit=_is_none),
-    Field("values", "record", record=BOUND, spread=tuple(MEASURED)),
+    Field("values", "record", record=BOUND, spread=lambda: tuple(measured())),
     Field("seconds", "number", low=0, omit=_is_none, encode=_rounded),
     Field("time_limit", "number", low=0, omit=_is_none),
     Field("interrupted", "boolean", omit=lambda interrupted: not interrupted),
     Field("command", "text", omit=_is_none),
 ), kind="measurement")
 
-#: What ``repair`` can make true, and the statuses of its answer (those of robustcheck.repair.STATUSES).
-REPAIRABLE = ("r-robust", "rs-robust", "strong", "tlf")
+def _repairable() -> list[str]:
+    from ..properties import property_names
+
+    return property_names(lambda kind: kind.repaired_by is not None)
+
+
+#: What ``repair`` can make true (the types with a repair strategy), and the statuses of its answer (those of
+#: robustcheck.repair.STATUSES).
+REPAIRABLE = tuple(_repairable())
 REPAIR_STATUSES = ("optimal", "upper-bound", "unknown", "impossible")
 
 #: The proof of a repair's lower bound; the cuts' sets follow the property (validate._check_repair).
@@ -576,7 +594,7 @@ REPAIR_CANDIDATES = Record("the candidates of a repair", (
 
 #: ``repair --json`` (robustcheck.repair.result.Repair).
 REPAIR = Record("a repair result", (
-    Field("property", "text", need="required", choices=REPAIRABLE, words="of a repair "),
+    Field("property", "text", need="required", choices=_repairable, words="of a repair "),
     Field("params", "object", need="required", null=False),  # validate._check_params
     Field("description", "text"),
     Field("status", "text", need="required", choices=REPAIR_STATUSES),

@@ -22,7 +22,6 @@ from .schema import (
     _SHA256,
     DESIGN,
     GRAPH,
-    MEASURED,
     MEASUREMENT,
     RECORDS,
     REPAIR,
@@ -30,49 +29,48 @@ from .schema import (
     _Checker,
     _label_key,
     _shown,
+    measured,
 )
 
 
 def _check_params(c: _Checker, name: str, params: Any, n: int) -> None:
-    from ..properties import PROPERTIES
+    """The parameters of property ``name``, as its type names them (:data:`robustcheck.properties.PARAMS`)."""
+    from ..properties import PARAMS, PROPERTIES
 
     params = c.obj(params, "params")
-    wanted = ["set" if key == "S" else key for key in PROPERTIES[name].parameters]
+    wanted = [PARAMS[key].key for key in PROPERTIES[name].parameters]
     for key in wanted:
         if key not in params:
             raise c.fail("params", f"of {name} must give {key}")
     extra = sorted(set(params) - set(wanted))
     if extra:
         raise c.fail("params", f"of {name} has no parameter {', '.join(map(_shown, extra))}")
-    for key in ("r", "s", "F"):
-        if key in params:
+    for p in PARAMS.values():
+        if p.key not in params:
+            continue
+        if p.kind == "int":
             # Any level beyond 2n+3 is meaningless (docs/definitions.md, *Facts*); refuse it before any work.
-            c.integer(params[key], f"params.{key}", 0, 2 * n + 3)
-    for key in ("set", "leaders"):
-        if key in params:
-            c.labels(params[key], f"params.{key}", limit=n)
+            c.integer(params[p.key], f"params.{p.key}", 0, 2 * n + 3)
+        else:
+            c.labels(params[p.key], f"params.{p.key}", limit=n)
 
 
 def _check_certificate(c: _Checker, name: str, verdict: str, certificate: Any, n: int) -> None:
-    from ..properties import PROPERTIES, LeaderProperty, PairProperty
+    """The certificate's shape, as the property's type gives it per verdict (:meth:`Property.certificate_keys`)."""
+    from ..properties import PROPERTIES
 
-    kind = PROPERTIES[name]
     if certificate is None:
         return  # whether a verdict needs one is the business of assess()
-    if name == "r-reachable":
-        if verdict != "holds":
-            raise c.fail("certificate", f"of an r-reachable '{verdict}' must be null, got {_shown(certificate)}")
+    keys = PROPERTIES[name].certificate_keys(verdict)
+    article = "an" if name[:1] in "aeiour" else "a"
+    if keys is None:
+        raise c.fail("certificate", f"of {article} {name} '{verdict}' must be null, got {_shown(certificate)}")
+    if isinstance(keys, str):  # one node label
         c.label(certificate, "certificate")
         return
     certificate = c.obj(certificate, "certificate")
-    if verdict == "fails":
-        keys: tuple[str, ...] = ("S1", "S2") if issubclass(kind, PairProperty) else ("C",)
-    elif verdict == "holds" and issubclass(kind, LeaderProperty):
-        keys = ("order",)
-    else:
-        raise c.fail("certificate", f"of a {name} '{verdict}' must be null, got {_shown(certificate)}")
     if sorted(certificate) != sorted(keys):
-        raise c.fail("certificate", f"of a {name} '{verdict}' must have exactly the keys {', '.join(keys)}, "
+        raise c.fail("certificate", f"of {article} {name} '{verdict}' must have exactly the keys {', '.join(keys)}, "
                                     f"got {_shown(sorted(certificate))}")
     for key in keys:
         c.labels(certificate[key], f"certificate.{key}", limit=n)
@@ -101,7 +99,9 @@ def _check_bound_certification(c: _Checker, key: str, record: Any, lower: int) -
     if key not in ("r", "s"):
         raise c.fail(f"{key}.certification", "is recorded only for the lower bounds of r and s")
     record = c.obj(record, f"{key}.certification")
-    check_certification(c.at(key), record, "r-robust" if key == "r" else "rs-robust", None, 0)
+    from ..properties import QUANTITIES
+
+    check_certification(c.at(key), record, QUANTITIES[key].property.name, None, 0)
     params = c.obj(record.get("params"), f"{key}.certification.params")
     wanted = ("r",) if key == "r" else ("r", "s")
     if sorted(params) != sorted(wanted):
@@ -345,14 +345,19 @@ def validate_result(data: Any, source: str = "the result") -> dict[str, Any]:
 
 def _check_measurement(c: _Checker, data: Mapping[str, Any], n: int) -> None:
     """``measure --json``: the declared fields (:data:`MEASUREMENT`), each bound's agreement, and the leaders."""
-    if not isinstance(data.get("r"), dict):
+    if data.get("kind") is None and not isinstance(data.get("r"), dict):  # a file of before kind: told by its r
         raise c.fail("r", f"must be the bound object of measure --json, got {_shown(data.get('r'))}")
     MEASUREMENT.check(c, data, n)
-    for key in MEASURED:
+    if not any(key in data for key in measured()):
+        raise c.fail("kind", "is 'measurement', but the record has no measured value")
+    for key in measured():
         if key in data:
             _check_bound(c, key, data[key])
-    if ("strong_r" in data or "tlf_F" in data) and data.get("leaders") is None:
-        raise c.fail("leaders", "must be given with strong_r and tlf_F")
+    from ..properties import QUANTITIES
+
+    led = [key for key, q in QUANTITIES.items() if key in data and "leaders" in q.fixed]
+    if led and data.get("leaders") is None:
+        raise c.fail("leaders", f"must be given with {' and '.join(led)}")
 
 
 def validate_design(data: Any, source: str = "the design") -> dict[str, Any]:
@@ -387,6 +392,19 @@ _ENCODINGS = ("robustcheck-certify-1",)
 _FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,200}\Z")
 
 
+def _certified_by(name: str) -> str | None:
+    from ..properties import PROPERTIES
+
+    kind = PROPERTIES.get(name)
+    return None if kind is None else kind.certified_by
+
+
+def _certified_names(kind: str) -> list[str]:
+    from ..properties import property_names
+
+    return property_names(lambda t: t.certified_by == kind)
+
+
 def check_certification(c: _Checker, record: Any, name: str | None, verdict: str | None, n: int) -> None:
     """The ``certification`` object of a result or a bound (robustcheck.certify.core): every field strictly."""
     record = c.obj(record, "certification")
@@ -395,15 +413,13 @@ def check_certification(c: _Checker, record: Any, name: str | None, verdict: str
     kind = record.get("kind")
     if kind not in ("drat", "order"):
         raise c.fail("kind", f"must be 'drat' or 'order', got {_shown(kind)}")
-    if name is not None and kind == "drat" and name not in ("r-robust", "rs-robust"):
-        raise c.fail("kind", f"'drat' certifies only r-robust and rs-robust, not {name}")
+    if name is not None and kind != _certified_by(name):
+        raise c.fail("kind", f"{kind!r} certifies only {' and '.join(_certified_names(kind))}, not {name}")
     if record["certified"] and verdict is not None and verdict != "holds":
         raise c.fail("certified", f"can be true only for a holds verdict, not {verdict}")
     if not record["certified"]:
         c.text(record.get("reason"), "reason")
     c.text(record.get("note"), "note", optional=True)
-    if name is not None and kind == "order" and name not in ("strong", "tlf"):
-        raise c.fail("kind", f"'order' certifies only strong and tlf, not {name}")
     if kind == "order":
         c.text(record.get("checker"), "checker")
         if record["certified"]:
