@@ -35,38 +35,18 @@ def _greedy_uniform(problem: Problem, prop: LeaderProperty, placed_from: frozens
 
     A node's *deficit* is min(t - count, F+1 - fed) (fed only for TLF): the
     arcs it still needs, from placed nodes or from leaders. Python lists and
-    local names in the per-arc loop (this runs on 200,000 nodes).
+    local names in the per-arc loop (this runs on 200,000 nodes); the setup
+    and the step that pays for a stalled node are helpers.
     """
     n, base = problem.n, problem.base
     t, f, leaders = prop.threshold, _fed_at(prop), prop.leaders
     A = arrays(problem.D)
     start, targets = A.start.tolist(), A.targets.tolist()
-    placed = bytearray(n)
-    for j in placed_from:
-        placed[j] = 1
-    count = [0] * n
-    fed = [0] * n
-    for j in placed_from:
-        is_leader = j in leaders
-        for u in targets[start[j]:start[j + 1]]:
-            count[u] += 1
-            if is_leader:
-                fed[u] += 1
+    placed, count, fed = _placed_counts(n, placed_from, leaders, start, targets)
     leader_list = sorted(leaders)
     # fgap[i]: leader arcs i still needs to be leader-fed (TLF); t for strong, so it never binds
     fgap = [t] * n if f is None else [f - fed[i] for i in range(n)]
-
-    buckets: list[list[int]] = [[] for _ in range(t + 1)]
-    ready: list[int] = []
-    queued = bytearray(n)
-    for i in range(n):
-        if not placed[i]:
-            d = min(t - count[i], fgap[i])
-            if d <= 0:
-                ready.append(i)
-                queued[i] = 1
-            else:
-                buckets[d].append(i)
+    buckets, ready, queued = _deficit_buckets(n, t, placed, count, fgap)
     seq = [j for j in range(n) if placed[j]]  # every placed node, in placement order
     order: list[int] = []
     arcs: list[Arc] = []
@@ -97,34 +77,11 @@ def _greedy_uniform(problem: Problem, prop: LeaderProperty, placed_from: frozens
                             low = d
         if not remaining:
             break
-        if low < 1:
-            low = 1
-        while True:  # the unplaced node of smallest deficit; stale entries are skipped
-            bucket = buckets[low]
-            while bucket:
-                b = bucket[-1]
-                if placed[b] or queued[b] or min(t - count[b], fgap[b]) != low:
-                    bucket.pop()
-                else:
-                    break
-            if bucket:
-                break
-            low += 1
-        i = bucket.pop()
+        i, low = _least_deficit(buckets, max(low, 1), placed, queued, count, fgap, t)
         by_count = t - count[i]
         use_leaders = f is not None and (fgap[i] < by_count or len(seq) - count[i] < by_count)
         need = fgap[i] if use_leaders else by_count
-        pool = leader_list if use_leaders else seq
-        got = 0
-        Vi = base[i]
-        for j in pool:
-            if j != i and j not in Vi:
-                arcs.append((j, i))
-                got += 1
-                if got == need:
-                    break
-        if got < need:
-            raise InternalError("the greedy repair found too few sources (the feasibility check should prevent this)")
+        _pay(arcs, i, need, leader_list if use_leaders else seq, base[i])
         count[i] += need
         if use_leaders:
             fed[i] += need
@@ -132,6 +89,69 @@ def _greedy_uniform(problem: Problem, prop: LeaderProperty, placed_from: frozens
         queued[i] = 1
         ready.append(i)
     return arcs, order
+
+
+def _placed_counts(n: int, placed_from: frozenset[int], leaders: frozenset[int], start: list[int],
+                   targets: list[int]) -> tuple[bytearray, list[int], list[int]]:
+    """The placed flags, and each node's in-neighbours among the placed nodes and among the leaders."""
+    placed = bytearray(n)
+    for j in placed_from:
+        placed[j] = 1
+    count = [0] * n
+    fed = [0] * n
+    for j in placed_from:
+        is_leader = j in leaders
+        for u in targets[start[j]:start[j + 1]]:
+            count[u] += 1
+            if is_leader:
+                fed[u] += 1
+    return placed, count, fed
+
+
+def _deficit_buckets(n: int, t: int, placed: bytearray, count: list[int], fgap: list[int]
+                     ) -> tuple[list[list[int]], list[int], bytearray]:
+    """The unplaced nodes by deficit (bucket d holds deficit d), the free ones (ready), and the queued flags."""
+    buckets: list[list[int]] = [[] for _ in range(t + 1)]
+    ready: list[int] = []
+    queued = bytearray(n)
+    for i in range(n):
+        if not placed[i]:
+            d = min(t - count[i], fgap[i])
+            if d <= 0:
+                ready.append(i)
+                queued[i] = 1
+            else:
+                buckets[d].append(i)
+    return buckets, ready, queued
+
+
+def _least_deficit(buckets: list[list[int]], low: int, placed: bytearray, queued: bytearray, count: list[int],
+                   fgap: list[int], t: int) -> tuple[int, int]:
+    """The unplaced node of smallest deficit, taken from its bucket, and that deficit; stale entries are skipped."""
+    while True:
+        bucket = buckets[low]
+        while bucket:
+            b = bucket[-1]
+            if placed[b] or queued[b] or min(t - count[b], fgap[b]) != low:
+                bucket.pop()
+            else:
+                break
+        if bucket:
+            return bucket.pop(), low
+        low += 1
+
+
+def _pay(arcs: list[Arc], i: int, need: int, pool: list[int], Vi: frozenset[int] | set[int]) -> None:
+    """Add ``need`` arcs j -> i from ``pool`` (placed nodes, or leaders), skipping i's in-neighbours."""
+    got = 0
+    for j in pool:
+        if j != i and j not in Vi:
+            arcs.append((j, i))
+            got += 1
+            if got == need:
+                break
+    if got < need:
+        raise InternalError("the greedy repair found too few sources (the feasibility check should prevent this)")
 
 
 def _greedy_general(problem: Problem, prop: LeaderProperty, placed_from: frozenset[int]) -> tuple[list[Arc], list[int]]:
