@@ -182,7 +182,7 @@ def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
     -1 for F_total, F_local or tlf_F means not even the F = 0 condition holds.
     Each :class:`Bound` carries the re-checked counterexample one level up and
     ``proofs``, how each end was obtained. With ``time_limit`` the search is
-    anytime (module docstring): the bounds proved when the time runs out.
+    anytime (module docstring; the schedule is in :mod:`.ladders`): the bounds proved when the time runs out.
 
     Parameters
     ----------
