@@ -117,7 +117,7 @@ def _typed_fields(record: Record, data: dict[str, Any], path: tuple[str, ...] = 
     for f in record.fields:
         if f.spread:
             assert f.record is not None
-            for key in f.spread:
+            for key in (f.spread() if callable(f.spread) else f.spread):
                 if isinstance(data.get(key), dict):
                     yield from _typed_fields(f.record, data[key], (*path, key))
             continue

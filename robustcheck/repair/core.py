@@ -244,22 +244,58 @@ def repair(
     """
     started = time.monotonic()
     D = as_digraph(G)
+    prop, strategy = _checked_options(D, property, method, master, r, s, F, leaders)
+    time_limit = check_time_limit(time_limit, positive=True)
+    lc = _leader_costs(D, prop, leader_cost, leader_candidates)
+    if lc is not None and method == "greedy":
+        raise InvalidParameter("new leaders (leader_cost) need an exact method, not greedy")
+    undirected = _undirected(D, property, strategy, undirected)
+    arcs, costs = resolve_candidates(D, candidates, undirected=undirected)
+    problem = Problem(D, arcs, costs, undirected=undirected)
+    if lc:  # the order MILP scales arc and leader costs together: refuse a mix that cannot be, before any work
+        scale_costs([problem.arc_cost(a) for a in problem.arcs] + list(lc.values()) + [1.0])
+    if strategy.lists_candidates:
+        problem.check_listable()  # the pair repair lists every candidate arc: refuse too many before any work
+    deadline = Deadline(time_limit)
+
+    answer = check(D, prop, Deadline(deadline.remaining()), engine=strategy.decide_engine(D))
+    report = _Report(D, prop, problem, lc, labelled(D, prop, answer), started,
+                     _candidate_info(D, problem, arcs, lc, candidates))
+    early = _without_search(D, prop, strategy, problem, lc, report.before, deadline)
+    if early is not None:
+        return report.finish(early, report.before if report.before.holds else None, prop)
+    outcome = strategy.search(problem, prop, deadline, method, master, lc, answer.witness or {})
+    if outcome.status == "impossible" or outcome.arcs is None:
+        return report.finish(outcome, None, prop)
+    final_prop: Property = prop
+    if outcome.leaders_added:  # only a strategy with new_leaders adds any: prop has leaders
+        led = cast(LeaderProperty, prop)
+        final_prop = replace(led, leaders=led.leaders | frozenset(outcome.leaders_added))
+    after = _verified(D, prop, final_prop, strategy, problem, outcome)
+    report.stats["after seconds"] = round(after.seconds, 3)
+    return report.finish(outcome, after, final_prop)
+
+
+def _checked_options(D: Digraph, property: str, method: str, master: str, r: Any, s: Any, F: Any,
+                     leaders: Any) -> tuple[Property, _Strategy]:
+    """The property to achieve and its repair strategy, with the method and master checked against it."""
     if property not in PROPERTIES or _strategy(PROPERTIES[property]) is None:
         raise InvalidParameter(f"repair supports {_names(lambda st: True)}, not {property!r}")
     if method not in METHODS:
         raise InvalidParameter(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     if master not in MASTERS:
         raise InvalidParameter(f"unknown master {master!r}; choose one of {', '.join(MASTERS)}")
-    time_limit = check_time_limit(time_limit, positive=True)
     prop = make_property(D, property, r=r, s=s, F=F, leaders=leaders)
     strategy = _strategy(prop)
     assert strategy is not None
     if method not in strategy.methods:
         raise InvalidParameter(f"{property} repairs are exact (counterexample-guided search); method {method!r} "
                                f"applies to {_names(lambda st: method in st.methods)}")
-    lc = _leader_costs(D, prop, leader_cost, leader_candidates)
-    if lc is not None and method == "greedy":
-        raise InvalidParameter("new leaders (leader_cost) need an exact method, not greedy")
+    return prop, strategy
+
+
+def _undirected(D: Digraph, property: str, strategy: _Strategy, undirected: bool | None) -> bool:
+    """Whether the repair adds edges (both arcs at once): by default on an undirected graph, where it applies."""
     if undirected is None:
         undirected = not D.directed and strategy.edges
     if undirected and not strategy.edges:
@@ -267,75 +303,38 @@ def repair(
                                f"{property} repairs add arcs (undirected=False)")
     if undirected and not _symmetric(D):
         raise InvalidParameter("an undirected repair needs an undirected graph (every arc u -> v with its v -> u)")
-    arcs, costs = resolve_candidates(D, candidates, undirected=undirected)
-    problem = Problem(D, arcs, costs, undirected=undirected)
-    if lc:  # the order MILP scales arc and leader costs together: refuse a mix that cannot be, before any work
-        scale_costs([problem.arc_cost(a) for a in problem.arcs] + list(lc.values()) + [1.0])
-    deadline = Deadline(time_limit)
-    kind = "edge" if undirected else "arc"
-    listed = None if arcs is None else (len([a for a in problem.arcs if a[0] < a[1]]) if undirected else len(arcs))
-    candidate_info: dict[str, Any] = {
+    return undirected
+
+
+def _candidate_info(D: Digraph, problem: Problem, arcs: Any, lc: dict[int, float] | None,
+                    candidates: Any) -> dict[str, Any]:
+    """The ``candidates`` object of the repair's JSON: what could be added, and at what cost."""
+    kind = "edge" if problem.undirected else "arc"
+    listed = None if arcs is None else (len([a for a in problem.arcs if a[0] < a[1]]) if problem.undirected
+                                        else len(arcs))
+    info: dict[str, Any] = {
         "given": f"every {kind} not in the graph" if arcs is None else f"{listed} {kind}s not in the graph",
         "weighted": not problem.uniform,
     }
     if listed is not None:
-        candidate_info["count"] = listed
+        info["count"] = listed
     if lc is not None:
-        candidate_info["leader costs"] = {str(D.labels[i]): number(c) for i, c in sorted(lc.items())}
+        info["leader costs"] = {str(D.labels[i]): number(c) for i, c in sorted(lc.items())}
     path = getattr(candidates, "path", None)
     if path:
-        candidate_info["file"] = path
-    stats: dict[str, Any] = {}
-    if strategy.lists_candidates:
-        problem.check_listable()  # the pair repair lists every candidate arc: refuse too many before any work
+        info["file"] = path
+    return info
 
-    answer = check(D, prop, Deadline(deadline.remaining()), engine=strategy.decide_engine(D))
-    before = labelled(D, prop, answer)
-    stats["before seconds"] = round(before.seconds, 3)
 
-    def finish(outcome: Outcome, after: Result | None, final_prop: Property) -> Repair:
-        added_leaders = None
-        if outcome.leaders_added is not None:
-            added_leaders = D.label_list(outcome.leaders_added)
-        arc_rows: list[Mapping[str, Any]] | None = None
-        cost = None
-        if outcome.arcs is not None:
-            shown = sorted({(min(a), max(a)) for a in outcome.arcs}) if undirected else outcome.arcs
-            arc_rows = [{"source": D.labels[j], "target": D.labels[i], "cost": number(problem.edge_cost((j, i)))}
-                        for j, i in shown]
-            cost = problem.total(outcome.arcs) + sum((lc or {}).get(i, 0.0) for i in outcome.leaders_added or ())
-        upper = cost if after is not None and after.holds else None
-        cuts, count = _cuts_by_label(D, outcome.cuts)
-        proof: dict[str, Any] = {"lower bound": outcome.proof, "kind": outcome.proof_kind, "cut count": count,
-                                 "cuts": cuts}
-        if cuts is None and count:
-            proof["note"] = f"{count} cuts, too large to list (over {CUTS_SHOWN_MAX} labels)"
-        if upper is not None:
-            proof["upper bound"] = (f"the repaired graph is {final_prop.describe(D)}: decided by engine "
-                                    f"{after.engine}, certificate re-checked by robustcheck.definitions")  # type: ignore[union-attr]
-        status = outcome.status
-        lower = outcome.lower
-        if upper is not None and lower > upper + 1e-9:
-            raise InternalError(f"repair proved a lower bound {lower:g} above a verified repair of cost {upper:g}")
-        counterexample = None
-        if outcome.counterexample is not None:
-            counterexample = _label_sets(D, outcome.counterexample)
-        stats.update(outcome.stats)
-        return Repair(property=prop.name, params=prop.params(D), description=prop.describe(D), status=status,
-                      arcs=arc_rows,
-                      leaders_added=added_leaders, cost=cost, lower=lower, upper=upper, proof=proof,
-                      method=outcome.method, exact=not outcome.method.startswith("greedy"),
-                      before=_result_dict(before), after=None if after is None else _result_dict(after),
-                      counterexample=counterexample, reason=outcome.reason, candidates=candidate_info,
-                      master=outcome.master, engine=outcome.engine, seconds=time.monotonic() - started,
-                      stats=stats, graph=D.summary(), undirected=bool(undirected))
-
+def _without_search(D: Digraph, prop: Property, strategy: _Strategy, problem: Problem, lc: dict[int, float] | None,
+                    before: Result, deadline: Deadline) -> Outcome | None:
+    """The outcome when no search is needed: D already holds, the first decision hit a limit, or no repair exists
+    (a target no digraph meets, or one that D with every candidate added still fails); else None."""
     if before.holds:
-        return finish(Outcome("optimal", [], 0.0, "D already has the property: no arc is needed",
-                              "already holds", "none needed"), before, prop)
+        return Outcome("optimal", [], 0.0, "D already has the property: no arc is needed", "already holds",
+                       "none needed")
     if not before.fails:
-        return finish(Outcome("unknown", None, 0.0, "a limit stopped the decision of the original graph",
-                              "none", "none"), None, prop)
+        return Outcome("unknown", None, 0.0, "a limit stopped the decision of the original graph", "none", "none")
     impossible = strategy.impossible(D, prop, lc is not None)
     if impossible is not None:
         reason, witness = impossible
@@ -344,42 +343,86 @@ def repair(
             raise InternalError("the impossibility counterexample does not check against the definitions")
         if not prop.is_counterexample(D, witness):
             raise InternalError("the impossibility counterexample does not check against the definitions")
-        return finish(Outcome("impossible", None, 0.0, "no repair exists", "impossible", "none", reason=reason,
-                              counterexample=witness), None, prop)
-    if not problem.all_candidates and lc is None:
-        everything = with_arcs(D, problem.arcs)
-        whole = check(everything, prop, Deadline(deadline.remaining()), engine=strategy.decide_engine(D))
-        if whole.fails:
-            witness = dict(whole.witness or {})
-            if not prop.is_counterexample(D, witness):
-                raise InternalError("a counterexample of D + all candidates is not one of D (monotonicity)")
-            return finish(Outcome("impossible", None, 0.0, "no repair exists", "impossible", "none",
-                                  reason="even with every candidate arc added the graph fails, and by monotonicity "
-                                         "(docs/definitions.md, Monotonicity 5) no subset can succeed",
-                                  counterexample=witness), None, prop)
-        if not whole.holds:
-            return finish(Outcome("unknown", None, 0.0, "a limit stopped the feasibility check", "none", "none"),
-                          None, prop)
+        return Outcome("impossible", None, 0.0, "no repair exists", "impossible", "none", reason=reason,
+                       counterexample=witness)
+    if problem.all_candidates or lc is not None:
+        return None
+    everything = with_arcs(D, problem.arcs)
+    whole = check(everything, prop, Deadline(deadline.remaining()), engine=strategy.decide_engine(D))
+    if whole.fails:
+        witness = dict(whole.witness or {})
+        if not prop.is_counterexample(D, witness):
+            raise InternalError("a counterexample of D + all candidates is not one of D (monotonicity)")
+        return Outcome("impossible", None, 0.0, "no repair exists", "impossible", "none",
+                       reason="even with every candidate arc added the graph fails, and by monotonicity "
+                              "(docs/definitions.md, Monotonicity 5) no subset can succeed",
+                       counterexample=witness)
+    if not whole.holds:
+        return Outcome("unknown", None, 0.0, "a limit stopped the feasibility check", "none", "none")
+    return None
 
-    first = answer.witness or {}
-    outcome = strategy.search(problem, prop, deadline, method, master, lc, first)
-    if outcome.status == "impossible" or outcome.arcs is None:
-        return finish(outcome, None, prop)
 
-    final_prop: Property = prop
-    if outcome.leaders_added:  # only a strategy with new_leaders adds any: prop has leaders
-        led = cast(LeaderProperty, prop)
-        final_prop = replace(led, leaders=led.leaders | frozenset(outcome.leaders_added))
+def _verified(D: Digraph, prop: Property, final_prop: Property, strategy: _Strategy, problem: Problem,
+              outcome: Outcome) -> Result:
+    """The repaired graph decided again by an exact engine (or the search's own order, re-checked); a repair
+    that does not hold is an InternalError."""
+    assert outcome.arcs is not None
     repaired = with_arcs(D, outcome.arcs, undirected=problem.undirected)
     if outcome.order is not None and final_prop is prop:
         after = _order_result(repaired, prop, outcome.order)
     else:
         after = decide(repaired, final_prop, engine=strategy.decide_engine(repaired, final=True))
-    stats["after seconds"] = round(after.seconds, 3)
     if not after.holds:
         raise InternalError(f"the repaired graph is not {final_prop.describe(D)}: the {after.engine} engine says "
                             f"{after.verdict} ({after.certificate})")
-    return finish(outcome, after, final_prop)
+    return after
+
+
+class _Report:
+    """What every answer of one repair shares, and :meth:`finish`, which turns an outcome into its Repair."""
+
+    def __init__(self, D: Digraph, prop: Property, problem: Problem, lc: dict[int, float] | None, before: Result,
+                 started: float, candidates: dict[str, Any]) -> None:
+        self.D, self.prop, self.problem, self.lc, self.before = D, prop, problem, lc, before
+        self.started, self.candidates = started, candidates
+        self.stats: dict[str, Any] = {"before seconds": round(before.seconds, 3)}
+
+    def finish(self, outcome: Outcome, after: Result | None, final_prop: Property) -> Repair:
+        D, problem, prop = self.D, self.problem, self.prop
+        added_leaders = None if outcome.leaders_added is None else D.label_list(outcome.leaders_added)
+        arc_rows: list[Mapping[str, Any]] | None = None
+        cost = None
+        if outcome.arcs is not None:
+            shown = sorted({(min(a), max(a)) for a in outcome.arcs}) if problem.undirected else outcome.arcs
+            arc_rows = [{"source": D.labels[j], "target": D.labels[i], "cost": number(problem.edge_cost((j, i)))}
+                        for j, i in shown]
+            cost = problem.total(outcome.arcs) + sum((self.lc or {}).get(i, 0.0) for i in outcome.leaders_added or ())
+        upper = cost if after is not None and after.holds else None
+        if upper is not None and outcome.lower > upper + 1e-9:
+            raise InternalError(f"repair proved a lower bound {outcome.lower:g} above a verified repair of cost "
+                                f"{upper:g}")
+        self.stats.update(outcome.stats)
+        return Repair(property=prop.name, params=prop.params(D), description=prop.describe(D), status=outcome.status,
+                      arcs=arc_rows, leaders_added=added_leaders, cost=cost, lower=outcome.lower, upper=upper,
+                      proof=self._proof(outcome, after if upper is not None else None, final_prop),
+                      method=outcome.method, exact=not outcome.method.startswith("greedy"),
+                      before=_result_dict(self.before), after=None if after is None else _result_dict(after),
+                      counterexample=None if outcome.counterexample is None else _label_sets(D, outcome.counterexample),
+                      reason=outcome.reason, candidates=self.candidates, master=outcome.master, engine=outcome.engine,
+                      seconds=time.monotonic() - self.started, stats=self.stats, graph=D.summary(),
+                      undirected=bool(problem.undirected))
+
+    def _proof(self, outcome: Outcome, verified: Result | None, final_prop: Property) -> dict[str, Any]:
+        """The lower bound's proof (its cuts, by label, up to :data:`CUTS_SHOWN_MAX` labels) and the upper bound's."""
+        cuts, count = _cuts_by_label(self.D, outcome.cuts)
+        proof: dict[str, Any] = {"lower bound": outcome.proof, "kind": outcome.proof_kind, "cut count": count,
+                                 "cuts": cuts}
+        if cuts is None and count:
+            proof["note"] = f"{count} cuts, too large to list (over {CUTS_SHOWN_MAX} labels)"
+        if verified is not None:
+            proof["upper bound"] = (f"the repaired graph is {final_prop.describe(self.D)}: decided by engine "
+                                    f"{verified.engine}, certificate re-checked by robustcheck.definitions")
+        return proof
 
 
 def _order_result(repaired: Digraph, prop: Property, order: list[int]) -> Result:
