@@ -429,21 +429,35 @@ def check_certification(c: _Checker, record: Any, name: str | None, verdict: str
         raise c.fail("encoding", f"must be one of {', '.join(_ENCODINGS)}, got {_shown(record.get('encoding'))}")
     parts = ("cnf", "proof") if record["certified"] else tuple(p for p in ("cnf", "proof") if p in record)
     for part in parts:
-        entry = c.obj(record.get(part), part)
-        sub = c.at(part)
-        if entry.get("file") is not None:
-            sub.text(entry["file"], "file")
-            if not _FILE_NAME.match(entry["file"]):
-                raise sub.fail("file", f"must be a plain file name (no folder), got {_shown(entry['file'])}")
-        sha = entry.get("sha256")
-        if not isinstance(sha, str) or not _SHA256.match(sha):
-            raise sub.fail("sha256", f"must be 64 lowercase hexadecimal digits, got {_shown(sha)}")
-        sub.integer(entry.get("bytes"), "bytes", low=0)
-        for key in ("variables", "clauses") if part == "cnf" else ("lines",):
-            sub.integer(entry.get(key), key, low=0)
-        if part == "proof" and entry.get("format") != "DRAT":
-            raise sub.fail("format", f"must be 'DRAT', got {_shown(entry.get('format'))}")
+        _check_proof_file(c, record.get(part), part)
     c.text(record.get("solver"), "solver", optional=True)
+    _check_checks(c, record)
+    seconds = record.get("seconds")
+    if seconds is not None:
+        for key, value in c.obj(seconds, "seconds").items():
+            c.at("seconds").number(value, str(key), low=0)
+
+
+def _check_proof_file(c: _Checker, entry: Any, part: str) -> None:
+    """One file of a DRAT certification (``cnf`` or ``proof``): its plain name, SHA-256 and sizes."""
+    entry = c.obj(entry, part)
+    sub = c.at(part)
+    if entry.get("file") is not None:
+        sub.text(entry["file"], "file")
+        if not _FILE_NAME.match(entry["file"]):
+            raise sub.fail("file", f"must be a plain file name (no folder), got {_shown(entry['file'])}")
+    sha = entry.get("sha256")
+    if not isinstance(sha, str) or not _SHA256.match(sha):
+        raise sub.fail("sha256", f"must be 64 lowercase hexadecimal digits, got {_shown(sha)}")
+    sub.integer(entry.get("bytes"), "bytes", low=0)
+    for key in ("variables", "clauses") if part == "cnf" else ("lines",):
+        sub.integer(entry.get(key), key, low=0)
+    if part == "proof" and entry.get("format") != "DRAT":
+        raise sub.fail("format", f"must be 'DRAT', got {_shown(entry.get('format'))}")
+
+
+def _check_checks(c: _Checker, record: Mapping[str, Any]) -> None:
+    """The proof checkers' verdicts; a certified record needs at least one, every one VERIFIED."""
     checks = record.get("checks", [])
     if not isinstance(checks, list):
         raise c.fail("checks", f"must be a list, got {_shown(checks)}")
@@ -457,10 +471,6 @@ def check_certification(c: _Checker, record: Any, name: str | None, verdict: str
         sub.text(entry.get("reason"), "reason", optional=True)
     if record["certified"] and (not checks or any(e["verdict"] != "VERIFIED" for e in checks)):
         raise c.fail("checks", "must hold at least one check, all VERIFIED, when certified is true")
-    seconds = record.get("seconds")
-    if seconds is not None:
-        for key, value in c.obj(seconds, "seconds").items():
-            c.at("seconds").number(value, str(key), low=0)
 
 
 def check_result(data: Any, source: str = "the result") -> None:
