@@ -160,37 +160,10 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
         bound = data.get(key)
         if not isinstance(bound, Mapping):
             continue
-        exact = bound["lower"] == bound["upper"]  # the schema checked that 'exact' and 'value', if given, agree
-        value = str(bound["lower"]) if exact else f"between {bound['lower']} and {bound['upper']}"
-        witness = bound.get("witness")
-        level = bound.get("witness_params") or {}
-        level_text = ", ".join(f"{k} = {value_text(v)}" for k, v in level.items() if k != "leaders")
-        sets_text = "; ".join(f"{k} = {value_text(v)}" for k, v in witness.items()) if isinstance(witness, Mapping) else ""
-        sides = {side: assessment.of(key, side) for side in ("lower", "upper")}
-        why = {side: (claim.shown if claim is not None else "—") for side, claim in sides.items()}
-        record = bound.get("certification")
-        if isinstance(record, Mapping):  # measure --certify: the lower bound's DRAT proof, as recorded
-            why["lower"] += "; " + (certification_text(record) or "") + (
-                " (as recorded; re-check it with robustcheck check-proof)" if record.get("certified") else "")
-        claimed = any(claim is not None and claim.status == CLAIMED for claim in sides.values())
-        rows.append({"name": key, "meaning": meaning, "value": value + (" (claimed)" if claimed else ""),
-                     "lower": bound.get("lower"), "upper": bound.get("upper"), "level": level_text,
-                     "witness": sets_text, "note": bound.get("note") or "", "why_lower": why["lower"],
-                     "why_upper": why["upper"], "claimed": claimed})
+        rows.append(_measured_row(key, meaning, bound, assessment))
+        witness, level = bound.get("witness"), bound.get("witness_params") or {}
         if isinstance(witness, Mapping) and level:
-            params = dict(level)
-            if "leaders" in PROPERTIES[property_name].parameters and "leaders" not in params and leaders is not None:
-                params["leaders"] = leaders
-            pseudo = {"property": property_name, "params": params, "verdict": "fails", "certificate": witness,
-                      "engine": bound.get("engine", "")}
-            explained = explain(pseudo, D)
-            # F_local and F_total often reuse r's witness at the same level: explain it once.
-            identity = json.dumps([property_name, params, witness], sort_keys=True, default=str)
-            same_as = next((w["name"] for w in witnesses if w["identity"] == identity), None)
-            witnesses.append({"name": key, "level": level_text, "explanation": explained, "identity": identity,
-                              "same_as": same_as,
-                              "tables": [] if same_as else set_tables(explained),
-                              "description": describe(D, property_name, params)})
+            witnesses.append(_witness_entry(D, key, property_name, bound, leaders, witnesses))
     roles: dict[str, Any] = {}
     if witnesses:
         roles = dict(witnesses[0]["explanation"].roles)
@@ -210,6 +183,48 @@ def _measure_context(data: Mapping[str, Any], D: Digraph, files: dict[str, bytes
         "stats": [],
         "replay": None,
     }
+
+
+def _level_text(bound: Mapping[str, Any]) -> str:
+    """The level a bound's witness is a counterexample at, without the leaders: ``r = 3``."""
+    return ", ".join(f"{k} = {value_text(v)}" for k, v in (bound.get("witness_params") or {}).items() if k != "leaders")
+
+
+def _measured_row(key: str, meaning: str, bound: Mapping[str, Any], assessment: Assessment) -> dict[str, Any]:
+    """One row of the table of measured values: the value, each end's proof as assessed, the witness."""
+    exact = bound["lower"] == bound["upper"]  # the schema checked that 'exact' and 'value', if given, agree
+    value = str(bound["lower"]) if exact else f"between {bound['lower']} and {bound['upper']}"
+    witness = bound.get("witness")
+    sets_text = "; ".join(f"{k} = {value_text(v)}" for k, v in witness.items()) if isinstance(witness, Mapping) else ""
+    sides = {side: assessment.of(key, side) for side in ("lower", "upper")}
+    why = {side: (claim.shown if claim is not None else "—") for side, claim in sides.items()}
+    record = bound.get("certification")
+    if isinstance(record, Mapping):  # measure --certify: the lower bound's DRAT proof, as recorded
+        why["lower"] += "; " + (certification_text(record) or "") + (
+            " (as recorded; re-check it with robustcheck check-proof)" if record.get("certified") else "")
+    claimed = any(claim is not None and claim.status == CLAIMED for claim in sides.values())
+    return {"name": key, "meaning": meaning, "value": value + (" (claimed)" if claimed else ""),
+            "lower": bound.get("lower"), "upper": bound.get("upper"), "level": _level_text(bound),
+            "witness": sets_text, "note": bound.get("note") or "", "why_lower": why["lower"],
+            "why_upper": why["upper"], "claimed": claimed}
+
+
+def _witness_entry(D: Digraph, key: str, property_name: str, bound: Mapping[str, Any], leaders: Any,
+                   earlier: list[dict[str, Any]]) -> dict[str, Any]:
+    """A measured value's witness explained as the counterexample it is, once per distinct witness."""
+    params = dict(bound.get("witness_params") or {})
+    if "leaders" in PROPERTIES[property_name].parameters and "leaders" not in params and leaders is not None:
+        params["leaders"] = leaders
+    witness = bound["witness"]
+    pseudo = {"property": property_name, "params": params, "verdict": "fails", "certificate": witness,
+              "engine": bound.get("engine", "")}
+    explained = explain(pseudo, D)
+    # F_local and F_total often reuse r's witness at the same level: explain it once.
+    identity = json.dumps([property_name, params, witness], sort_keys=True, default=str)
+    same_as = next((w["name"] for w in earlier if w["identity"] == identity), None)
+    return {"name": key, "level": _level_text(bound), "explanation": explained, "identity": identity,
+            "same_as": same_as, "tables": [] if same_as else set_tables(explained),
+            "description": describe(D, property_name, params)}
 
 
 # -- rendering -------------------------------------------------------------
