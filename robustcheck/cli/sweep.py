@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+from typing import Any
 
 from ..errors import InvalidParameter, OutputError
 from ..files import check_file_target, write_file
@@ -94,7 +95,8 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
             result = run_sweep(args.theorem, tasks, executor, progress=bar)
     contradictions = result.problems("contradiction")
     unchecked = result.problems("unchecked")
-    gaps = result.problems("gap")
+    # The theorem's two parts, strong (2F+1)-robustness and TLF robustness: how often each held without its window.
+    gap_counts = {name: sum(1 for prop, _ in result.problems("gap") if prop == name) for name in ("strong", "tlf")}
     status = 1 if contradictions else 3 if unchecked else 0
     if report != "-":
         try:
@@ -109,22 +111,27 @@ def run(args: argparse.Namespace, argv: list[str]) -> int:
         emit_json({"command": command_line(argv), "exit": status, "configurations": len(result.rows),
                    "report": None if report == "-" else report,
                    "contradictions": [dict(row, property=name) for name, row in contradictions],
-                   "gaps": {name: sum(1 for prop, _ in gaps if prop == name) for name in ("strong", "tlf")},
+                   "gaps": gap_counts,
                    "unchecked": [dict(row, property=name) for name, row in unchecked[:20]],
                    "unchecked_count": len(unchecked)})
         return status
-    for name, row in contradictions:
-        say(f"CONTRADICTION {args.theorem} {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']} "
-              f"window {row[name].get('P_L')} but the property fails; certificate {json.dumps(row[name]['certificate'])}")
-    for name, row in unchecked[:10]:
-        say(f"UNCHECKED {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']}: "
-              f"{printable(row[name].get('message', row[name]['verdict']))}")
-    if len(unchecked) > 10:
-        say(f"... and {len(unchecked) - 10} more unchecked")
-    gap_counts = {name: sum(1 for prop, _ in gaps if prop == name) for name in ("strong", "tlf")}
-    say(f"{args.theorem}: {len(result.rows)} configurations (n, k, F, L); {len(contradictions)} contradictions, "
-          f"{len(unchecked)} unchecked; robust without the window condition: strong {gap_counts['strong']}, "
-          f"tlf {gap_counts['tlf']}" + (f"; report {printable(report)}" if report != "-" else ""))
+    _say_findings(args.theorem, result, contradictions, unchecked, gap_counts, report)
     if unchecked and not contradictions:
         warn("some configurations were not decided; raise --time-limit or use an engine that handles this size")
     return status
+
+
+def _say_findings(theorem: str, result: Any, contradictions: list, unchecked: list, gap_counts: dict[str, int],
+                  report: str) -> None:
+    """The text of a sweep: each contradiction, the first unchecked configurations, and the totals."""
+    for name, row in contradictions:
+        say(f"CONTRADICTION {theorem} {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']} "
+            f"window {row[name].get('P_L')} but the property fails; certificate {json.dumps(row[name]['certificate'])}")
+    for name, row in unchecked[:10]:
+        say(f"UNCHECKED {name}: n={row['n']} k={row['k']} F={row['F']} leaders {row['leaders']}: "
+            f"{printable(row[name].get('message', row[name]['verdict']))}")
+    if len(unchecked) > 10:
+        say(f"... and {len(unchecked) - 10} more unchecked")
+    say(f"{theorem}: {len(result.rows)} configurations (n, k, F, L); {len(contradictions)} contradictions, "
+        f"{len(unchecked)} unchecked; robust without the window condition: strong {gap_counts['strong']}, "
+        f"tlf {gap_counts['tlf']}" + (f"; report {printable(report)}" if report != "-" else ""))
