@@ -16,6 +16,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from .records import BOUND, MEASUREMENT, RESULT
 from .setwriting import set_text, value_text
 from .text import format_bound, format_measurement, format_result
 from .verdict import EXIT_CODES, Verdict, certification_text
@@ -129,16 +130,12 @@ class Result:
         return _html_table(f"robustcheck: {self.property}", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``verify --json`` (its declaration: :data:`robustcheck.resultfile.schema.RESULT`)."""
-        from .resultfile.schema import RESULT
-
+        """The JSON object of ``verify --json`` (its declaration: :data:`robustcheck.records.RESULT`)."""
         return RESULT.write(self)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Result:
         """Inverse of :meth:`to_dict` (for ``replay`` and ``report``)."""
-        from .resultfile.schema import RESULT
-
         return cls(**RESULT.read(data))
 
 
@@ -197,9 +194,7 @@ class Bound:
         return _html_table(f"robustcheck: {self.name}", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        """One value's object in ``measure --json`` (its declaration: :data:`robustcheck.resultfile.schema.BOUND`)."""
-        from .resultfile.schema import BOUND
-
+        """One value's object in ``measure --json`` (its declaration: :data:`robustcheck.records.BOUND`)."""
         return BOUND.write(self)
 
 
@@ -240,7 +235,5 @@ class Measurement:
         return _html_table(f"robustcheck measurement ({self.graph.get('nodes')} nodes)", rows)
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``measure --json`` (its declaration: :data:`robustcheck.resultfile.schema.MEASUREMENT`)."""
-        from .resultfile.schema import MEASUREMENT
-
+        """The JSON object of ``measure --json`` (its declaration: :data:`robustcheck.records.MEASUREMENT`)."""
         return MEASUREMENT.write(self)

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["set_text", "value_text"]
+__all__ = ["set_text", "value_text", "number"]
 
 
 def set_text(labels: Any) -> str:
@@ -23,3 +23,10 @@ def value_text(value: Any) -> str:
     if isinstance(value, Mapping):
         return "; ".join(f"{k} = {value_text(v)}" for k, v in value.items())
     return str(value)
+
+
+def number(value: float | None) -> float | int | None:
+    """An integral float as an int (costs read better), anything else unchanged."""
+    if value is None:
+        return None
+    return int(value) if float(value).is_integer() else float(value)

@@ -1,4 +1,4 @@
-"""The declared saved records (robustcheck/resultfile/schema.py): one declaration gives the writer, the
+"""The declared saved records (robustcheck/records.py): one declaration gives the writer, the
 loader's type checks and from_dict, and files saved without ``kind`` still load."""
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ import networkx as nx
 import pytest
 
 import robustcheck as rc
+from robustcheck import records as schema
 from robustcheck import resultfile
 from robustcheck.errors import GraphInputError
-from robustcheck.resultfile import schema
-from robustcheck.resultfile.schema import Field, Record
+from robustcheck.records import Field, Record
 
 
 def _graph() -> nx.DiGraph:

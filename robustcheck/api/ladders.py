@@ -39,7 +39,7 @@ call of its optimizer, which is faster than several decisions.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, Protocol, cast
 
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
@@ -50,8 +50,14 @@ from ..result import Bound
 from .core import check, optimize_indices
 from .ledger import _Bounds, _f_total_bounds, _Ledger, _level, _r_bounds, _s_bounds, _s_bounds_inexact
 
-if TYPE_CHECKING:  # cycle: measurement imports this module, and Budget stays there (tests patch its Deadline)
-    from .measurement import Budget
+
+class Budget(Protocol):
+    """What the ladders use of measure's clock (:class:`robustcheck.api.measurement.Budget`, which stays beside
+    ``measure``: tests patch its Deadline). A Protocol, so this module does not import the one that imports it."""
+
+    def now(self) -> float: ...
+    def expired(self) -> bool: ...
+    def call(self, cap: float | None) -> Deadline: ...
 
 #: Fraction of a quantity's share its heuristic search may use (and its seconds without a limit).
 HEURISTIC_SHARE = 0.15

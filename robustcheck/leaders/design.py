@@ -43,7 +43,8 @@ from ..engines.base import Deadline
 from ..engines.solvers import milp_backend
 from ..errors import InternalError, InvalidParameter
 from ..graph import as_digraph
-from ..properties import LeaderProperty, make_property, property_names, property_type
+from ..properties import LeaderProperty, leader_properties, make_property, property_type
+from ..records import DESIGN
 from ..result import _short
 from ..text import joined_lines, printable, printable_set
 from .greedy import greedy_leaders
@@ -55,7 +56,7 @@ __all__ = ["LeaderDesign", "minimum_leaders", "format_design", "DESIGNABLE"]
 
 #: The properties a leader set is designed for: those defined w.r.t. leaders (the oracle peels by
 #: their threshold and barred followers).
-DESIGNABLE = property_names(lambda kind: issubclass(kind, LeaderProperty))
+DESIGNABLE = leader_properties()
 
 
 @dataclass(frozen=True, repr=False)
@@ -125,9 +126,7 @@ class LeaderDesign:
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``robustcheck leaders --json`` (its declaration:
-        :data:`robustcheck.resultfile.schema.DESIGN`)."""
-        from ..resultfile.schema import DESIGN
-
+        :data:`robustcheck.records.DESIGN`)."""
         return DESIGN.write(self)
 
 

@@ -52,7 +52,7 @@ from .reachable import RReachable
 __all__ = [
     "Property", "PairProperty", "LeaderProperty", "OrderWords", "Param", "PARAMS", "PARAMETERS", "Witness",
     "RReachable", "RRobust", "RSRobust", "StrongRobust", "TLFRobust",
-    "PROPERTIES", "register", "property_names", "make_property", "property_type", "from_params", "all_pairs",
+    "PROPERTIES", "register", "property_names", "leader_properties", "make_property", "property_type", "from_params", "all_pairs",
     "Quantity", "QUANTITIES", "register_quantity", "quantity",
 ]
 
@@ -101,6 +101,11 @@ def property_names(test: Callable[[type[Property]], bool] | None = None) -> list
     """The registered names, in order, of the types that pass ``test`` (all with None): e.g. the repairable
     ones, ``property_names(lambda kind: kind.repaired_by is not None)``."""
     return [name for name, kind in PROPERTIES.items() if test is None or test(kind)]
+
+
+def leader_properties() -> list[str]:
+    """The properties defined with respect to a leader set (a leader set can be designed for them)."""
+    return property_names(lambda kind: issubclass(kind, LeaderProperty))
 
 
 def property_type(name: str) -> type[Property]:

@@ -13,12 +13,13 @@ from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
 from ..properties import PROPERTIES, LeaderProperty, Property, make_property
 from ..result import Result, Verdict
+from ..setwriting import number
 from .activation import exact_cegar, exact_order, greedy, greedy_arcs
 from .candidates import resolve_candidates
 from .outcome import Outcome
 from .pairs import repair_pairs
 from .problem import Problem, cost_value, scale_costs, with_arcs
-from .result import Repair, number
+from .result import Repair
 
 __all__ = ["repair", "METHODS", "EXACT_MAX_FOLLOWERS", "MASTERS"]
 

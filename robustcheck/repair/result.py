@@ -7,6 +7,8 @@ from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..records import REPAIR
+from ..setwriting import number
 from ..text import joined_lines, printable, printable_set
 
 __all__ = ["Repair", "STATUSES", "EXIT_STATUS", "format_repair"]
@@ -21,13 +23,6 @@ STATUSES = {
 
 #: Exit status of ``robustcheck repair`` per status (2 is an input or usage error).
 EXIT_STATUS = {"optimal": 0, "impossible": 1, "upper-bound": 3, "unknown": 3}
-
-
-def number(value: float | None) -> float | int | None:
-    """An integral float as an int (costs read better), anything else unchanged."""
-    if value is None:
-        return None
-    return int(value) if float(value).is_integer() else float(value)
 
 
 def _cost(value: Any) -> str:
@@ -237,7 +232,5 @@ class Repair:
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``robustcheck repair --json`` (its declaration:
-        :data:`robustcheck.resultfile.schema.REPAIR`)."""
-        from ..resultfile.schema import REPAIR
-
+        :data:`robustcheck.records.REPAIR`)."""
         return REPAIR.write(self)

@@ -44,6 +44,19 @@ bad) or :class:`~robustcheck.errors.InvalidParameter` (it does not fit the
 graph): exit status 2 on the command line.
 """
 
+from ..records import (
+    DESIGN,
+    MEASURED,
+    MEASUREMENT,
+    RECORDS,
+    REPAIR,
+    REPAIR_STATUSES,
+    REPAIRABLE,
+    RESULT,
+    Field,
+    Record,
+    measured,
+)
 from .binding import load_result_graph, result_graph_path
 from .claims import (
     CHECKED,
@@ -57,19 +70,6 @@ from .claims import (
     assess,
     repaired_graph,
     reprove,
-)
-from .schema import (
-    DESIGN,
-    MEASURED,
-    MEASUREMENT,
-    RECORDS,
-    REPAIR,
-    REPAIR_STATUSES,
-    REPAIRABLE,
-    RESULT,
-    Field,
-    Record,
-    measured,
 )
 from .validate import (
     check_certification,

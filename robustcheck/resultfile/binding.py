@@ -9,7 +9,7 @@ from typing import Any
 
 from ..errors import GraphInputError
 from ..graph import Digraph
-from .schema import _shown
+from ..records import _shown
 
 
 def _inside(path: str, folder: str) -> bool:

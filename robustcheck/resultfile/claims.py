@@ -8,8 +8,8 @@ from typing import Any
 
 from ..errors import InvalidParameter
 from ..graph import Digraph
+from ..records import _shown, measured
 from ..result import set_text
-from .schema import _shown, measured
 from .validate import is_measurement, is_repair
 
 #: Claim statuses: how a statement of the result is known to be true.

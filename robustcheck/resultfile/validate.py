@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..errors import GraphInputError
-from .schema import (
+from ..records import (
     _SHA256,
     DESIGN,
     GRAPH,

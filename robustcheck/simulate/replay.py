@@ -51,6 +51,7 @@ from ..engines.solvers import sat_solver, solve_sat
 from ..errors import InternalError, InvalidParameter
 from ..graph import Digraph
 from ..properties import from_params
+from ..records import REPLAY
 from ..result import Result, Verdict
 from .adversaries import Behavior
 from .weights import ArcWeights
@@ -107,10 +108,8 @@ class Replay:
 
     def to_dict(self, limit: int = 200) -> dict[str, Any]:
         """The replay JSON contract (see the module docstring of ``robustcheck.cli.replay``); its keys, their
-        order and types are declared in :data:`robustcheck.resultfile.schema.REPLAY`."""
+        order and types are declared in :data:`robustcheck.records.REPLAY`."""
         from types import SimpleNamespace
-
-        from ..resultfile.schema import REPLAY
 
         sim, attack, D = self.simulation, self.attack, self.simulation.D
         m = sim.measurements

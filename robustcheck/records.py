@@ -9,8 +9,9 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import GraphInputError
-from ..properties import QUANTITIES
+from .errors import GraphInputError
+from .properties import QUANTITIES
+from .setwriting import number
 
 
 def measured() -> dict[str, tuple[str, str]]:
@@ -396,8 +397,8 @@ def _check_trajectory(c: _Checker, value: Any, field: str, n: int) -> None:
     for position, row in enumerate(values):
         if not isinstance(row, list) or len(row) != len(agents):
             raise c.fail(f"{field}.values[{position}]", "must be a list with one value per agent")
-        for column, number in enumerate(row):
-            c.number(number, f"{field}.values[{position}][{column}]")
+        for column, value in enumerate(row):
+            c.number(value, f"{field}.values[{position}][{column}]")
     if trajectory.get("roles") is not None:
         for key, role in c.obj(trajectory["roles"], f"{field}.roles").items():
             c.text(role, f"{field}.roles.{key}")
@@ -427,21 +428,21 @@ def _check_cuts(c: _Checker, value: Any, field: str, n: int) -> None:
 # -- the records -----------------------------------------------------------------------
 
 def _formats() -> Iterable[str]:
-    from ..io import FORMATS
+    from .io import FORMATS
 
     return FORMATS
 
 
 def _properties() -> Iterable[str]:
-    from ..properties import PROPERTIES
+    from .properties import PROPERTIES
 
     return PROPERTIES
 
 
 def _designable() -> Iterable[str]:
-    from ..leaders.design import DESIGNABLE
+    from .properties import leader_properties
 
-    return DESIGNABLE
+    return leader_properties()
 
 
 def _rounded(seconds: float) -> float:
@@ -449,8 +450,6 @@ def _rounded(seconds: float) -> float:
 
 
 def _whole(value: float | None) -> float | int | None:
-    from ..repair.result import number
-
     return number(value)
 
 
@@ -528,7 +527,7 @@ RESULT = Record("a robustcheck result", (
 
 
 def _verdict(value: Any) -> Any:
-    from ..verdict import Verdict
+    from .verdict import Verdict
 
     return Verdict(value)
 
@@ -562,7 +561,7 @@ MEASUREMENT = Record("a robustcheck measurement", (
 ), kind="measurement")
 
 def _repairable() -> list[str]:
-    from ..properties import property_names
+    from .properties import property_names
 
     return property_names(lambda kind: kind.repaired_by is not None)
 
