@@ -221,3 +221,87 @@ def test_replay_takes_file_weights(cli, tmp_path):
     result.write_text(res.out)
     again = cli("replay", result, "--weights", "file", "--steps", "50", "--json")
     assert again.code == 0 and again.json()["replay"]["weights"] == replay["weights"]
+
+
+def write_attributed(tmp_path, fmt, G):
+    """G written as networkx (or pandas, for CSV) writes it, with every edge attribute."""
+    path = tmp_path / f"g.{fmt}"
+    if fmt == "edgelist":
+        nx.write_edgelist(G, path)  # u v {'weight': ..., 'cost': ...}
+        return path
+    if fmt == "csv":
+        rows = [f"{u},{v},{d['weight']!r},{d['cost']!r}" for u, v, d in G.edges(data=True)]
+        path.write_text("source,target,weight,cost\n" + "\n".join(rows) + "\n")
+        return path
+    return write_weighted(tmp_path, fmt, G)
+
+
+@pytest.mark.parametrize("fmt", ["graphml", "gml", "json", "csv", "edgelist"])
+def test_edge_attributes_round_trip_through_the_reader(tmp_path, fmt):
+    """The graph reader keeps every edge's weight and cost, by its two ends, in each format that has them."""
+    from robustcheck.io import load_graph
+
+    rng = random.Random(7)
+    G = nx.gnp_random_graph(9, 0.4, seed=3, directed=True)
+    for u, v in G.edges:
+        G.edges[u, v]["weight"] = rng.choice([0.5, 0.25, 0.125, 1.5e-3])
+        G.edges[u, v]["cost"] = rng.randrange(1, 20)
+    path = write_attributed(tmp_path, fmt, G)
+    loaded = load_graph(path)
+    kept = {(e.source, e.target): (e.attributes["weight"], e.attributes["cost"]) for e in loaded.edge_data}
+    assert kept == {(u, v): (d["weight"], d["cost"]) for u, v, d in G.edges(data=True)}
+    assert not any(e.undirected for e in loaded.edge_data)
+
+
+def test_a_graphml_edge_marked_undirected_weighs_both_arcs(tmp_path):
+    path = tmp_path / "mixed.graphml"
+    path.write_text('<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+                    '<key id="w" for="edge" attr.name="weight" attr.type="double"/>'
+                    '<graph edgedefault="directed"><node id="a"/><node id="b"/><node id="c"/>'
+                    '<edge source="a" target="b" directed="false"><data key="w">0.25</data></edge>'
+                    '<edge source="b" target="c"><data key="w">0.5</data></edge></graph></graphml>')
+    from robustcheck.io import load_graph
+
+    loaded = load_graph(path)
+    D = loaded.digraph
+    W = read_weights(D, str(path), "graphml")
+    a, b, c = (D.index[x] for x in "abc")
+    assert W.incoming[a] == {b: 0.25} and W.incoming[b] == {a: 0.25} and W.incoming[c] == {b: 0.5}
+
+
+LIMITS = {
+    "json": lambda big: json.dumps({"directed": True, "nodes": [{"id": 0}, {"id": 1}],
+                                    "edges": [{"source": 0, "target": 1, "weight": 0.5}]}).replace("0.5", big),
+    "gml": lambda big: f"graph [ directed 1 node [ id 0 ] node [ id 1 ] edge [ source 0 target 1 weight {big} ] ]",
+    "graphml": lambda big: ('<graphml xmlns="http://graphml.graphdrawing.org/xmlns">'
+                            '<key id="w" for="edge" attr.name="weight" attr.type="long"/>'
+                            '<graph edgedefault="directed"><node id="0"/><node id="1"/>'
+                            f'<edge source="0" target="1"><data key="w">{big}</data></edge></graph></graphml>'),
+    "edgelist": lambda big: "0 1 {'weight': %s}\n" % big,
+}
+
+
+@pytest.mark.parametrize("fmt", sorted(LIMITS))
+def test_a_weights_file_over_the_input_limits_is_refused_as_the_graph_is(tmp_path, fmt):
+    """A weight of 5000 digits (beyond the readers' MAX_DIGITS, and beyond an edge list's MAX_DATA): the
+    weights are read by the graph reader, so the same one-line error comes back, naming the file."""
+    from robustcheck.graph import Digraph
+    from robustcheck.io import load_graph
+
+    path = tmp_path / f"big.{fmt}"
+    path.write_text(LIMITS[fmt]("7" * 5000))
+    with pytest.raises(GraphInputError) as graph_error:
+        load_graph(path)
+    D = Digraph.from_edges([0, 1], [(0, 1)])
+    with pytest.raises(GraphInputError) as weights_error:
+        read_weights(D, str(path), fmt)
+    assert str(weights_error.value) == str(graph_error.value)
+    assert str(path) in str(weights_error.value) and len(str(weights_error.value).splitlines()) == 1
+
+
+def test_weights_over_the_limits_at_the_command_line(cli, tmp_path):
+    path = tmp_path / "big.json"
+    path.write_text(LIMITS["json"]("7" * 5000))
+    res = cli("simulate", path, "-F", "0", "--weights", "file")
+    assert res.code == 2 and "digits" in res.err and len(res.err.strip().splitlines()) == 1
+    assert "Traceback" not in res.err

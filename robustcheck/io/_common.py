@@ -22,7 +22,7 @@ from ..graph import Digraph
 
 __all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "check_tokens", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "EdgeData", "Parsed",
            "detect_format", "integer_labels", "check_label", "parse_json", "leader_flag", "read_text_file",
-           "token_lines", "from_text_indices", "fast_or_general"]
+           "token_lines", "from_text_indices", "fast_or_general", "text_number"]
 
 FORMATS: dict[str, tuple[str, ...]] = {
     "json": (".json",),
@@ -71,8 +71,11 @@ class LoadedGraph:
 
     ``leaders`` is None when no node has a ``leader`` attribute, else the
     labels (in node order) whose attribute is true. ``edge_data`` holds the
-    data columns of an edge list (weights, costs), in file order; other
-    formats leave it empty. ``notes`` say how the file was read where a
+    edge attributes the file gives (weights, costs), in file order: an edge
+    list's data columns, a CSV file's columns other than the two ends,
+    GraphML ``<data>`` of edges, GML edge attributes, the fields of a JSON
+    link other than ``source`` and ``target``; empty when the file gives
+    none (and always for adjacency lists). ``notes`` say how the file was read where a
     reader had to choose (a header line skipped, or one that may be a
     header); the command line shows them as warnings, silenced by
     ``--quiet`` and ``--json`` as its hints are.
@@ -91,17 +94,34 @@ class LoadedGraph:
 
 @dataclass(frozen=True)
 class EdgeData:
-    """The data column of one edge line: ``{'weight': 4}`` (networkx's ``write_edgelist``) or ``4``
-    (``write_weighted_edgelist``, read as ``{'weight': 4}``).
+    """The attributes the file gives one edge record, as read (never converted beyond the format's own
+    types): in an edge list the data column ``{'weight': 4}`` (networkx's ``write_edgelist``) or ``4``
+    (``write_weighted_edgelist``, read as ``{'weight': 4}``); in a CSV file the other columns by
+    lower-case name (a canonical number as a number, anything else as its text; empty fields left
+    out); in GraphML the edge's ``<data>`` by ``attr.name``, with the keys' defaults; in GML and JSON
+    the edge's attributes.
 
-    ``source -> target`` as the line wrote it (an undirected file means both
-    directions); ``line`` is its line number.
+    ``source -> target`` as the file wrote it, self-loops included (the
+    digraph drops them; a weight reader may not); ``undirected`` says that
+    the record stands for both directions (an undirected file, or a GraphML
+    edge with ``directed="false"``). ``line`` is the line number in the text
+    formats and the edge's position (from 1) in GraphML, GML and JSON;
+    :attr:`where` names the record for messages.
     """
 
     line: int
     source: Hashable
     target: Hashable
     attributes: Mapping[str, Any]
+    undirected: bool = False
+    numbered: str = "line"
+
+    @property
+    def where(self) -> str:
+        """``line 4`` (text formats) or ``edge 2 (a -> b)`` (GraphML, GML, JSON)."""
+        if self.numbered == "line":
+            return f"line {self.line}"
+        return f"edge {self.line} ({self.source} -> {self.target})"
 
 
 @dataclass
@@ -120,9 +140,12 @@ class Parsed:
     node_attributes: dict[Hashable, dict[str, Any]] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     index_arcs: tuple[Any, Any] | None = None
-    #: ``(line, source position, target position, attributes)`` for each edge line with a data column.
-    edge_data: list[tuple[int, int, int, dict[str, Any]]] = field(default_factory=list)
+    #: ``(number, source position, target position, attributes, undirected)`` for each edge record with
+    #: attributes (:class:`EdgeData`; positions in ``labels``).
+    edge_data: list[tuple[int, int, int, dict[str, Any], bool]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    #: What ``number`` in ``edge_data`` counts: ``"line"`` (text formats) or ``"edge"`` (position from 1).
+    edge_numbering: str = "line"
 
 
 def detect_format(path: str | os.PathLike, format: str | None = None) -> str:
@@ -162,6 +185,23 @@ def integer_labels(texts: Iterable[str]) -> dict[str, Hashable]:
                                  "reads as an integer")
         return {t: int(t) for t in texts}
     return {t: t for t in texts}
+
+
+def text_number(text: str) -> int | float | None:
+    """The number a field of a text format holds (an int when canonical), or None when it holds none.
+
+    The one rule for edge-list data columns and CSV attribute columns: a
+    canonical integer of at most 300 digits is an int (a longer one is
+    beyond any float too), anything ``float`` reads as a finite number is a
+    float, and the rest (text, NaN, infinities) is not a number.
+    """
+    if INTEGER.match(text) and len(text) <= 300:
+        return int(text)
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
 
 
 def check_label(path: str, label: Any, where: str) -> None:

@@ -1,10 +1,13 @@
 """CSV edge lists, as pandas and networkx write them (``df.to_csv``, ``nx.to_pandas_edgelist``).
 
 The first row is a header naming the columns; the columns ``source`` and
-``target`` (any case) are the two ends of each edge, ``source -> target``,
-and every other column (``weight``, attributes, pandas's unnamed index
-column) is ignored by the reader. ``robustcheck simulate --weights file``
-reads the ``weight`` column (:func:`edge_column`). Fields follow the CSV
+``target`` (any case) are the two ends of each edge, ``source -> target``.
+Every other named column (``weight``, ``cost``, attributes) is kept as an
+edge attribute under its lower-case name, in
+:attr:`~robustcheck.io.LoadedGraph.edge_data` (a canonical number as a
+number, other text as text, an empty field left out); it does not change
+the graph, and pandas's unnamed index column is ignored. ``robustcheck
+simulate --weights file`` reads the ``weight`` attribute. Fields follow the CSV
 rules (RFC 4180): a field in double quotes may hold the delimiter, so labels
 such as ``"(0, 1)"`` or ``Evelyn Jefferson`` are read whole. A row whose
 target is empty declares its source as a node (an isolated node, if no
@@ -24,14 +27,15 @@ from __future__ import annotations
 import csv
 import io
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 
 from ..errors import GraphInputError
-from ._common import Parsed, from_text_indices
+from ._common import Parsed, from_text_indices, text_number
 from ._scan import first_appearance, integer_tokens
 
-__all__ = ["read_csv", "edge_column", "ENDS"]
+__all__ = ["read_csv", "ENDS"]
 
 #: The column names of the two ends of an edge (pandas/networkx's defaults).
 ENDS = ("source", "target")
@@ -96,10 +100,13 @@ def read_csv(path: str, text: str, undirected: bool, delimiter: str | None = Non
     columns = _header(path, first[1], delimiter)
     width = len(first[1])
     source_at, target_at = columns["source"], columns["target"]
+    # The attribute columns: named, not an end (a repeated name: its first column, as for the ends).
+    extra = [(name, at) for name, at in columns.items() if name and name not in ENDS]
     index: dict[str, int] = {}
     number_of = index.setdefault
     sources: list[int] = []
     targets: list[int] = []
+    data: list[tuple[int, int, int, dict[str, Any], bool]] = []
     for number, row in rows:
         if len(row) != width:
             raise GraphInputError(path, f"line {number}: {len(row)} fields, but the header has {width}")
@@ -109,30 +116,18 @@ def read_csv(path: str, text: str, undirected: bool, delimiter: str | None = Non
         if target:
             sources.append(number_of(source, len(index)))
             targets.append(number_of(target, len(index)))
+            if extra:
+                attributes = {name: _value(row[at]) for name, at in extra if row[at]}
+                data.append((number, sources[-1], targets[-1], attributes, undirected))
         else:
             number_of(source, len(index))
-    return from_text_indices(index, sources, targets, not undirected)
+    parsed = from_text_indices(index, sources, targets, not undirected)
+    parsed.edge_data = data
+    return parsed
 
 
-def edge_column(path: str, text: str, column: str, delimiter: str | None = None) -> list[tuple[int, str, str, str]]:
-    """``(line, source, target, value)`` for every edge row, ``value`` the text of ``column``.
+def _value(text: str) -> Any:
+    """An attribute field: the number it holds (:func:`~robustcheck.io._common.text_number`), else its text."""
+    number = text_number(text)
+    return text if number is None else number
 
-    Raises GraphInputError when the header has no such column (naming the
-    columns it has).
-    """
-    delimiter = "," if delimiter is None else delimiter
-    rows = _rows(path, text, delimiter)
-    first = next(rows, None)
-    if first is None:
-        return []
-    columns = _header(path, first[1], delimiter)
-    if column.lower() not in columns:
-        raise GraphInputError(path, f"the header {delimiter.join(first[1])!r} has no {column!r} column")
-    at, source_at, target_at = columns[column.lower()], columns["source"], columns["target"]
-    out = []
-    for number, row in rows:
-        if len(row) != len(first[1]):
-            raise GraphInputError(path, f"line {number}: {len(row)} fields, but the header has {len(first[1])}")
-        if row[target_at]:
-            out.append((number, row[source_at], row[target_at], row[at]))
-    return out

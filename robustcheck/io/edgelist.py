@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import GraphInputError
-from ._common import BAD_TOKEN, INTEGER, Parsed, check_tokens, fast_or_general, from_text_indices
+from ._common import BAD_TOKEN, INTEGER, Parsed, check_tokens, fast_or_general, from_text_indices, text_number
 from ._scan import first_appearance, integer_tokens
 
 __all__ = ["read_edgelist", "read_tsv", "parse_fast", "parse_general", "edge_lines", "data_column", "header_line",
@@ -101,15 +101,7 @@ def _is_comment(line: str) -> bool:
     return not line.strip() or line.lstrip().startswith("%")
 
 
-def _number(text: str) -> int | float | None:
-    """The number a weight column holds (an int when canonical), or None."""
-    if INTEGER.match(text) and len(text) <= 300:  # (longer ones are beyond any float as well)
-        return int(text)
-    try:
-        value = float(text)
-    except ValueError:
-        return None
-    return value if math.isfinite(value) else None
+_number = text_number  # the number a weight column holds (an int when canonical), or None
 
 
 def data_column(path: str, number: int, text: str) -> dict[str, Any]:
@@ -213,13 +205,13 @@ def parse_general(path: str, text: str, undirected: bool, delimiter: str | None 
     number_of = index.setdefault  # number_of(token, len(index)): its position, a new one if unseen
     sources: list[int] = []
     targets: list[int] = []
-    data: list[tuple[int, int, int, dict[str, Any]]] = []
+    data: list[tuple[int, int, int, dict[str, Any], bool]] = []
     for number, ends, attributes in edge_lines(path, text, delimiter):
         if len(ends) == 2:
             sources.append(number_of(ends[0], len(index)))
             targets.append(number_of(ends[1], len(index)))
             if attributes is not None:
-                data.append((number, sources[-1], targets[-1], attributes))
+                data.append((number, sources[-1], targets[-1], attributes, undirected))
         else:
             number_of(ends[0], len(index))
     parsed = from_text_indices(index, sources, targets, not undirected)

@@ -5,12 +5,15 @@ Any other value of ``directed`` (or ``multigraph``), such as the string
 ``"0"``, is refused, as JSON refuses a non-boolean ``directed``. A node's
 ``label`` is its name when every node has one and they are distinct;
 otherwise the integer ``id`` is (edges always refer to ids). NaN and
-infinite ids or labels are refused.
+infinite ids or labels are refused. When some edge has attributes (other
+than ``source`` and ``target``), every edge's are kept in
+:attr:`~robustcheck.io.LoadedGraph.edge_data`.
 """
 
 from __future__ import annotations
 
 import re
+from typing import Any
 
 import networkx as nx
 
@@ -91,5 +94,11 @@ def read_gml(path: str, text: str, undirected: bool) -> Parsed:
     for v in G.nodes:
         check_label(path, mapping[v], "a node's id or label")
     node_attributes = {mapping[v]: {k: x for k, x in data.items() if k != strip} for v, data in G.nodes(data=True)}
+    edge_data: list[tuple[int, int, int, dict[str, Any], bool]] = []
+    if any(data for *_, data in G.edges(data=True)):
+        position_of = {v: position for position, v in enumerate(G.nodes)}
+        edge_data = [(number, position_of[u], position_of[v], dict(data), not G.is_directed())
+                     for number, (u, v, data) in enumerate(G.edges(data=True), start=1)]
     return Parsed([mapping[v] for v in G.nodes], [(mapping[u], mapping[v]) for u, v, *_ in G.edges],
-                   G.is_directed(), dict(G.graph), node_attributes, warnings)
+                  G.is_directed(), dict(G.graph), node_attributes, warnings, edge_data=edge_data,
+                  edge_numbering="edge")

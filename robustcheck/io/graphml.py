@@ -3,7 +3,10 @@
 Direction comes from ``edgedefault`` and from each edge's own ``directed``
 attribute: an undirected edge of a directed graph becomes two arcs, and a
 graph with any directed edge is a digraph. A ``<graph>`` without
-``edgedefault`` is read like an edge list, with a warning.
+``edgedefault`` is read like an edge list, with a warning. When a ``<key>``
+applies to edges (``for="edge"`` or ``"all"``), every edge's ``<data>`` (by
+``attr.name``, typed, with the keys' defaults) is kept in
+:attr:`~robustcheck.io.LoadedGraph.edge_data`.
 """
 
 from __future__ import annotations
@@ -98,6 +101,9 @@ def read_graphml(path: str, text: str, undirected: bool) -> Parsed:
         ids.append(node_id)
         raw_node_attributes[node_id] = attributes(node, "node", f"node {node_id!r}")
     names = integer_labels(ids)
+    position_of = {node_id: position for position, node_id in enumerate(ids)}
+    edge_keys = any(scope in ("edge", "all") for scope, *_ in keys.values())
+    edge_data: list[tuple[int, int, int, dict[str, Any], bool]] = []
     edges = []
     any_directed = False
     for position, edge in enumerate(graph.findall(f"{ns}edge"), start=1):
@@ -117,6 +123,9 @@ def read_graphml(path: str, text: str, undirected: bool) -> Parsed:
             raise GraphInputError(path, f"edge {position} has directed={flag!r}; expected 'true' or 'false'")
         any_directed |= edge_directed
         edges.append((ends[0], ends[1], edge_directed))
+        if edge_keys:
+            edge_data.append((position, position_of[edge.get("source", "")], position_of[edge.get("target", "")],
+                              attributes(edge, "edge", f"edge {position}"), not edge_directed))
     # The graph is a digraph if its default or any edge says so.
     directed = default_directed or any_directed
     if undirected and directed:
@@ -127,4 +136,5 @@ def read_graphml(path: str, text: str, undirected: bool) -> Parsed:
         if directed and not edge_directed and u != v:
             arcs.append((v, u))
     return Parsed([names[i] for i in ids], arcs, directed, attributes(graph, "graph", "<graph>"),
-                   {names[i]: a for i, a in raw_node_attributes.items()}, warnings)
+                  {names[i]: a for i, a in raw_node_attributes.items()}, warnings, edge_data=edge_data,
+                  edge_numbering="edge")

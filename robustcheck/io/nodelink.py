@@ -1,7 +1,9 @@
 """networkx node-link JSON: ``nodes`` with ``id``, edges under ``edges`` or ``links``.
 
 JSON ids keep their JSON type (``1`` and ``"1"`` differ). A file without a
-``directed`` key is read like an edge list, with a warning.
+``directed`` key is read like an edge list, with a warning. When some link
+has fields other than ``source`` and ``target`` (``weight``, ``cost``), every
+link's are kept in :attr:`~robustcheck.io.LoadedGraph.edge_data`.
 """
 
 from __future__ import annotations
@@ -67,4 +69,11 @@ def read_nodelink(path: str, text: str, undirected: bool) -> Parsed:
     graph_attributes = data.get("graph") or {}
     if not isinstance(graph_attributes, dict):
         raise GraphInputError(path, "'graph' must be an object of graph attributes")
-    return Parsed(labels, edges, directed, dict(graph_attributes), node_attributes, warnings)
+    edge_data: list[tuple[int, int, int, dict[str, Any], bool]] = []
+    if any(len(link) > 2 for link in links):
+        position_of = {label: position for position, label in enumerate(labels)}
+        edge_data = [(number, position_of[link["source"]], position_of[link["target"]],
+                      {k: v for k, v in link.items() if k not in ("source", "target")}, not directed)
+                     for number, link in enumerate(links, start=1)]
+    return Parsed(labels, edges, directed, dict(graph_attributes), node_attributes, warnings, edge_data=edge_data,
+                  edge_numbering="edge")

@@ -74,8 +74,9 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
         The digraph, leaders and attributes, and warnings for the caller to
         show: a dropped self-loop, merged duplicate
         edges, an unstated direction, an adjacency list that looks misread.
-        An edge list's data columns are in ``edge_data``, and what it said
-        about a header line in ``notes``.
+        The edge attributes of every format but adjacency lists are in
+        ``edge_data`` (:class:`~robustcheck.io.LoadedGraph`), and what an
+        edge list said about a header line in ``notes``.
 
     Raises
     ------
@@ -143,7 +144,8 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
         leaders = tuple(v for v in parsed.labels
                         if leader_flag(path, v, parsed.node_attributes.get(v, {}).get("leader", False)))
     labels = parsed.labels
-    edge_data = tuple(EdgeData(line, labels[j], labels[i], attributes) for line, j, i, attributes in parsed.edge_data)
+    edge_data = tuple(EdgeData(number, labels[j], labels[i], attributes, both, parsed.edge_numbering)
+                      for number, j, i, attributes, both in parsed.edge_data)
     return LoadedGraph(D, path, fmt, leaders, parsed.graph_attributes, parsed.node_attributes, tuple(warnings),
                        edge_data, tuple(parsed.notes))
 

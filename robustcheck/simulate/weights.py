@@ -34,16 +34,17 @@ and it is fixed so that runs are reproducible.
 Formats: GraphML, node-link JSON and GML edge attributes ``weight``, the
 ``weight`` column of a CSV edge list, and an edge list's data column (a
 dict ``{'weight': 0.25}`` as ``nx.write_edgelist`` writes it, or a third
-column ``0.25`` as ``nx.write_weighted_edgelist`` does), read by the
-project's own reader (:func:`robustcheck.io.load_graph`, with its limits).
-Adjacency lists carry no weights.
+column ``0.25`` as ``nx.write_weighted_edgelist`` does). They are the edge
+attributes the graph reader keeps (:attr:`robustcheck.io.LoadedGraph.edge_data`),
+so the file is read once, by :func:`robustcheck.io.load_graph`, with the
+same labels, limits and one-line errors as the graph itself. Adjacency
+lists carry no weights.
 """
 
 from __future__ import annotations
 
-import json
 import math
-from collections.abc import Hashable, Iterable
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -51,6 +52,8 @@ import numpy as np
 
 from ..errors import GraphInputError, InvalidParameter
 from ..graph import Digraph
+from ..io import LoadedGraph, load_graph
+from ..io.reader import DELIMITED
 
 __all__ = ["ArcWeights", "read_weights", "weights_from_arcs", "ROW_TOLERANCE"]
 
@@ -141,13 +144,6 @@ def weights_from_arcs(D: Digraph, weights: dict[tuple[int, int], float], source:
     return ArcWeights(tuple(own), tuple(incoming), smallest, source)
 
 
-def _index_by_text(D: Digraph, path: str) -> dict[str, int]:
-    by_text: dict[str, int] = {}
-    for i, label in enumerate(D.labels):
-        by_text.setdefault(str(label), i)
-    return by_text
-
-
 def _number(path: str, value: Any, what: str) -> float:
     if isinstance(value, bool):
         raise GraphInputError(path, f"{what}: the weight {value!r} is not a number")
@@ -157,24 +153,31 @@ def _number(path: str, value: Any, what: str) -> float:
         raise GraphInputError(path, f"{what}: the weight {value!r} is not a number") from None
 
 
-def _collect(D: Digraph, path: str, records: Iterable[tuple[Hashable, Hashable, Any, bool, str]]
-             ) -> dict[tuple[int, int], float]:
-    """(source, target, weight, undirected, where) records -> {(j, i): w_ij}, by text label."""
-    by_text = _index_by_text(D, path)
+def _collect(D: Digraph, loaded: LoadedGraph) -> dict[tuple[int, int], float]:
+    """The ``weight`` of every edge record of ``loaded`` -> {(j, i): w_ij}, by node index of ``D``.
+
+    ``D`` need not be ``loaded.digraph`` (a replay's graph comes from its
+    result file), so labels are matched by their text.
+    """
+    path = loaded.path
+    by_text: dict[str, int] = {}
+    for i, label in enumerate(D.labels):
+        by_text.setdefault(str(label), i)
     out: dict[tuple[int, int], float] = {}
-    for u, v, value, undirected, where in records:
+    for edge in loaded.edge_data:
+        where = edge.where
         ends = []
-        for end in (u, v):
-            text = str(tuple(end)) if isinstance(end, list) else str(end)
-            if text not in by_text:
-                raise GraphInputError(path, f"{where}: {text!r} is not a node of the graph")
-            ends.append(by_text[text])
+        for end in (edge.source, edge.target):
+            if str(end) not in by_text:
+                raise GraphInputError(path, f"{where}: {str(end)!r} is not a node of the graph")
+            ends.append(by_text[str(end)])
+        value = edge.attributes.get("weight")
         if value is None:
             raise GraphInputError(path, f"{where} has no 'weight'; with --weights file every edge needs one (on "
                                         "j -> i, the weight agent i gives to j's value)")
         w = _number(path, value, where)
         j, i = ends
-        for key in [(j, i)] + ([(i, j)] if undirected and i != j else []):
+        for key in [(j, i)] + ([(i, j)] if edge.undirected and i != j else []):
             if key in out and out[key] != w:
                 raise GraphInputError(path, f"{where}: a second weight {w:g} for the edge {D.labels[key[0]]!r} -> "
                                             f"{D.labels[key[1]]!r}, which already has {out[key]:g}")
@@ -182,66 +185,8 @@ def _collect(D: Digraph, path: str, records: Iterable[tuple[Hashable, Hashable, 
     return out
 
 
-def _graphml_records(path: str, D: Digraph):
-    import networkx as nx
-
-    try:
-        G = nx.read_graphml(path)
-    except Exception as error:  # networkx raises many kinds for a file robustcheck itself read
-        raise GraphInputError(path, f"cannot read edge weights: {error}") from None
-    undirected = not G.is_directed()
-    for number, (u, v, data) in enumerate(G.edges(data=True), start=1):
-        yield u, v, data.get("weight"), undirected, f"edge {number} ({u} -> {v})"
-
-
-def _json_records(path: str, D: Digraph):
-    from ..io import read_text_file
-
-    data = json.loads(read_text_file(path))
-    edges = data.get("edges", data.get("links")) if isinstance(data, dict) else None
-    if not isinstance(edges, list):
-        raise GraphInputError(path, "cannot read edge weights: no list of edges under 'edges' or 'links'")
-    undirected = not data.get("directed", D.directed)
-    for number, edge in enumerate(edges, start=1):
-        if not isinstance(edge, dict):
-            raise GraphInputError(path, f"edge {number} is not an object")
-        yield edge.get("source"), edge.get("target"), edge.get("weight"), undirected, f"edge {number}"
-
-
-def _gml_records(path: str, D: Digraph):
-    import networkx as nx
-
-    try:
-        G = nx.read_gml(path, label="id")
-    except Exception as error:
-        raise GraphInputError(path, f"cannot read edge weights: {error}") from None
-    labels = {v: data.get("label") for v, data in G.nodes(data=True)}
-    texts = [str(x) for x in labels.values() if isinstance(x, (str, int))]
-    named = len(texts) == len(G) and len(set(texts)) == len(texts)  # the loader's rule (robustcheck.io.gml)
-    name = (lambda v: labels[v]) if named else (lambda v: v)
-    undirected = not G.is_directed()
-    for number, (u, v, data) in enumerate(G.edges(data=True), start=1):
-        yield name(u), name(v), data.get("weight"), undirected, f"edge {number} ({name(u)} -> {name(v)})"
-
-
-def _csv_records(path: str, D: Digraph, delimiter: str | None, undirected: bool):
-    from ..io import read_text_file
-    from ..io.csvfile import edge_column
-
-    for line, u, v, value, in edge_column(path, read_text_file(path), "weight", delimiter):
-        yield u, v, value or None, undirected, f"line {line}"
-
-
-def _edgelist_records(path: str, format: str, undirected: bool, delimiter: str | None, header: bool | None):
-    from ..io import load_graph
-
-    loaded = load_graph(path, format, undirected=undirected, delimiter=delimiter, header=header)
-    if not loaded.edge_data:
-        raise GraphInputError(path, "--weights file: the edge list has no data column; write it with "
-                                    "nx.write_edgelist(G, path) (a dict such as {'weight': 0.25} after each edge) "
-                                    "or nx.write_weighted_edgelist(G, path) (u v weight)")
-    for edge in loaded.edge_data:
-        yield edge.source, edge.target, edge.attributes.get("weight"), undirected, f"line {edge.line}"
+#: The formats whose files can carry edge weights.
+WEIGHTED = ("graphml", "json", "gml", "csv", "edgelist", "tsv")
 
 
 def read_weights(D: Digraph, path: str, format: str, *, undirected: bool = False, delimiter: str | None = None,
@@ -249,30 +194,32 @@ def read_weights(D: Digraph, path: str, format: str, *, undirected: bool = False
     """The checked W-MSR weights of ``path``, the file ``D`` was read from (see the module notes).
 
     ``format`` is the format it was read as; ``undirected``,
-    ``delimiter`` and ``header`` as when it was loaded. ``alpha``, if given, is a lower
-    bound every weight must meet.
+    ``delimiter`` and ``header`` as when it was loaded (the file is read
+    again by :func:`robustcheck.io.load_graph`). ``alpha``, if given, is a
+    lower bound every weight must meet.
 
     Raises
     ------
     GraphInputError
-        A format without weights, an edge without a weight, a weight that is
-        not a number, two weights for one arc.
+        Whatever the graph reader refuses, a format without weights, an
+        edge without a weight, a weight that is not a number, two weights
+        for one arc.
     InvalidParameter
         Weights that break the W-MSR conditions.
     """
-    if format == "graphml":
-        records = _graphml_records(path, D)
-    elif format == "json":
-        records = _json_records(path, D)
-    elif format == "gml":
-        records = _gml_records(path, D)
-    elif format == "csv":
-        records = _csv_records(path, D, delimiter, undirected or not D.directed)
-    elif format in ("edgelist", "tsv"):
-        records = _edgelist_records(path, format, undirected or not D.directed, delimiter, header)
-    else:
+    if format not in WEIGHTED:
         raise GraphInputError(path, f"--weights file: {format} files carry no edge weights; use an edge list with "
                                     "a data column (nx.write_edgelist), a CSV edge list with a weight column, or "
                                     "GraphML, node-link JSON or GML with a 'weight' edge attribute")
-    weights = _collect(D, path, records)
+    # A text format is read the way D was: undirected when D is (a replay's D comes from its result file).
+    undirected = undirected or (format in DELIMITED and not D.directed)
+    loaded = load_graph(path, format, undirected=undirected, delimiter=delimiter, header=header)
+    if not loaded.edge_data:
+        if format in ("edgelist", "tsv"):
+            raise GraphInputError(path, "--weights file: the edge list has no data column; write it with "
+                                        "nx.write_edgelist(G, path) (a dict such as {'weight': 0.25} after each "
+                                        "edge) or nx.write_weighted_edgelist(G, path) (u v weight)")
+        raise GraphInputError(path, f"--weights file: the edges of this {format} file have no attributes; give "
+                                    "every edge a 'weight'")
+    weights = _collect(D, loaded)
     return weights_from_arcs(D, weights, f"the 'weight' attribute of {path}", alpha=alpha, where=path)
