@@ -325,6 +325,32 @@ def test_candidates_file_formats(tmp_path):
     assert dict(read_candidates(tmp_path / "i.txt", E).costs) == {(1, 2): 1.0}
 
 
+@pytest.mark.parametrize("form", ["edgelist", "weighted", "csv", "json"])
+def test_candidate_costs_round_trip(tmp_path, form):
+    """Costs written as networkx (or pandas) writes edge attributes come back arc by arc: an edge list
+    with a dict data column (read by the graph reader's line reader) or a bare third column, a CSV cost
+    column, node-link JSON links."""
+    import networkx as nx
+
+    D = Digraph.from_edges(list("abcdef"), [("a", "b"), ("b", "c")])
+    rng = random.Random(5)
+    C = nx.DiGraph()
+    for u, v in [("b", "a"), ("c", "a"), ("d", "e"), ("f", "a"), ("e", "d"), ("a", "f")]:
+        C.add_edge(u, v, cost=rng.choice([0, 1, 2.5, 7, 0.125]), weight=99)
+    path = tmp_path / ("links.csv" if form == "csv" else "links.json" if form == "json" else "links.txt")
+    if form == "edgelist":
+        nx.write_edgelist(C, path)
+    elif form == "weighted":
+        path.write_text("".join(f"{u} {v} {d['cost']!r}\n" for u, v, d in C.edges(data=True)))  # u v cost
+    elif form == "csv":
+        path.write_text("source,target,cost\n" + "".join(f"{u},{v},{d['cost']}\n" for u, v, d in C.edges(data=True)))
+    else:
+        path.write_text(json.dumps(nx.node_link_data(C, edges="links")))
+    read = read_candidates(path, D, "cost")
+    assert dict(read.costs) == {(u, v): float(d["cost"]) for u, v, d in C.edges(data=True)}
+    assert read.weighted
+
+
 @pytest.mark.parametrize("name,text,cost,problem", [
     ("bad.txt", "a b c d\n", None, "expected 'u v'"),
     ("unknown.txt", "a z\n", None, "'z', which is not a node"),

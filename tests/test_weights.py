@@ -277,7 +277,7 @@ LIMITS = {
                             '<key id="w" for="edge" attr.name="weight" attr.type="long"/>'
                             '<graph edgedefault="directed"><node id="0"/><node id="1"/>'
                             f'<edge source="0" target="1"><data key="w">{big}</data></edge></graph></graphml>'),
-    "edgelist": lambda big: "0 1 {'weight': %s}\n" % big,
+    "edgelist": lambda big: "0 1 {'weight': " + big + "}\n",
 }
 
 

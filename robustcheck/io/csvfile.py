@@ -35,13 +35,13 @@ from ..errors import GraphInputError
 from ._common import Parsed, from_text_indices, text_number
 from ._scan import first_appearance, integer_tokens
 
-__all__ = ["read_csv", "ENDS"]
+__all__ = ["read_csv", "csv_rows", "ENDS"]
 
 #: The column names of the two ends of an edge (pandas/networkx's defaults).
 ENDS = ("source", "target")
 
 
-def _rows(path: str, text: str, delimiter: str) -> Iterator[tuple[int, list[str]]]:
+def csv_rows(path: str, text: str, delimiter: str) -> Iterator[tuple[int, list[str]]]:
     """(line number, stripped fields) of every non-blank row; errors name the line."""
     reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter, strict=True)
     try:
@@ -93,7 +93,7 @@ def read_csv(path: str, text: str, undirected: bool, delimiter: str | None = Non
     fast = _fast(text, delimiter, undirected)
     if fast is not None:
         return fast
-    rows = _rows(path, text, delimiter)
+    rows = csv_rows(path, text, delimiter)
     first = next(rows, None)
     if first is None:
         return Parsed([], [], not undirected)

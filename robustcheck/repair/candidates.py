@@ -6,14 +6,16 @@ three formats chosen by the extension:
 
 * **edge list** (any extension but ``.csv`` and ``.json``): a line ``u v``,
   ``u v cost`` or ``u v {'cost': 2, ...}`` (a data column as
-  ``nx.write_edgelist`` writes it, read by the graph reader's
+  ``nx.write_edgelist`` writes it), split by the graph reader's own line
+  reader, :func:`~robustcheck.io.edgelist.edge_lines` (its token checks, and
   :func:`~robustcheck.io.edgelist.data_column`: a literal, never evaluated);
   ``#`` starts a comment and so does a line starting with ``%``. With
   ``--cost ATTR`` a third column that is a number is the cost whatever
   ATTR's name, and a dict's ATTR is; without it they are ignored.
 * **CSV** (``.csv``): a header row naming the columns ``source`` and
   ``target`` (or ``u``/``v``, ``from``/``to``) and, with ``--cost ATTR``, the
-  column ``ATTR``.
+  column ``ATTR``; rows split by the graph reader's CSV rules
+  (:func:`~robustcheck.io.csvfile.csv_rows`).
 * **JSON** (``.json``): a list of arcs, or an object with the list under
   ``edges``, ``links`` or ``arcs`` (node-link JSON). An arc is an object
   ``{"source": u, "target": v, ATTR: cost}`` or an array ``[u, v]`` /
@@ -29,8 +31,6 @@ listed twice with different costs is an error. Every problem is one
 
 from __future__ import annotations
 
-import csv
-import io
 import os
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -69,40 +69,49 @@ def _number(path: str, where: str, value: Any, attribute: str) -> float:
 
 
 def _rows_edgelist(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
-    from ..io.edgelist import data_column
+    """The lines of an edge list, split by the graph reader's own line reader
+    (:func:`robustcheck.io.edgelist.edge_lines`: its comments, token checks and data columns)."""
+    from ..io.edgelist import edge_lines
 
-    weighted = attribute is not None
-    for number, raw in enumerate(text.splitlines(), start=1):
-        line = raw.split("#", 1)[0].strip()
-        if not line or line.startswith("%"):
-            continue
+    for number, ends, data in edge_lines(path, text):
         where = f"line {number}"
-        fields = line.split(None, 2)
-        if len(fields) == 3 and fields[2].startswith("{"):
-            data = data_column(path, number, fields[2])
-            if weighted and attribute not in data:
-                raise GraphInputError(path, f"{where}: a cost is asked for (--cost {attribute}), but the data "
-                                            f"column {fields[2]!r} has no {attribute!r}")
-            yield where, fields[0], fields[1], data[attribute] if attribute is not None else None
+        if len(ends) != 2:
+            raise GraphInputError(path, f"{where}: expected 'u v' or 'u v cost', got {len(ends)} tokens: "
+                                        f"{' '.join(ends)!r}")
+        if attribute is None:
+            yield where, ends[0], ends[1], None
             continue
-        tokens = line.split()
-        if len(tokens) not in (2, 3):
-            raise GraphInputError(path, f"{where}: expected 'u v' or 'u v cost', got {len(tokens)} tokens: {line!r}")
-        if weighted and len(tokens) != 3:
-            raise GraphInputError(path, f"{where}: a cost is asked for (--cost), but the line {line!r} has none "
+        if data is None:
+            raise GraphInputError(path, f"{where}: a cost is asked for (--cost), but the line has none "
                                         "(expected 'u v cost')")
-        yield where, tokens[0], tokens[1], tokens[2] if weighted else None
+        if attribute not in data:
+            bare = _bare_number(text, number)
+            if bare is None:
+                raise GraphInputError(path, f"{where}: a cost is asked for (--cost {attribute}), but the data "
+                                            f"column has no {attribute!r}")
+            yield where, ends[0], ends[1], bare
+            continue
+        yield where, ends[0], ends[1], data[attribute]
+
+
+def _bare_number(text: str, number: int) -> Any:
+    """The number of a third column that is one number (``u v 2.5``), not a dict: the cost whatever
+    --cost names; None for a dict."""
+    line = text.splitlines()[number - 1].split("#", 1)[0]
+    if "{" in line:
+        return None
+    return line.split()[2]
 
 
 def _rows_csv(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
-    reader = csv.reader(io.StringIO(text))
-    try:
-        header = next(reader)
-    except StopIteration:
-        raise GraphInputError(path, "is empty: a CSV candidates file needs a header row (source,target)") from None
-    except csv.Error as error:
-        raise GraphInputError(path, f"malformed CSV: {error}") from None
-    names = [h.strip() for h in header]
+    """The rows of a CSV file, split by the graph reader's CSV rules (:func:`robustcheck.io.csvfile.csv_rows`)."""
+    from ..io.csvfile import csv_rows
+
+    rows = csv_rows(path, text, ",")
+    first = next(rows, None)
+    if first is None:
+        raise GraphInputError(path, "is empty: a CSV candidates file needs a header row (source,target)")
+    names = first[1]
     lowered = [h.lower() for h in names]
     ends = next(((lowered.index(a), lowered.index(b)) for a, b in _ENDS if a in lowered and b in lowered), None)
     if ends is None:
@@ -113,17 +122,11 @@ def _rows_csv(path: str, text: str, attribute: str | None) -> Iterable[tuple[str
         if attribute not in names:
             raise GraphInputError(path, f"the CSV header {','.join(names)!r} has no cost column {attribute!r}")
         cost_column = names.index(attribute)
-    try:
-        for number, row in enumerate(reader, start=2):
-            if not row or all(not cell.strip() for cell in row):
-                continue
-            where = f"line {number}"
-            if len(row) != len(names):
-                raise GraphInputError(path, f"{where}: {len(row)} fields, but the header has {len(names)}")
-            yield (where, row[ends[0]].strip(), row[ends[1]].strip(),
-                   None if cost_column is None else row[cost_column].strip())
-    except csv.Error as error:
-        raise GraphInputError(path, f"malformed CSV: {error}") from None
+    for number, row in rows:
+        where = f"line {number}"
+        if len(row) != len(names):
+            raise GraphInputError(path, f"{where}: {len(row)} fields, but the header has {len(names)}")
+        yield where, row[ends[0]], row[ends[1]], None if cost_column is None else row[cost_column]
 
 
 def _rows_json(path: str, text: str, attribute: str | None) -> Iterable[tuple[str, Any, Any, Any]]:
