@@ -50,6 +50,7 @@ from robustcheck.engines.sat import pairs
 from robustcheck.engines.solvers import solve_sat
 from robustcheck.families import circulant, random_digraph
 from robustcheck.graph import Digraph
+from robustcheck.pairs import rs_value
 
 
 def shuffled(D: Digraph, seed: int) -> Digraph:
@@ -77,12 +78,8 @@ def graphs(seed: int, lo: int = 14, hi: int = 18) -> list[tuple[str, Digraph]]:
 
 def ok_pair(D: Digraph, r: int, s: int, S1: frozenset[int], S2: frozenset[int]) -> bool:
     """(S1, S2) is a counterexample to (r, s)-robustness."""
-    if not S1 or not S2 or S1 & S2:
-        return False
-    for S in (S1, S2):
-        if all(len(D.in_neighbors[i] - S) >= r for i in S):
-            return False
-    return pairs.rs_value(D, r, S1, S2) <= s - 1
+    value = rs_value(D, r, S1, S2)  # None: not a pair, or a side fully r-reachable (robustcheck.pairs)
+    return value is not None and value <= s - 1
 
 
 class SatVariant(pairs._Formula):

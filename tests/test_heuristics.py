@@ -1,4 +1,5 @@
-"""Heuristic pair searches and certificate shrinking (robustcheck/engines/heuristics.py).
+"""Heuristic pair searches (robustcheck/engines/heuristics.py), and the pair values and certificate
+shrinking they use (robustcheck/pairs.py).
 
 Every pair a heuristic returns is checked against the definitions
 (robustcheck/definitions.py); values are compared with a brute force over all
@@ -11,6 +12,7 @@ import pytest
 from conftest import random_cases, random_digraph, sweep
 
 from robustcheck import definitions as defs
+from robustcheck import pairs as P
 from robustcheck.api import decide, optimize
 from robustcheck.engines import heuristics as H
 from robustcheck.graph import Digraph
@@ -27,18 +29,18 @@ def test_pair_values_follow_the_definitions():
         D = random_digraph(n, p, seed)
         for w in all_pairs(n):
             S1, S2 = w["S1"], w["S2"]
-            v = H.r_value(D, S1, S2)
+            v = P.r_value(D, S1, S2)
             assert v == max(reach(D, S1), reach(D, S2))
             assert defs.is_robust_counterexample(D, v + 1, S1, S2) and not defs.is_robust_counterexample(D, v, S1, S2)
             for r in range(n + 2):
-                x = H.rs_value(D, r, S1, S2)
+                x = P.rs_value(D, r, S1, S2)
                 if x is None:
                     assert not any(defs.is_rs_counterexample(D, r, s, S1, S2) for s in range(1, n + 2))
                 else:
                     # refutes (r, x+1) and not (r, x): x is this pair's own bound on s*(r)
                     assert defs.is_rs_counterexample(D, r, x + 1, S1, S2)
                     assert x == 0 or not defs.is_rs_counterexample(D, r, x, S1, S2)
-            f = H.f_value(D, S1, S2)
+            f = P.f_value(D, S1, S2)
             refuted = [F for F in range(n) if defs.is_rs_counterexample(D, F + 1, F + 1, S1, S2)]
             assert f == (refuted[0] if refuted else None)
             # docs/definitions.md, *Anytime measurement*, 2: refuting (F+1, F+1) is upward closed.
@@ -54,7 +56,7 @@ def test_robust_core_refutes_r_plus_s_minus_one():
             for r in range(1, n + 1):
                 for s in range(1, n + 1):
                     if defs.is_rs_counterexample(D, r, s, w["S1"], w["S2"]):
-                        core = H.robust_core(D, r, w["S1"], w["S2"])
+                        core = P.robust_core(D, r, w["S1"], w["S2"])
                         assert core is not None
                         assert core[0].issubset(w["S1"]) and core[1].issubset(w["S2"])
                         assert defs.is_robust_counterexample(D, r + s - 1, *core)
@@ -87,10 +89,10 @@ def test_r_pairs_are_pairs_and_never_below_r(case):
     r = optimize(D, "r", engine="exhaustive").value
     pairs = H.r_pairs(D, seed=seed)
     assert pairs
-    values = [H.r_value(D, *pair) for pair in pairs]
+    values = [P.r_value(D, *pair) for pair in pairs]
     assert all(v is not None and v >= r for v in values)
     for S1, S2 in pairs:
-        assert defs.is_robust_counterexample(D, H.r_value(D, S1, S2) + 1, S1, S2)
+        assert defs.is_robust_counterexample(D, P.r_value(D, S1, S2) + 1, S1, S2)
     assert H.r_pairs(D, seed=seed) == pairs  # deterministic for a seed
 
 
@@ -101,7 +103,7 @@ def test_r_pairs_find_the_value_of_small_graphs():
     for n, p, seed in random_cases(20, 12, seed=2, n_min=6):
         D = random_digraph(n, p, seed)
         r = optimize(D, "r", engine="exhaustive").value
-        best = min(H.r_value(D, *pair) for pair in H.r_pairs(D))
+        best = min(P.r_value(D, *pair) for pair in H.r_pairs(D))
         hits += best == r
         total += 1
     assert hits >= 0.8 * total
@@ -116,7 +118,7 @@ def test_rs_pairs_are_in_p_r_and_never_below_s_star():
         s = optimize(D, "s", engine="exhaustive", r=r).value
         starts = H.r_pairs(D)
         for S1, S2 in H.rs_pairs(D, r, starts):
-            x = H.rs_value(D, r, S1, S2)
+            x = P.rs_value(D, r, S1, S2)
             assert x is not None and x >= s
             assert defs.is_rs_counterexample(D, r, x + 1, S1, S2)
 
@@ -128,12 +130,12 @@ def test_shrunk_pairs_recheck_and_are_no_larger(case):
     D = random_digraph(n, p, seed)
     everyone = frozenset(range(n))
     for w in list(all_pairs(n))[:: max(1, 3**n // 300)]:
-        for prop in (RRobust(r=H.r_value(D, w["S1"], w["S2"]) + 1),
+        for prop in (RRobust(r=P.r_value(D, w["S1"], w["S2"]) + 1),
                      *(RSRobust(r=r, s=s) for r in (1, 2, 3) for s in (1, 2, 4))):
             if not prop.is_counterexample(D, w):
-                assert H.shrink_pair(D, prop, w["S1"], w["S2"]) == (w["S1"], w["S2"])
+                assert P.shrink_pair(D, prop, w["S1"], w["S2"]) == (w["S1"], w["S2"])
                 continue
-            S1, S2 = H.shrink_pair(D, prop, w["S1"], w["S2"])
+            S1, S2 = P.shrink_pair(D, prop, w["S1"], w["S2"])
             assert prop.is_counterexample(D, {"S1": S1, "S2": S2})
             assert S1.issubset(w["S1"]) and S2.issubset(w["S2"]) and (S1 | S2).issubset(everyone)
             assert len(S1) + len(S2) <= len(w["S1"]) + len(w["S2"])
@@ -150,7 +152,7 @@ def test_shrinking_finds_the_small_closed_group():
     S1, S2 = frozenset({14}), frozenset(range(14))
     prop = RRobust(r=2)
     assert prop.is_counterexample(D, {"S1": S1, "S2": S2})
-    T1, T2 = H.shrink_pair(D, prop, S1, S2)
+    T1, T2 = P.shrink_pair(D, prop, S1, S2)
     assert T1 == S1 and T2.issubset(range(4)) and len(T2) == 3  # the least: 3 nodes of the K_4
     assert prop.is_counterexample(D, {"S1": T1, "S2": T2})
 

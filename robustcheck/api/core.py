@@ -11,7 +11,7 @@ module imports no engine or solver code). A certificate that does not check
 is an :class:`~robustcheck.errors.InternalError`, never a result.
 
 Small certificates: a pair counterexample (r-robust, rs-robust) is shrunk
-before it is returned, by :func:`robustcheck.engines.heuristics.shrink_pair`
+before it is returned, by :func:`robustcheck.pairs.shrink_pair`
 (nodes removed while the pair stays a counterexample at the same level, the
 smaller |S1| + |S2| preferred), and re-checked again after shrinking. The
 verdict never changes; only the certificate gets smaller, so a report shows
@@ -28,9 +28,9 @@ from dataclasses import replace
 from typing import Any
 
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
-from ..engines.heuristics import shrink_pair
 from ..errors import EngineUnavailable, InternalError, InvalidParameter
 from ..graph import Digraph, as_digraph
+from ..pairs import shrink_pair
 from ..properties import PairProperty, Property, Quantity, RRobust, make_property, quantity
 from ..result import Bound, Measurement, Result, Verdict
 

@@ -7,24 +7,13 @@ property's own checks (:mod:`robustcheck.definitions`), as
 :mod:`robustcheck.api` does. A heuristic that returns a poor pair costs a
 weaker bound, never a wrong one.
 
-Pair values (docs/definitions.md, *Reachability and robustness* and *Facts*)
----------------------------------------------------------------------------
-With reach(S) = max_{i∈S} |V_i ∖ S|:
-
-* :func:`r_value`: max(reach(S1), reach(S2)). The pair refutes r-robustness
-  for every r above it, so r(D) <= r_value.
-* :func:`rs_value`: for a fixed r, |X_S1^r| + |X_S2^r| when neither set is
-  fully r-reachable (the pair is in P_r), else None. The pair then refutes
-  (r, s)-robustness for every s above it, so s*(r) <= rs_value
-  (*(r,s) versus r*, 3).
-* :func:`f_value`: the least F >= 0 for which the pair refutes
-  (F+1, F+1)-robustness (None if there is none with F <= n-1), so
-  F_total <= f_value - 1. A pair that refutes (F+1, F+1) also refutes
-  (F+2, F+2): X^{F+2} ⊆ X^{F+1}, so (a) and (b) still fail and the sum
-  does not grow while the bound F+2 does.
-* :func:`robust_core`: from a counterexample to (r, s)-robustness, the pair
-  T_k = S_k ∖ X_{S_k}^r, a counterexample to (r+s-1)-robustness: the
-  construction in the proof of *(r,s) versus r*, 2.
+Pair values and shrinking
+-------------------------
+The values of a pair (r_value, rs_value, f_value, PairCounts, robust_core),
+the fast counterexample test and :func:`shrink_pair` live in
+:mod:`robustcheck.pairs`, with the dense arrays (:func:`robustcheck.pairs.arrays`)
+the searches below work on. This module keeps only the searches; it
+re-exports those names for :mod:`robustcheck.api.measurement`.
 
 The r(D) search
 ---------------
@@ -56,166 +45,46 @@ maximal extensions (docs/definitions.md, *Symmetry constraints*, 3: adding
 an outside node with fewer than r in-neighbours outside S_k to S_k keeps a
 counterexample and can only shrink X).
 
-Shrinking
----------
-:func:`shrink_pair` removes nodes while the pair stays a counterexample at
-the same level, and returns the smallest |S1| + |S2| among the candidates it
-tried. For r-robustness each side is shrunk alone (reach(S_k) depends on S_k
-only): by greedy removal, and by growing a set from a seed inside S_k,
-adding in-neighbours of the members that still reach, then greedy removal.
-For (r, s)-robustness, greedy removal under the shared budget
-|X_S1^r| + |X_S2^r| <= s - 1, in both side orders.
-
 All searches are deterministic for a given seed, bounded by an iteration
 count, and stop early when their deadline passes. They hold an n × n matrix,
-so above :data:`MAX_NODES` nodes they do nothing.
+so above :data:`~robustcheck.pairs.MAX_NODES` nodes they do nothing.
 """
 
 from __future__ import annotations
 
 import random
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
 from ..graph import Digraph
-from ..properties import Property, RRobust, RSRobust
+
+# Re-exported: robustcheck.api.measurement takes the pair values and shrink_pair from here.
+from ..pairs import (  # noqa: F401
+    MAX_NODES,
+    Arrays,
+    Pair,
+    PairCounts,
+    as_set,
+    f_value,
+    r_value,
+    robust_core,
+    rs_value,
+    shrink_pair,
+    toggle_stats,
+    valid_pair,
+)
+from ..pairs import arrays as _arrays
 from .base import Deadline
 
-__all__ = ["Pair", "PairCounts", "r_value", "rs_value", "f_value", "robust_core", "min_reach_subset",
-           "r_pairs", "rs_pairs", "shrink_pair"]
-
-Pair = tuple[frozenset[int], frozenset[int]]
+__all__ = ["min_reach_subset", "r_pairs", "rs_pairs"]
 
 _NEVER = Deadline(None)
-
-#: The searches and the shrinking hold an n x n matrix and take O(n^2) to O(n^3) steps:
-#: above this many nodes they return nothing (searches) or the pair unchanged (shrinking).
-MAX_NODES = 2000
-
-
-# -- arrays -------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class _Arrays:
-    """M[i, j] = 1 iff j -> i (j ∈ V_i); deg[i] = d_i."""
-
-    M: np.ndarray
-    deg: np.ndarray
-
-    @property
-    def n(self) -> int:
-        return int(self.deg.shape[0])
-
-    def mask(self, nodes: Iterable[int]) -> np.ndarray:
-        m = np.zeros(self.n, dtype=bool)
-        m[list(nodes)] = True
-        return m
-
-    def outside(self, members: np.ndarray) -> np.ndarray:
-        """|V_i ∖ S| for every node i (members of S or not)."""
-        return self.deg - self.M @ members.astype(np.int32)
-
-
-@lru_cache(maxsize=8)
-def _arrays_cached(D: Digraph) -> _Arrays:
-    n = D.n
-    M = np.zeros((n, n), dtype=np.int32)
-    start, sources = D.in_csr
-    rows = np.repeat(np.arange(n), np.diff(start))
-    M[rows, sources] = 1
-    M.flags.writeable = False
-    deg = M.sum(axis=1).astype(np.int32)
-    deg.flags.writeable = False
-    return _Arrays(M, deg)
-
-
-def _arrays(D: Digraph) -> _Arrays:
-    return _arrays_cached(D)
-
-
-def _as_set(mask: np.ndarray) -> frozenset[int]:
-    return frozenset(int(i) for i in np.flatnonzero(mask))
-
-
-# -- values of a pair ------------------------------------------------------------
-
-def _valid(D: Digraph, S1: frozenset[int], S2: frozenset[int]) -> bool:
-    return bool(S1) and bool(S2) and not (S1 & S2) and all(0 <= i < D.n for i in S1 | S2)
-
-
-@dataclass(frozen=True)
-class PairCounts:
-    """The outside counts |V_i ∖ S_k| of the members of each side of a pair, sorted.
-
-    Every value of the pair follows from them (module docstring).
-    """
-
-    first: tuple[int, ...]
-    second: tuple[int, ...]
-
-    @classmethod
-    def of(cls, D: Digraph, S1: Iterable[int], S2: Iterable[int]) -> PairCounts | None:
-        s1, s2 = frozenset(S1), frozenset(S2)
-        if not _valid(D, s1, s2):
-            return None
-        count = lambda S: tuple(sorted(len(D.in_neighbors[i] - S) for i in S))
-        return cls(count(s1), count(s2))
-
-    def r_value(self) -> int:
-        return max(self.first[-1], self.second[-1])
-
-    def rs_value(self, r: int) -> int | None:
-        if self.first[0] >= r or self.second[0] >= r:
-            return None  # a side is fully r-reachable: (a) or (b) holds
-        return sum(1 for side in (self.first, self.second) for c in side if c >= r)
-
-    def f_value(self, n: int) -> int | None:
-        for F in range(max(self.first[0], self.second[0]), n):
-            x = self.rs_value(F + 1)
-            if x is not None and x <= F:
-                return F
-        return None
-
-
-def r_value(D: Digraph, S1: Iterable[int], S2: Iterable[int]) -> int | None:
-    """max(reach(S1), reach(S2)), or None when (S1, S2) is not a pair."""
-    counts = PairCounts.of(D, S1, S2)
-    return None if counts is None else counts.r_value()
-
-
-def rs_value(D: Digraph, r: int, S1: Iterable[int], S2: Iterable[int]) -> int | None:
-    """|X_S1^r| + |X_S2^r| when (S1, S2) is a pair in P_r (neither set fully r-reachable), else None."""
-    counts = PairCounts.of(D, S1, S2)
-    return None if counts is None else counts.rs_value(r)
-
-
-def f_value(D: Digraph, S1: Iterable[int], S2: Iterable[int]) -> int | None:
-    """The least F in 0..n-1 for which (S1, S2) refutes (F+1, F+1)-robustness, or None.
-
-    The search starts at F = max over the sides of their least outside count:
-    below it a side is fully (F+1)-reachable.
-    """
-    counts = PairCounts.of(D, S1, S2)
-    return None if counts is None else counts.f_value(D.n)
-
-
-def robust_core(D: Digraph, r: int, S1: Iterable[int], S2: Iterable[int]) -> Pair | None:
-    """(S1 ∖ X_S1^r, S2 ∖ X_S2^r): for a counterexample to (r, s)-robustness, one to (r+s-1)-robustness.
-
-    docs/definitions.md, *(r,s) versus r*, 2 (the proof's construction). None
-    when a side would be empty (the pair is not in P_r).
-    """
-    s1, s2 = frozenset(S1), frozenset(S2)
-    T = tuple(frozenset(i for i in S if len(D.in_neighbors[i] - S) < r) for S in (s1, s2))
-    return (T[0], T[1]) if T[0] and T[1] else None
 
 
 # -- r(D): bipartitions and the max-greedy peel ----------------------------------------
 
-def _min_reach(a: _Arrays, members: np.ndarray) -> tuple[float, int, np.ndarray | None]:
+def _min_reach(a: Arrays, members: np.ndarray) -> tuple[float, int, np.ndarray | None]:
     """(g, ties, C): g = min over nonempty C ⊆ members of reach(C), by the max-greedy peel.
 
     ``ties`` is the number of nodes of C attaining reach(C) (a tie-break for
@@ -246,13 +115,13 @@ def min_reach_subset(D: Digraph, nodes: Iterable[int]) -> tuple[int, frozenset[i
     g, _, C = _min_reach(a, a.mask(nodes))
     if C is None:
         return None
-    return int(g), _as_set(C)
+    return int(g), as_set(C)
 
 
 _BIG = 1 << 20
 
 
-def _peel_batch(a: _Arrays, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _peel_batch(a: Arrays, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_min_reach` for every row of K at once: (g, ties) per row (g >= _BIG for an empty row)."""
     m = K.shape[0]
     rows = np.arange(m)
@@ -281,7 +150,7 @@ def _scores(gA: np.ndarray, tA: np.ndarray, gB: np.ndarray, tB: np.ndarray) -> n
     return np.stack([top, ties, np.minimum(gA, gB)], axis=1)
 
 
-def _split_score(a: _Arrays, side: np.ndarray) -> tuple[tuple[float, int, float], Pair | None]:
+def _split_score(a: Arrays, side: np.ndarray) -> tuple[tuple[float, int, float], Pair | None]:
     """Score of the bipartition (side, ~side): (max(gA, gB), ties at the max, min(gA, gB)), and its pair."""
     gA, tA, CA = _min_reach(a, side)
     gB, tB, CB = _min_reach(a, ~side)
@@ -289,10 +158,10 @@ def _split_score(a: _Arrays, side: np.ndarray) -> tuple[tuple[float, int, float]
         return (float("inf"), 0, float("inf")), None
     top = max(gA, gB)
     ties = (tA if gA == top else 0) + (tB if gB == top else 0)
-    return (top, ties, min(gA, gB)), (_as_set(CA), _as_set(CB))
+    return (top, ties, min(gA, gB)), (as_set(CA), as_set(CB))
 
 
-def _flip_scores(a: _Arrays, side: np.ndarray) -> np.ndarray:
+def _flip_scores(a: Arrays, side: np.ndarray) -> np.ndarray:
     """The score of every bipartition one node move away from (side, ~side), as rows (inf-like if a side empties)."""
     n = a.n
     flipped = np.broadcast_to(side[None, :], (n, n)).copy()
@@ -302,7 +171,7 @@ def _flip_scores(a: _Arrays, side: np.ndarray) -> np.ndarray:
     return _scores(gA, tA, gB, tB)
 
 
-def _fiedler_order(a: _Arrays) -> list[int]:
+def _fiedler_order(a: Arrays) -> list[int]:
     """Nodes sorted along a Fiedler vector of the symmetrised graph's Laplacian."""
     W = ((a.M + a.M.T) > 0).astype(float)
     L = np.diag(W.sum(axis=1)) - W
@@ -311,7 +180,7 @@ def _fiedler_order(a: _Arrays) -> list[int]:
     return [int(i) for i in np.argsort(column, kind="stable")]
 
 
-def _best_prefix_split(a: _Arrays, order: Sequence[int], deadline: Deadline) -> np.ndarray:
+def _best_prefix_split(a: Arrays, order: Sequence[int], deadline: Deadline) -> np.ndarray:
     best_side, best = None, None
     for k in range(1, a.n):
         side = a.mask(order[:k])
@@ -324,7 +193,7 @@ def _best_prefix_split(a: _Arrays, order: Sequence[int], deadline: Deadline) -> 
     return best_side
 
 
-def _tabu(a: _Arrays, side: np.ndarray, rng: random.Random, deadline: Deadline, iterations: int,
+def _tabu(a: Arrays, side: np.ndarray, rng: random.Random, deadline: Deadline, iterations: int,
           found: list[Pair]) -> None:
     """Tabu search over single-node moves between the two sides; every improvement is appended to ``found``."""
     n = a.n
@@ -359,7 +228,7 @@ def _tabu(a: _Arrays, side: np.ndarray, rng: random.Random, deadline: Deadline, 
             stale += 1
 
 
-def _conflicts(a: _Arrays, colour: np.ndarray, target: int, rng: random.Random, deadline: Deadline,
+def _conflicts(a: Arrays, colour: np.ndarray, target: int, rng: random.Random, deadline: Deadline,
                iterations: int, found: list[Pair]) -> int:
     """Min-conflicts tabu search over colourings (0 outside, 1 in S1, 2 in S2) for a pair of value <= target.
 
@@ -383,7 +252,7 @@ def _conflicts(a: _Arrays, colour: np.ndarray, target: int, rng: random.Random, 
         excess = [np.maximum(0, out - target) for out in outs]
         energy = int(sum((m * e).sum() for m, e in zip(members, excess)))
         if energy == 0:
-            found.append((_as_set(members[0]), _as_set(members[1])))
+            found.append((as_set(members[0]), as_set(members[1])))
             target -= 1
             continue
         leave, join = [], []
@@ -468,27 +337,14 @@ def r_pairs(D: Digraph, deadline: Deadline | None = None, *, seed: int = 0, rest
 
 # -- s*(r): a descent over pairs in P_r ------------------------------------------------------
 
-def _toggle_stats(a: _Arrays, r: int, members: np.ndarray, out: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For every node j, the set S △ {j}: (|X^r|, whether some member is stuck below r, its size)."""
-    n = a.n
-    sign = np.where(members, 1, -1).astype(np.int32)  # removing j raises its out-neighbours' counts
-    new_out = out[:, None] + a.M * sign[None, :]
-    member = np.broadcast_to(members[:, None], (n, n)).copy()
-    member[np.arange(n), np.arange(n)] = ~members
-    X = member & (new_out >= r)
-    stuck = member & (new_out < r)
-    size = int(members.sum()) - sign
-    return X.sum(axis=0), stuck.any(axis=0), size
-
-
-def _rs_state(a: _Arrays, r: int, members: np.ndarray) -> tuple[np.ndarray, int, bool]:
+def _rs_state(a: Arrays, r: int, members: np.ndarray) -> tuple[np.ndarray, int, bool]:
     out = a.outside(members)
     x = int((members & (out >= r)).sum())
     stuck = bool((members & (out < r)).any())
     return out, x, stuck
 
 
-def _extend(a: _Arrays, r: int, s1: np.ndarray, s2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _extend(a: Arrays, r: int, s1: np.ndarray, s2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Add outside nodes with fewer than r in-neighbours outside S_k to S_k, until none is left (*Maximality*)."""
     s1, s2 = s1.copy(), s2.copy()
     changed = True
@@ -505,7 +361,7 @@ def _extend(a: _Arrays, r: int, s1: np.ndarray, s2: np.ndarray) -> tuple[np.ndar
     return s1, s2
 
 
-def _rs_descent(a: _Arrays, r: int, s1: np.ndarray, s2: np.ndarray, rng: random.Random, deadline: Deadline,
+def _rs_descent(a: Arrays, r: int, s1: np.ndarray, s2: np.ndarray, rng: random.Random, deadline: Deadline,
                 iterations: int) -> tuple[int, np.ndarray, np.ndarray] | None:
     """Lower |X_S1^r| + |X_S2^r| by single-node moves that keep both sets stuck (not fully r-reachable)."""
     sets = [s1.copy(), s2.copy()]
@@ -517,7 +373,7 @@ def _rs_descent(a: _Arrays, r: int, s1: np.ndarray, s2: np.ndarray, rng: random.
     for _ in range(iterations):
         if deadline.expired() or best[0] == 0 or stale > 8:
             break
-        stats = [_toggle_stats(a, r, sets[k], states[k][0]) for k in (0, 1)]
+        stats = [toggle_stats(a, r, sets[k], states[k][0]) for k in (0, 1)]
         x = [states[0][1], states[1][1]]
         moves: list[tuple[int, float, int, int]] = []
         colour = np.where(sets[0], 1, np.where(sets[1], 2, 0))
@@ -566,138 +422,16 @@ def rs_pairs(D: Digraph, r: int, starts: Iterable[Pair], deadline: Deadline | No
     for S1, S2 in list(starts)[:max_starts]:
         if deadline.expired() and found:
             break
-        if not _valid(D, S1, S2):
+        if not valid_pair(D, S1, S2):
             continue
         m1, m2 = _extend(a, r, a.mask(S1), a.mask(S2))
         for start in ((a.mask(S1), a.mask(S2)), (m1, m2)):
-            key = (_as_set(start[0]), _as_set(start[1]))
+            key = (as_set(start[0]), as_set(start[1]))
             if key in seen:
                 continue
             seen.add(key)
             result = _rs_descent(a, r, start[0], start[1], rng, deadline, iterations)
             if result is not None:
-                found.append((result[0], (_as_set(result[1]), _as_set(result[2]))))
+                found.append((result[0], (as_set(result[1]), as_set(result[2]))))
     found.sort(key=lambda item: (-item[0], len(item[1][0]) + len(item[1][1])))
     return [pair for _, pair in found]
-
-
-# -- shrinking certificates --------------------------------------------------------------------
-
-def _shrink_reach(a: _Arrays, S: np.ndarray, limit: int, deadline: Deadline | None = None) -> np.ndarray:
-    """Greedy removal keeping every member at most ``limit`` in-neighbours outside S (each step keeps
-    that, so the set reached when the deadline passes is one too)."""
-    S = S.copy()
-    while int(S.sum()) > 1 and not (deadline is not None and deadline.expired()):
-        out = a.outside(S)
-        members = np.flatnonzero(S)
-        # Removing j adds M[i, j] to the count of every other member i.
-        rise = out[members][:, None] + a.M[np.ix_(members, members)]
-        np.fill_diagonal(rise, -1)
-        ok = (rise <= limit).all(axis=0)
-        if not ok.any():
-            break
-        damage = a.M[np.ix_(members, members)].sum(axis=0)  # members that would lose an inside in-neighbour
-        candidates = np.flatnonzero(ok)
-        pick = candidates[np.lexsort((-out[members][candidates], damage[candidates]))[0]]
-        S[members[pick]] = False
-    return S
-
-
-def _grow(a: _Arrays, seed: int, allowed: np.ndarray, limit: int,
-          deadline: Deadline | None = None) -> np.ndarray | None:
-    """A set ⊆ allowed containing ``seed`` whose members have at most ``limit`` outside in-neighbours
-    (None when there is none, or the deadline passed first)."""
-    G = a.mask([seed])
-    while True:
-        if deadline is not None and deadline.expired():
-            return None
-        out = a.outside(G)
-        deficient = G & (out > limit)
-        if not deficient.any():
-            return G
-        candidates = allowed & ~G
-        if not candidates.any():
-            return None
-        helps = a.M[deficient][:, candidates].sum(axis=0)
-        inside = (a.M[candidates][:, G]).sum(axis=1)
-        cand = np.flatnonzero(candidates)
-        order = np.lexsort((cand, -inside, -helps))
-        if helps[order[0]] == 0:
-            return None
-        G[cand[order[0]]] = True
-
-
-def _smallest_unreachable(a: _Arrays, S: np.ndarray, limit: int, seeds: int = 12,
-                          deadline: Deadline | None = None) -> np.ndarray:
-    """A small nonempty subset of S whose members all have at most ``limit`` in-neighbours outside it."""
-    best = _shrink_reach(a, S, limit, deadline)
-    members = np.flatnonzero(S)
-    for u in members[np.argsort(a.deg[members], kind="stable")][:seeds]:
-        if int(best.sum()) == 1 or (deadline is not None and deadline.expired()):
-            break
-        grown = _grow(a, int(u), S, limit, deadline)
-        if grown is None:
-            continue
-        grown = _shrink_reach(a, grown, limit, deadline)
-        if int(grown.sum()) < int(best.sum()):
-            best = grown
-    return best
-
-
-def _shrink_rs(a: _Arrays, r: int, s: int, sets: list[np.ndarray], first: int,
-               deadline: Deadline | None = None) -> list[np.ndarray]:
-    """Greedy removal keeping both sets stuck and |X_S1^r| + |X_S2^r| <= s - 1, side ``first`` first
-    (each step keeps that, so the sets reached when the deadline passes are a counterexample too)."""
-    sets = [S.copy() for S in sets]
-    for k in (first, 1 - first):
-        while int(sets[k].sum()) > 1 and not (deadline is not None and deadline.expired()):
-            out_other = a.outside(sets[1 - k])
-            x_other = int((sets[1 - k] & (out_other >= r)).sum())
-            out = a.outside(sets[k])
-            xs, stuck, _ = _toggle_stats(a, r, sets[k], out)
-            members = np.flatnonzero(sets[k])
-            ok = stuck[members] & (xs[members] + x_other <= s - 1)
-            if not ok.any():
-                break
-            candidates = np.flatnonzero(ok)
-            damage = a.M[np.ix_(members, members)].sum(axis=0)
-            pick = candidates[np.lexsort((damage[candidates], xs[members][candidates]))[0]]
-            sets[k][members[pick]] = False
-    return sets
-
-
-def shrink_pair(D: Digraph, prop: Property, S1: Iterable[int], S2: Iterable[int],
-                deadline: Deadline | None = None) -> Pair:
-    """A counterexample to ``prop`` inside (S1, S2), with |S1| + |S2| no larger (smaller where it can).
-
-    Every step checks ``deadline``: when it passes, the smallest pair found
-    so far comes back (at worst (S1, S2) itself), and an expired deadline
-    skips the shrinking.
-
-    ``prop`` is :class:`~robustcheck.properties.RRobust` or
-    :class:`~robustcheck.properties.RSRobust` and (S1, S2) a counterexample
-    to it; for any other property, or a pair that is not a counterexample,
-    the pair comes back unchanged. The result is a counterexample at the
-    same level (the caller re-checks it).
-    """
-    s1, s2 = frozenset(S1), frozenset(S2)
-    if not isinstance(prop, (RRobust, RSRobust)) or D.n > MAX_NODES or (deadline is not None and deadline.expired()) \
-            or not prop.is_counterexample(D, {"S1": s1, "S2": s2}):
-        return s1, s2
-    a = _arrays(D)
-    m1, m2 = a.mask(s1), a.mask(s2)
-    if isinstance(prop, RRobust):
-        new = (_as_set(_smallest_unreachable(a, m1, prop.r - 1, deadline=deadline)),
-               _as_set(_smallest_unreachable(a, m2, prop.r - 1, deadline=deadline)))
-        candidates = [new]
-    else:
-        candidates = []
-        for first in (0, 1):
-            t1, t2 = _shrink_rs(a, prop.r, prop.s, [m1, m2], first, deadline)
-            candidates.append((_as_set(t1), _as_set(t2)))
-    best = (s1, s2)
-    for pair in candidates:
-        if len(pair[0]) + len(pair[1]) < len(best[0]) + len(best[1]) and \
-                prop.is_counterexample(D, {"S1": pair[0], "S2": pair[1]}):
-            best = pair
-    return best

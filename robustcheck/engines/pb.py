@@ -86,6 +86,7 @@ import time
 from typing import Any
 
 from ..graph import Digraph
+from ..pairs import known, r_value, rs_value
 from ..properties import RRobust, RSRobust
 from . import cubes, define_engine
 from .base import Deadline, Extremum, Parallel, Search, Status
@@ -100,7 +101,7 @@ from .pb_model import (
     RSModel,
     uses_cubes,
 )
-from .sat.pairs import cheap_pairs, pair_value, rs_value
+from .sat.pairs import cheap_pairs
 
 __all__ = ["ENGINE", "Options", "DEFAULTS", "PairModel", "RSModel", "decide_r_robust", "decide_rs_robust",
            "decide_level", "finish_level", "robustness", "s_star", "uses_cubes", "CUBE_DENSITY", "CUBE_MIN_NODES", "PROBE_S"]
@@ -179,8 +180,8 @@ def robustness(D: Digraph, deadline: Deadline, *, opts: Options = DEFAULTS, star
     if D.n == 1:
         return Extremum(1, 1, None, {})
     pairs = cheap_pairs(D) + ([start] if start is not None else [])
-    best = min(pairs, key=lambda p: pair_value(D, *p))
-    upper, lower = pair_value(D, *best), 0
+    best = min(pairs, key=lambda p: known(r_value(D, *p)))
+    upper, lower = known(r_value(D, *best)), 0
     calls, last = 0, {}
     while lower < upper:
         calls += 1
@@ -196,7 +197,7 @@ def robustness(D: Digraph, deadline: Deadline, *, opts: Options = DEFAULTS, star
         else:
             assert search.witness is not None
             pair = (frozenset(search.witness["S1"]), frozenset(search.witness["S2"]))
-            value = pair_value(D, *pair)
+            value = known(r_value(D, *pair))
             if value >= upper:
                 raise AssertionError("the pb model returned a pair above its level: an encoding bug")
             best, upper = pair, value
@@ -240,7 +241,7 @@ def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, opts: Opti
             lower = upper
         else:
             assert pair is not None
-            value = rs_value(D, r, *pair)
+            value = known(rs_value(D, r, *pair))
             if best is not None and value >= upper:
                 raise AssertionError("the pb model returned a pair above its bound: an encoding bug")
             best, upper = pair, value

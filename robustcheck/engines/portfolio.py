@@ -71,6 +71,7 @@ from typing import Any
 from ..errors import EngineUnavailable, InternalError
 from ..executor import interrupts_blocked, start_child
 from ..graph import Digraph
+from ..pairs import known, r_value, rs_value
 from ..properties import RRobust, RSRobust
 from ..theorems import recognise_circulant
 from . import define_engine, heuristics, linear
@@ -364,17 +365,17 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
     """r(D): a local search or cheap pairs for the first upper bound, then one question per level."""
     if D.n == 1:
         return Extremum(1, 1, None, {}, engine="portfolio")
-    best = min(sat_pairs.cheap_pairs(D), key=lambda p: sat_pairs.pair_value(D, *p))
-    upper, lower = sat_pairs.pair_value(D, *best), 0
+    best = min(sat_pairs.cheap_pairs(D), key=lambda p: known(r_value(D, *p)))
+    upper, lower = known(r_value(D, *best)), 0
     stats: dict[str, Any] = {"start": upper}
     if _worth_searching(D):
         began = time.perf_counter()
         for found in heuristics.r_pairs(D, Deadline(min(SEARCH_S, deadline.remaining() or SEARCH_S))):
-            if sat_pairs.pair_value(D, *found) < upper:
-                best, upper = found, sat_pairs.pair_value(D, *found)
+            if known(r_value(D, *found)) < upper:
+                best, upper = found, known(r_value(D, *found))
         stats["local_search"] = {"value": upper, "seconds": round(time.perf_counter() - began, 3)}
     lower, upper, last, levels = _descend(lambda bound: _decide_level(D, bound - 1, deadline, parallel),
-                                          lambda pair: sat_pairs.pair_value(D, *pair), deadline, lower, upper)
+                                          lambda pair: known(r_value(D, *pair)), deadline, lower, upper)
     best = last or best
     return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, {**stats, "levels": levels},
                     engine=_label(levels, lower == upper))
@@ -413,7 +414,7 @@ def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: 
     # A counterexample to (r, bound)-robustness has |X1| + |X2| <= bound - 1; with bound = n that is
     # any pair failing (a) and (b), and with bound = 1 it is a counterexample to r-robustness.
     lower, upper, best, levels = _descend(lambda bound: _decide_rs(D, r, bound, deadline, parallel),
-                                          lambda pair: sat_pairs.rs_value(D, r, *pair), deadline, lower, n)
+                                          lambda pair: known(rs_value(D, r, *pair)), deadline, lower, n)
     witness = {"S1": best[0], "S2": best[1]} if best is not None else None
     return Extremum(min(lower, upper), upper, witness, {"levels": levels}, engine=_label(levels, lower >= upper))
 

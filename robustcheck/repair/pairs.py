@@ -104,14 +104,17 @@ from collections.abc import Iterable
 from typing import Any
 
 from ..api import decide
+from ..definitions import outside_in_degree
 from ..engines.base import Deadline
 from ..errors import InternalError
+from ..graph import Digraph
+from ..pairs import refutes, shrink_pair
 from ..properties import PairProperty, RRobust, RSRobust
 from .master import Master, MasterLoop, make_master
 from .outcome import Outcome
 from .problem import Arc, Problem, with_arcs
 
-__all__ = ["repair_pairs", "PairOracle", "oracle_engine", "grow_pair", "shrink_pair"]
+__all__ = ["repair_pairs", "PairOracle", "oracle_engine", "grow_pair"]
 
 Pair = tuple[frozenset[int], frozenset[int]]
 
@@ -150,26 +153,10 @@ class PairOracle:
         return D.indices(result.certificate["S1"]), D.indices(result.certificate["S2"])
 
 
-def _outside(in_sets: tuple[frozenset[int], ...], i: int, S: frozenset[int]) -> int:
-    return len(in_sets[i] - S)
-
-
-def _is_counterexample(in_sets: tuple[frozenset[int], ...], prop: PairProperty, S1: frozenset[int],
-                       S2: frozenset[int]) -> bool:
-    """The definition on the in-neighbour sets of D + A_t (a fast local test; cuts are re-checked by
-    the property type at the end)."""
-    r = prop.r  # type: ignore[attr-defined]
-    X1 = sum(1 for i in S1 if _outside(in_sets, i, S1) >= r)
-    X2 = sum(1 for i in S2 if _outside(in_sets, i, S2) >= r)
-    if isinstance(prop, RSRobust):
-        return len(S1) > X1 and len(S2) > X2 and prop.s > X1 + X2
-    return X1 == 0 and X2 == 0
-
-
-def grow_pair(in_sets: tuple[frozenset[int], ...], prop: PairProperty, S1: frozenset[int], S2: frozenset[int],
-              first: int = 1) -> Pair:
-    """Add outside nodes to the sets (``first``'s set first) while the pair stays a counterexample."""
-    n = len(in_sets)
+def grow_pair(G: Digraph, prop: PairProperty, S1: frozenset[int], S2: frozenset[int], first: int = 1) -> Pair:
+    """Add outside nodes to the sets (``first``'s set first) while the pair stays a counterexample of G
+    (:func:`robustcheck.pairs.refutes`)."""
+    n = G.n
     sets = [set(S1), set(S2)]
     for k in ((1, 0) if first == 1 else (0, 1)):
         changed = True
@@ -180,25 +167,10 @@ def grow_pair(in_sets: tuple[frozenset[int], ...], prop: PairProperty, S1: froze
                     continue
                 trial = [frozenset(sets[0]), frozenset(sets[1])]
                 trial[k] = trial[k] | {v}
-                if _is_counterexample(in_sets, prop, trial[0], trial[1]):
+                if refutes(G, prop, trial[0], trial[1]):
                     sets[k].add(v)
                     changed = True
     return frozenset(sets[0]), frozenset(sets[1])
-
-
-def shrink_pair(in_sets: tuple[frozenset[int], ...], prop: PairProperty, S1: frozenset[int],
-                S2: frozenset[int]) -> Pair:
-    """Drop members (one pass per set) while the pair stays a counterexample."""
-    sets = [frozenset(S1), frozenset(S2)]
-    for k in (0, 1):
-        for v in sorted(sets[k]):
-            if len(sets[k]) == 1:
-                break
-            trial = list(sets)
-            trial[k] = sets[k] - {v}
-            if _is_counterexample(in_sets, prop, trial[0], trial[1]):
-                sets = trial
-    return sets[0], sets[1]
 
 
 def symmetries(problem: Problem) -> list[list[int]]:
@@ -221,14 +193,14 @@ def symmetries(problem: Problem) -> list[list[int]]:
             if all(frozenset(p[j] for j in D.in_neighbors[i]) == D.in_neighbors[p[i]] for i in range(n))]
 
 
-def _fix(problem: Problem, in_sets: tuple[frozenset[int], ...], prop: PairProperty, pair: Pair,
-         current: set[Arc]) -> list[Arc] | None:
-    """The cheapest arcs (greedily) that defuse ``pair`` in D + current, or None."""
+def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: set[Arc]) -> list[Arc] | None:
+    """The cheapest arcs (greedily) that defuse ``pair`` in G = D + current, or None."""
     r = prop.r  # type: ignore[attr-defined]
     S1, S2 = pair
+    in_sets = G.in_neighbors
 
     def member_fix(i: int, S: frozenset[int]) -> tuple[float, list[Arc]] | None:
-        need = r - _outside(in_sets, i, S)
+        need = r - outside_in_degree(G, i, S)
         return problem.cheapest_into(i, need, lambda j: j not in S and j not in in_sets[i], current)
 
     best: tuple[float, list[Arc]] | None = None
@@ -243,7 +215,7 @@ def _fix(problem: Problem, in_sets: tuple[frozenset[int], ...], prop: PairProper
     fixes: dict[tuple[int, int], tuple[float, list[Arc]] | None] = {}
     for k, S in ((0, S1), (1, S2)):
         for i in S:
-            if _outside(in_sets, i, S) < r:
+            if outside_in_degree(G, i, S) < r:
                 fixes[(k, i)] = member_fix(i, S)
     for k, S in ((0, S1), (1, S2)):  # (a) or (b): all of one set (fixes of different nodes are disjoint)
         options = [fixes[(k, i)] for i in S if (k, i) in fixes]
@@ -251,7 +223,7 @@ def _fix(problem: Problem, in_sets: tuple[frozenset[int], ...], prop: PairProper
             total = sum(o[0] for o in options if o is not None)
             if best is None or total < best[0]:
                 best = (total, [a for o in options if o is not None for a in o[1]])
-    have = sum(1 for k, S in ((0, S1), (1, S2)) for i in S if _outside(in_sets, i, S) >= r)
+    have = sum(1 for k, S in ((0, S1), (1, S2)) for i in S if outside_in_degree(G, i, S) >= r)
     need = s - have  # (c): that many more members
     usable = sorted((o for o in fixes.values() if o is not None), key=lambda o: o[0])
     if len(usable) >= need:
@@ -287,21 +259,21 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
     cut_pairs: list[Pair] = []
 
     def cut(pair: Pair, current: Iterable[Arc]) -> None:
-        in_sets = with_arcs(D, current).in_neighbors
+        G = with_arcs(D, current)
         S1, S2 = pair
         found = []
         if variants in ("shrink", "both"):
-            found.append(shrink_pair(in_sets, prop, S1, S2))
+            found.append(shrink_pair(G, prop, S1, S2))
         if variants in ("grow", "both"):
-            found.append(grow_pair(in_sets, prop, S1, S2, first=1))
-            found.append(grow_pair(in_sets, prop, S1, S2, first=0))
+            found.append(grow_pair(G, prop, S1, S2, first=1))
+            found.append(grow_pair(G, prop, S1, S2, first=0))
         if not found:
             found.append((S1, S2))
         for T1, T2 in found:
             key = (T1, T2) if min(T1) < min(T2) else (T2, T1)
             if key in keys:
                 continue
-            if not _is_counterexample(in_sets, prop, T1, T2):
+            if not refutes(G, prop, T1, T2):
                 raise InternalError("a grown or shrunk pair is no counterexample of the graph it came from")
             keys.add(key)
             cut_pairs.append(key)
@@ -343,8 +315,7 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
             completions += 1
             chosen = set(current)
             while isinstance(pair, tuple) and not deadline.expired():
-                in_sets = with_arcs(D, chosen).in_neighbors
-                fix = _fix(problem, in_sets, prop, pair, chosen)
+                fix = _fix(problem, with_arcs(D, chosen), prop, pair, chosen)
                 if fix is None:
                     break
                 chosen.update(problem.close(fix))  # an undirected repair adds each edge's two arcs

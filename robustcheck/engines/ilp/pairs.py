@@ -52,9 +52,9 @@ from __future__ import annotations
 from typing import Any
 
 from ...graph import Digraph
+from ...pairs import known, r_value, rs_value
 from ...properties import RRobust, RSRobust
 from ..base import Deadline, Extremum, Search
-from ..sat.pairs import pair_value, rs_value
 from ..solvers import MilpAnswer, new_variable, solve_milp
 
 __all__ = ["r_program", "rs_program", "decide_r", "decide_rs", "optimize_r", "optimize_s"]
@@ -171,7 +171,7 @@ def optimize_r(backend: str, D: Digraph, deadline: Deadline) -> Extremum:
     pair = _decode(D, b) if answer.has_point else None
     if pair is not None:
         S1, S2 = pair
-        value = pair_value(D, S1, S2)
+        value = known(r_value(D, S1, S2))
         upper = min(value, top)
         witness = {"S1": S1, "S2": S2} if value == upper else None
         return Extremum(answer.lower_bound(upper), upper, witness, stats)
@@ -191,6 +191,6 @@ def optimize_s(backend: str, D: Digraph, deadline: Deadline, r: int) -> Extremum
     pair = _decode(D, b) if answer.has_point else None
     if pair is not None and RSRobust(r=r, s=n).is_counterexample(D, {"S1": pair[0], "S2": pair[1]}):
         S1, S2 = pair
-        upper = rs_value(D, r, S1, S2)
+        upper = known(rs_value(D, r, S1, S2))
         return Extremum(answer.lower_bound(upper), upper, {"S1": S1, "S2": S2}, stats)
     return Extremum(answer.lower_bound(n), n, None, stats)

@@ -86,38 +86,19 @@ from collections.abc import Iterable
 from typing import Any
 
 from ...graph import Digraph
+from ...pairs import known, r_value, rs_value
 from ...properties import RRobust, RSRobust
 from ...theorems import recognise_circulant
 from ..base import Deadline, Extremum, Search, Status
 from ..solvers import SAT_SOLVER, sat_solver, solve_sat
 
-__all__ = ["PairFormula", "RSFormula", "pair_value", "rs_value", "cheap_pairs",
+__all__ = ["PairFormula", "RSFormula", "cheap_pairs",
            "decide_r_robust", "decide_rs_robust", "robustness", "s_star"]
 
 #: Whether r-robustness formulas carry the maximality constraints. They are
 #: valid (module docstring) and tested, but measured slower on dense G(n, p)
 #: graphs (n = 40, p = 0.5: 54 s with, 43 s without, CaDiCaL 1.9.5), so off by default.
 MAXIMALITY = False
-
-
-# -- exact values of a pair (used to tighten bounds from a model) -------------
-
-def _outside(D: Digraph, i: int, S: frozenset[int]) -> int:
-    return len(D.in_neighbors[i] - S)
-
-
-def _reach(D: Digraph, S: frozenset[int]) -> int:
-    return max(_outside(D, i, S) for i in S)
-
-
-def pair_value(D: Digraph, S1: frozenset[int], S2: frozenset[int]) -> int:
-    """max(reach(S1), reach(S2)): the pair refutes (v+1)-robustness for this v and every larger one."""
-    return max(_reach(D, S1), _reach(D, S2))
-
-
-def rs_value(D: Digraph, r: int, S1: frozenset[int], S2: frozenset[int]) -> int:
-    """|X_S1^r| + |X_S2^r| for a pair in which neither set is fully r-reachable."""
-    return sum(1 for S in (S1, S2) for i in S if _outside(D, i, S) >= r)
 
 
 # -- formulas -------------------------------------------------------------------
@@ -319,8 +300,8 @@ def robustness(D: Digraph, deadline: Deadline) -> Extremum:
     """r(D) by descending search from the best cheap pair; each model's own value is the next bound."""
     if D.n == 1:
         return Extremum(1, 1, None, {})
-    best = min(cheap_pairs(D), key=lambda pair: pair_value(D, *pair))
-    upper, lower = pair_value(D, *best), 0
+    best = min(cheap_pairs(D), key=lambda pair: known(r_value(D, *pair)))
+    upper, lower = known(r_value(D, *best)), 0
     formula = PairFormula(D, max(upper - 1, 0))
     calls = 0
     try:
@@ -332,7 +313,7 @@ def robustness(D: Digraph, deadline: Deadline) -> Extremum:
             if status == "none":
                 lower = upper  # no pair of value <= upper - 1: D is upper-robust
             else:
-                best, upper = pair, pair_value(D, *pair)
+                best, upper = pair, known(r_value(D, *pair))
         return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, _stats(formula, calls))
     finally:
         formula.close()
@@ -351,7 +332,7 @@ def s_star(D: Digraph, deadline: Deadline, r: int) -> Extremum:
             return Extremum(0, n, None, _stats(formula, calls))
         if status == "none":
             return Extremum(n, n, None, _stats(formula, calls))  # no pair at all: (r, n)-robust
-        best, upper, lower = pair, rs_value(D, r, *pair), 0
+        best, upper, lower = pair, known(rs_value(D, r, *pair)), 0
         while lower < upper:
             calls += 1
             status, pair = formula.solve(formula.at_most(upper - 1), deadline)
@@ -360,7 +341,7 @@ def s_star(D: Digraph, deadline: Deadline, r: int) -> Extremum:
             if status == "none":
                 lower = upper
             else:
-                best, upper = pair, rs_value(D, r, *pair)
+                best, upper = pair, known(rs_value(D, r, *pair))
         return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, _stats(formula, calls))
     finally:
         formula.close()
