@@ -1,4 +1,4 @@
-"""Heuristic pair searches: upper bounds that come with certificates, and smaller certificates.
+"""Heuristic pair searches: upper bounds that come with certificates.
 
 Nothing here proves a lower bound or a ``holds``. Every function returns
 *candidate* counterexamples (pairs of disjoint node-index sets); the caller
