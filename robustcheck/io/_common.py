@@ -13,14 +13,14 @@ import re
 from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..errors import GraphInputError
 from ..graph import Digraph
 
-__all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "check_tokens", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "EdgeData", "Parsed",
+__all__ = ["FORMATS", "INTEGER", "BAD_TOKEN", "check_tokens", "DIRECTED_ONLY", "MAX_DIGITS", "InputLimit", "LoadedGraph", "EdgeData", "EdgeRecords", "Parsed",
            "detect_format", "integer_labels", "check_label", "parse_json", "leader_flag", "read_text_file",
            "token_lines", "from_text_indices", "fast_or_general", "text_number"]
 
@@ -88,12 +88,11 @@ class LoadedGraph:
     attributes: Mapping[str, Any] = field(default_factory=dict)
     node_attributes: Mapping[Hashable, Mapping[str, Any]] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
-    edge_data: tuple[EdgeData, ...] = ()
+    edge_data: Sequence[EdgeData] = ()
     notes: tuple[str, ...] = ()
 
 
-@dataclass(frozen=True)
-class EdgeData:
+class EdgeData(NamedTuple):
     """The attributes the file gives one edge record, as read (never converted beyond the format's own
     types): in an edge list the data column ``{'weight': 4}`` (networkx's ``write_edgelist``) or ``4``
     (``write_weighted_edgelist``, read as ``{'weight': 4}``); in a CSV file the other columns by
@@ -106,7 +105,9 @@ class EdgeData:
     the record stands for both directions (an undirected file, or a GraphML
     edge with ``directed="false"``). ``line`` is the line number in the text
     formats and the edge's position (from 1) in GraphML, GML and JSON;
-    :attr:`where` names the record for messages.
+    :attr:`where` names the record for messages. (A named tuple: one is
+    made per edge record, about four times faster to build than a frozen
+    dataclass.)
     """
 
     line: int
@@ -122,6 +123,44 @@ class EdgeData:
         if self.numbered == "line":
             return f"line {self.line}"
         return f"edge {self.line} ({self.source} -> {self.target})"
+
+
+class EdgeRecords(Sequence[EdgeData]):
+    """The :class:`EdgeData` of a file, built when asked for (a graph read only for its arcs pays
+    for its attributes' parsing, not for one record object per edge).
+
+    ``records`` are a reader's ``(number, source position, target position,
+    attributes, undirected)``; ``labels`` turn positions into labels.
+    """
+
+    __slots__ = ("_labels", "_numbered", "_records")
+
+    def __init__(self, records: Sequence[tuple[int, int, int, Mapping[str, Any], bool]], labels: Sequence[Hashable],
+                 numbered: str = "line") -> None:
+        self._records, self._labels, self._numbered = records, labels, numbered
+
+    def __len__(self) -> int:
+        return len(self._records)
+
+    def _make(self, record: tuple[int, int, int, Mapping[str, Any], bool]) -> EdgeData:
+        number, j, i, attributes, undirected = record
+        return EdgeData(number, self._labels[j], self._labels[i], attributes, undirected, self._numbered)
+
+    def __getitem__(self, index):
+        if isinstance(index, slice):
+            return tuple(self._make(record) for record in self._records[index])
+        return self._make(self._records[index])
+
+    def __iter__(self) -> Iterator[EdgeData]:
+        return map(self._make, self._records)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Sequence) and tuple(self) == tuple(other)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"EdgeRecords({len(self)} records)"
 
 
 @dataclass

@@ -72,8 +72,10 @@ def read_nodelink(path: str, text: str, undirected: bool) -> Parsed:
     edge_data: list[tuple[int, int, int, dict[str, Any], bool]] = []
     if any(len(link) > 2 for link in links):
         position_of = {label: position for position, label in enumerate(labels)}
-        edge_data = [(number, position_of[link["source"]], position_of[link["target"]],
-                      {k: v for k, v in link.items() if k not in ("source", "target")}, not directed)
-                     for number, link in enumerate(links, start=1)]
+        for number, link in enumerate(links, start=1):
+            attributes = dict(link)
+            del attributes["source"], attributes["target"]
+            edge_data.append((number, position_of[link["source"]], position_of[link["target"]], attributes,
+                              not directed))
     return Parsed(labels, edges, directed, dict(graph_attributes), node_attributes, warnings, edge_data=edge_data,
                   edge_numbering="edge")

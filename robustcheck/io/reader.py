@@ -8,7 +8,7 @@ import numpy as np
 
 from ..errors import GraphInputError
 from ..graph import Digraph
-from ._common import EdgeData, InputLimit, LoadedGraph, detect_format, leader_flag, read_text_file
+from ._common import EdgeRecords, InputLimit, LoadedGraph, detect_format, leader_flag, read_text_file
 from .adjlist import read_adjlist
 from .csvfile import read_csv
 from .edgelist import read_edgelist, read_tsv
@@ -144,8 +144,7 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
         leaders = tuple(v for v in parsed.labels
                         if leader_flag(path, v, parsed.node_attributes.get(v, {}).get("leader", False)))
     labels = parsed.labels
-    edge_data = tuple(EdgeData(number, labels[j], labels[i], attributes, both, parsed.edge_numbering)
-                      for number, j, i, attributes, both in parsed.edge_data)
+    edge_data = EdgeRecords(parsed.edge_data, labels, parsed.edge_numbering) if parsed.edge_data else ()
     return LoadedGraph(D, path, fmt, leaders, parsed.graph_attributes, parsed.node_attributes, tuple(warnings),
                        edge_data, tuple(parsed.notes))
 
