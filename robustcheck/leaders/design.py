@@ -37,13 +37,13 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from ..engines.base import Deadline
 from ..engines.solvers import milp_backend
 from ..errors import InternalError, InvalidParameter
 from ..graph import as_digraph
-from ..properties import LeaderProperty, make_property
+from ..properties import LeaderProperty, make_property, property_names, property_type
 from ..result import _short
 from ..text import joined_lines, printable, printable_set
 from .greedy import greedy_leaders
@@ -51,7 +51,11 @@ from .model import LeaderModel
 from .oracle import Oracle
 from .sat import SatLeaderSearch
 
-__all__ = ["LeaderDesign", "minimum_leaders", "format_design"]
+__all__ = ["LeaderDesign", "minimum_leaders", "format_design", "DESIGNABLE"]
+
+#: The properties a leader set is designed for: those defined w.r.t. leaders (the oracle peels by
+#: their threshold and barred followers).
+DESIGNABLE = property_names(lambda kind: issubclass(kind, LeaderProperty))
 
 
 @dataclass(frozen=True, repr=False)
@@ -152,7 +156,8 @@ def format_design(design: LeaderDesign) -> str:
     """The text report of a leader design."""
     g = design.graph
     p = design.params
-    what = (f"strongly {p['r']}-robust" if design.property == "strong" else f"TLF robust with F = {p['F']}")
+    kind = cast(type[LeaderProperty], property_type(design.property))
+    what = kind(leaders=frozenset(), **{k: p[k] for k in kind.parameters if k != "leaders"}).condition
     lines = [
         f"graph: {printable(g.get('file', '<memory>'))} ({g['nodes']} nodes, {g['edges']} edges, "
         f"{'directed' if g['directed'] else 'undirected'})",
@@ -284,10 +289,10 @@ def minimum_leaders(
     ('optimal', 2)
     """
     D = as_digraph(G)
-    if property not in ("strong", "tlf"):
-        raise InvalidParameter(f"leader design supports properties strong and tlf, not {property!r}")
+    if property not in DESIGNABLE:
+        raise InvalidParameter(f"leader design supports properties {' and '.join(DESIGNABLE)}, not {property!r}")
     template = make_property(D, property, r=r, F=F, leaders=list(fixed))  # validates r/F and the labels
-    assert isinstance(template, LeaderProperty)
+    template = cast(LeaderProperty, template)  # DESIGNABLE holds leader properties only
     fixed_set = template.leaders
     allowed = frozenset(range(D.n)) if candidates is None else D.resolve(candidates, "--candidates")
     oracle = Oracle(D, template)

@@ -195,7 +195,7 @@ def symmetries(problem: Problem) -> list[list[int]]:
 
 def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: set[Arc]) -> list[Arc] | None:
     """The cheapest arcs (greedily) that defuse ``pair`` in G = D + current, or None."""
-    r = prop.r  # type: ignore[attr-defined]
+    r = prop.r
     S1, S2 = pair
     in_sets = G.in_neighbors
 
@@ -236,7 +236,7 @@ def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: 
 def _add_cut(master: Master, prop: PairProperty, S1: frozenset[int], S2: frozenset[int]) -> bool:
     if isinstance(prop, RSRobust):
         return master.add_rs_cut(S1, S2, prop.r, prop.s)
-    return master.add_pair_cut(S1, S2, prop.r)  # type: ignore[attr-defined]
+    return master.add_pair_cut(S1, S2, prop.r)
 
 
 def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: Deadline, *,
@@ -249,7 +249,7 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
     best verified repair, the proved lower bound and the cut pairs behind it.
     """
     D, n = problem.D, problem.n
-    r = prop.r  # type: ignore[attr-defined]
+    r = prop.r
     engine = oracle_engine(n) if engine == "auto" else engine
     oracle = PairOracle(problem, prop, engine)
     master = make_master(problem, problem.arcs, master_name)
