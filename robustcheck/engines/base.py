@@ -197,7 +197,9 @@ class Engine:
     def decides_any(self, func: Decider) -> Decider:
         """Decorator registering a decider for every property type, registered or not, that has none here: one
         that needs nothing but the type's own :meth:`~robustcheck.properties.Property.candidates` and
-        :meth:`~robustcheck.properties.Property.is_counterexample` (the naive engine)."""
+        :meth:`~robustcheck.properties.Property.is_counterexample` (the naive engine). It answers ``holds``
+        without a proof object, so it takes no type whose ``holds`` needs one
+        (:attr:`~robustcheck.properties.Property.holds_needs_proof`)."""
         if self.any_property is not None:
             raise RuntimeError(f"engine {self.name} has two deciders for any property")
         self.any_property = func
@@ -237,7 +239,9 @@ class Engine:
         EngineUnavailable
             When ``parallel`` asks for a split this decider cannot do.
         """
-        func: Callable[..., Search] | None = self.deciders.get(type(prop), self.any_property)
+        func: Callable[..., Search] | None = self.deciders.get(type(prop))
+        if func is None and not prop.holds_needs_proof:
+            func = self.any_property
         if func is None:
             raise EngineUnavailable(f"engine {self.name} does not support property {prop.name}")
         if parallel is None or not parallel.splits:
@@ -265,7 +269,8 @@ class Engine:
         return func(D, deadline, parallel=parallel, **fixed)
 
     def supports(self, property_type: type[Property]) -> bool:
-        return property_type in self.deciders or self.any_property is not None
+        return property_type in self.deciders or (self.any_property is not None
+                                                   and not property_type.holds_needs_proof)
 
     def specialises(self, property_type: type[Property]) -> bool:
         """Whether this engine has a decider of its own for the type (not only :meth:`decides_any`'s)."""

@@ -13,7 +13,8 @@ The values of a pair (r_value, rs_value, f_value, PairCounts, robust_core),
 the fast counterexample test and :func:`shrink_pair` live in
 :mod:`robustcheck.pairs`, with the dense arrays (:func:`robustcheck.pairs.arrays`)
 the searches below work on. This module keeps only the searches; it
-re-exports those names for :mod:`robustcheck.api.measurement`.
+re-exports those names for :mod:`robustcheck.api.measurement` and
+:mod:`robustcheck.api.ledger`.
 
 The r(D) search
 ---------------
@@ -59,7 +60,7 @@ import numpy as np
 
 from ..graph import Digraph
 
-# Re-exported: robustcheck.api.measurement takes the pair values and shrink_pair from here.
+# Re-exported: robustcheck.api.measurement and api.ledger take shrink_pair and the pair values from here.
 from ..pairs import (  # noqa: F401
     MAX_NODES,
     Arrays,

@@ -106,6 +106,9 @@ class Property(ABC):
     #: The certificate of ``holds``: ``None`` (none: the engine's proof is the certificate), a tuple of keys
     #: of an object (an order: ``("order",)``), or ``"node"``: one node label.
     proof_keys: ClassVar[tuple[str, ...] | str | None] = None
+    #: Whether a ``holds`` must carry its proof object (:meth:`is_proof`): then only an engine that finds one
+    #: may decide the property, never a bare search that found no counterexample.
+    holds_needs_proof: ClassVar[bool] = False
     #: The kind of independent certificate ``--certify`` writes for a ``holds`` (``drat``, ``order``), or None.
     certified_by: ClassVar[str | None] = None
     #: How ``repair`` changes the graph until the property holds (``pairs``, ``leaders``), or None:
