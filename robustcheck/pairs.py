@@ -247,17 +247,11 @@ def toggle_stats(a: Arrays, r: int, members: np.ndarray, out: np.ndarray) -> tup
 # -- counterexamples ------------------------------------------------------------
 
 def pair_level(prop: Any) -> tuple[int, int | None] | None:
-    """(r, None) for an r-robustness property, (r, s) for an (r, s)-robustness one, else None.
-
-    Properties are recognised by their names (:class:`robustcheck.properties.RRobust` is ``r-robust``,
-    :class:`~robustcheck.properties.RSRobust` is ``rs-robust``).
-    """
-    name = getattr(prop, "name", None)
-    if name == "r-robust":
-        return int(prop.r), None
-    if name == "rs-robust":
-        return int(prop.r), int(prop.s)
-    return None
+    """(r, None) for r-robustness, (r, s) for (r, s)-robustness, None for any other property: the type's own
+    ``pair_level`` (:class:`robustcheck.properties.PairProperty`; this module sits below the property types,
+    so it reads the attribute instead of importing them)."""
+    level = getattr(prop, "pair_level", None)
+    return None if level is None else (int(level[0]), None if level[1] is None else int(level[1]))
 
 
 def refutes(D: Digraph, prop: Any, S1: Iterable[int], S2: Iterable[int]) -> bool:

@@ -46,6 +46,12 @@ class PairProperty(Property):
         """The s for which this property is (r, s)-robustness."""
         return 1
 
+    @property
+    def pair_level(self) -> tuple[int, int | None]:
+        """How :mod:`robustcheck.pairs` counts a pair: (r, None) when neither set may be r-reachable
+        (r-robustness), (r, s) when the members that reach are counted against s."""
+        return self.r, (self.pair_s if self.counts_reaching else None)
+
     def candidates(self, D: Digraph) -> Iterator[Witness]:
         return all_pairs(D.n)
 

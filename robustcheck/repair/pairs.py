@@ -109,7 +109,7 @@ from ..engines.base import Deadline
 from ..errors import InternalError
 from ..graph import Digraph
 from ..pairs import refutes, shrink_pair
-from ..properties import PairProperty, RRobust, RSRobust
+from ..properties import PairProperty
 from .master import Master, MasterLoop, make_master
 from .outcome import Outcome
 from .problem import Arc, Problem, with_arcs
@@ -195,7 +195,7 @@ def symmetries(problem: Problem) -> list[list[int]]:
 
 def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: set[Arc]) -> list[Arc] | None:
     """The cheapest arcs (greedily) that defuse ``pair`` in G = D + current, or None."""
-    r = prop.r
+    r, s = prop.pair_level  # s is None for r-robustness: no member may reach
     S1, S2 = pair
     in_sets = G.in_neighbors
 
@@ -204,14 +204,13 @@ def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: 
         return problem.cheapest_into(i, need, lambda j: j not in S and j not in in_sets[i], current)
 
     best: tuple[float, list[Arc]] | None = None
-    if isinstance(prop, RRobust):
+    if s is None:
         for S in (S1, S2):
             for i in S:
                 found = member_fix(i, S)
                 if found is not None and (best is None or found[0] < best[0]):
                     best = found
         return None if best is None else best[1]
-    s = prop.s  # type: ignore[attr-defined]
     fixes: dict[tuple[int, int], tuple[float, list[Arc]] | None] = {}
     for k, S in ((0, S1), (1, S2)):
         for i in S:
@@ -234,9 +233,8 @@ def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: 
 
 
 def _add_cut(master: Master, prop: PairProperty, S1: frozenset[int], S2: frozenset[int]) -> bool:
-    if isinstance(prop, RSRobust):
-        return master.add_rs_cut(S1, S2, prop.r, prop.s)
-    return master.add_pair_cut(S1, S2, prop.r)
+    r, s = prop.pair_level
+    return master.add_pair_cut(S1, S2, r) if s is None else master.add_rs_cut(S1, S2, r, s)
 
 
 def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: Deadline, *,
