@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import gc
+import weakref
 from pathlib import Path
 
 import pytest
@@ -53,10 +54,12 @@ def test_the_array_cache_is_weak():
     first = P.arrays(D)
     assert P.arrays(D) is first
     assert (first.M.sum(axis=1) == [len(D.in_neighbors[i]) for i in range(D.n)]).all()
-    before = len(P._ARRAYS)
+    assert D in P._ARRAYS
+    alive = weakref.ref(first)
     del D, first
     gc.collect()
-    assert len(P._ARRAYS) == before - 1
+    # This digraph's entry went with it (other tests' digraphs may come and go meanwhile: only ours is asked).
+    assert alive() is None
 
 
 def test_pairs_sits_at_the_definitions_layer():
