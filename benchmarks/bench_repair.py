@@ -5,6 +5,7 @@ the whole run takes up to about half an hour on 2 cores)::
 
     nice -n 5 python benchmarks/bench_repair.py                 # every section
     nice -n 5 python benchmarks/bench_repair.py --only gnp20    # one section (see SECTIONS)
+    nice -n 5 python benchmarks/bench_repair.py --only gnp --n 25 --seeds 1-5 --output /tmp/g25.md
 
 Sections:
 
@@ -13,6 +14,8 @@ Sections:
 * **gnp20**, **gnp30**: seeded G(n, 0.3) (robustcheck.families.random_digraph,
   seeds 1..10 and 1..5) repaired to r(D) + 1 and r(D) + 2; targets: r(D) + 1
   in <= 10 s (n = 20) and <= 60 s (n = 30);
+* **gnp**: G(n, 0.3) for the ``--n`` and ``--seeds`` given (seeds the
+  tuning never saw: a speed claim holds only on instances nobody tuned on);
 * **paper**: instances/paper/example_n10_k7.graphml (leaders 1, 4, 5) to
   strong (2F+1)-robustness and TLF robustness w.r.t. smaller leader sets,
   with arcs only and with the leader/arc mix;
@@ -96,8 +99,9 @@ def section_circulant(limit: float) -> list[str]:
     return lines + [""]
 
 
-def section_gnp(n: int, seeds: list[int], limit: float) -> list[str]:
-    lines = [f"## G({n}, 0.3) to r(D)+1 and r(D)+2", "",
+def section_gnp(n: int, seeds: list[int], limit: float, section: str = "") -> list[str]:
+    section = section or f"gnp{n}"
+    lines = [f"## G({n}, 0.3) to r(D)+1 and r(D)+2" + ("" if section == f"gnp{n}" else f", seeds {_ranges(seeds)}"), "",
              f"`repair(random_digraph({n}, 0.3, seed), 'r-robust', r=r(D)+k, time_limit={limit:g})`, every missing "
              "arc allowed at cost 1.", ""] + pair_header()
     for up in (1, 2):
@@ -106,8 +110,12 @@ def section_gnp(n: int, seeds: list[int], limit: float) -> list[str]:
             r0 = optimize(D, "r").value
             if r0 + up > (n + 1) // 2:
                 continue
-            lines.append(pair_row(f"G({n},0.3) seed {seed}", D, r0, r0 + up, limit, f"gnp{n}"))
+            lines.append(pair_row(f"G({n},0.3) seed {seed}", D, r0, r0 + up, limit, section))
     return lines + [""]
+
+
+def _ranges(seeds: list[int]) -> str:
+    return f"{seeds[0]}..{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else ", ".join(map(str, seeds))
 
 
 def section_paper(limit: float) -> list[str]:
@@ -207,13 +215,16 @@ def section_large(n: int) -> list[str]:
 def targets() -> list[str]:
     """The issue's targets against the rows just measured."""
     lines = ["## Targets", ""]
-    for section, n, goal in (("gnp20", 20, 10.0), ("gnp30", 30, 60.0)):
+    goals = [("gnp20", "G(20, 0.3)", 10.0), ("gnp20", "G(20, 0.3)", 60.0), ("gnp30", "G(30, 0.3)", 60.0)]
+    goals += [(name, f"G({name[3:].split()[0]}, 0.3) {name.split(' ', 1)[1]}", 60.0)
+              for name in dict.fromkeys(sec_name for sec_name, *_ in PAIR_RESULTS) if " seeds " in name]
+    for section, label, goal in goals:
         rows = [(fix, sec) for sec_name, up, fix, sec in PAIR_RESULTS if sec_name == section and up == 1]
         if not rows:
             continue
         met = [sec for fix, sec in rows if fix.status == "optimal" and sec <= goal]
         missed = [(fix, sec) for fix, sec in rows if not (fix.status == "optimal" and sec <= goal)]
-        line = (f"* Exact repair of G({n}, 0.3) to r(D)+1 in <= {goal:g} s: **{len(met)} of {len(rows)}** seeds "
+        line = (f"* Exact repair of {label} to r(D)+1 in <= {goal:g} s: **{len(met)} of {len(rows)}** seeds "
                 f"(slowest of those {max(met, default=0):.2f} s).")
         for fix, sec in missed:
             st = fix.stats
@@ -251,7 +262,16 @@ NOTES = """## Where the time goes
   nodes, so the bound is honest but weak ("upper bound only").
 """
 
-SECTIONS = ("circulant", "gnp20", "gnp30", "paper", "medium", "large")
+SECTIONS = ("circulant", "gnp20", "gnp30", "gnp", "paper", "medium", "large")
+
+
+def seed_list(text: str) -> list[int]:
+    """``1-5,9`` -> [1, 2, 3, 4, 5, 9]."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        low, _, high = part.partition("-")
+        seeds += list(range(int(low), int(high or low) + 1))
+    return seeds
 
 
 def main() -> None:
@@ -260,6 +280,8 @@ def main() -> None:
     parser.add_argument("--limit", type=float, default=LIMIT, help="time limit of each exact row (default 60 s)")
     parser.add_argument("--circulant-limit", type=float, default=120.0,
                         help="time limit of each circulant row (default 120 s)")
+    parser.add_argument("--n", type=int, action="append", help="section gnp: the sizes (repeatable)")
+    parser.add_argument("--seeds", default="11-20", help="section gnp: seeds as 11-20,25 (default 11-20)")
     parser.add_argument("--output", default=str(ROOT / "reports" / "repair.md"))
     args = parser.parse_args()
     chosen = args.only or list(SECTIONS)
@@ -273,6 +295,9 @@ def main() -> None:
         lines += section_gnp(20, list(range(1, 11)), args.limit)
     if "gnp30" in chosen:
         lines += section_gnp(30, list(range(1, 6)), args.limit)
+    if "gnp" in chosen:
+        for n in args.n or [20]:
+            lines += section_gnp(n, seed_list(args.seeds), args.limit, f"gnp{n} seeds {args.seeds}")
     if "paper" in chosen:
         lines += section_paper(args.limit)
     if "medium" in chosen:

@@ -253,6 +253,8 @@ class SatMaster(Master):
         for a in self.arcs:
             self.x[a] = self._shared(a, self._fresh)
         self._objective: list[int] | None = None
+        #: ``counts[i][t - 1]`` is true exactly when at least t of the arcs into i are chosen (built lazily).
+        self.counts: dict[int, list[int]] = {}
         self.totalizer: Any = None
         self.cap = 0
         self.k = 0  # every cost below k has been refuted (UNSAT)
@@ -297,6 +299,47 @@ class SatMaster(Master):
         self._add([-g] + list(handles))
         return g
 
+    def _merge(self, a: list[int], b: list[int]) -> list[int]:
+        """Unary sum of two unary counts (``a[s - 1]`` true exactly when the first count is at least s),
+        both directions: the totalizer's "at least" clauses and its "at most" clauses."""
+        p, q = len(a), len(b)
+        c = [self._fresh() for _ in range(p + q)]
+        for s in range(p + 1):
+            for t in range(q + 1):
+                if s + t:  # a >= s and b >= t  ->  c >= s + t
+                    self._add([c[s + t - 1]] + ([-a[s - 1]] if s else []) + ([-b[t - 1]] if t else []))
+                if s + t < p + q:  # a <= s and b <= t  ->  c <= s + t
+                    self._add([-c[s + t]] + ([a[s]] if s < p else []) + ([b[t]] if t < q else []))
+        return c
+
+    def _count(self, literals: list[int]) -> list[int]:
+        if len(literals) <= 1:
+            return list(literals)
+        half = len(literals) // 2
+        return self._merge(self._count(literals[:half]), self._count(literals[half:]))
+
+    def node_count(self, i: int) -> list[int]:
+        """The exact unary count of the chosen arcs into i: entry t - 1 is true iff at least t are chosen."""
+        found = self.counts.get(i)
+        if found is None:
+            found = self.counts[i] = self._count([self.x[(j, i)] for j in self.sources[i]])
+        return found
+
+    def members(self, S: frozenset[int], t: int) -> dict[int, Handle]:
+        """As :meth:`Master.members`, each new member literal also linked to its node's count: m[S,i]
+        needs d(S,i) chosen arcs into i from outside S, so at least d(S,i) into i (an implied clause).
+        Conflicts are then learnt over the counts, shared by every set that holds i (the counts'
+        relaxation alone, "some member of each cut gets d more in-arcs", bounds G(20, 0.3) seed 9's
+        master within 2 of its optimum at once), not over each choice of sources."""
+        fresh = (S, t) not in self._members
+        found = super().members(S, t)
+        if fresh:
+            base = self.problem.base
+            for i, h in found.items():
+                if h is not True and h is not False:
+                    self._add([-h, self.node_count(i)[t - len(base[i] - S) - 1]])
+        return found
+
     def _all(self, handles: list[Handle]) -> Handle:
         g = self._fresh()
         for h in handles:
@@ -311,9 +354,28 @@ class SatMaster(Master):
 
     @property
     def objective(self) -> list[int]:
-        """The unary objective: each arc's literal repeated once per unit of its cost (built when first used)."""
+        """The unary objective, one literal per unit of cost (built when first used).
+
+        In a directed problem, a node whose candidate in-arcs all cost u units contributes its count's
+        literals (:meth:`node_count`), each u times: "t arcs into i" is then one literal the cost
+        bound and the cuts' links share. The counts are exact (both directions), so the number of true
+        literals is the cost either way. Any other arc (an undirected problem's shared edge variables,
+        or a node with mixed costs) contributes its own literal once per unit, as before.
+        """
         if self._objective is None:
-            self._objective = [self.x[a] for a in self.arcs for _ in range(self.problem.arc_units(a))]
+            units = self.problem.arc_units
+            into: dict[int, list[Arc]] = {}
+            for a in self.arcs:
+                into.setdefault(a[1], []).append(a)
+            lits: list[int] = []
+            for i, arcs in sorted(into.items()):
+                costs = {units(a) for a in arcs}
+                if not self.problem.undirected and len(costs) == 1:
+                    (u,) = costs
+                    lits += [lit for lit in self.node_count(i) for _ in range(u)]
+                else:
+                    lits += [self.x[a] for a in arcs for _ in range(units(a))]
+            self._objective = lits
         return self._objective
 
     def refute(self, k: int, deadline: Deadline) -> bool | None:
