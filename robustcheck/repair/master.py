@@ -62,6 +62,26 @@ SAT_UNIT_MAX = 100
 
 Handle = Any  # True, False, a SAT literal or a PuLP variable
 
+#: The SAT master's solves run in slices of at most this many seconds, each a fresh
+#: :func:`~robustcheck.engines.solvers.solve_sat` call (the solver keeps what it learnt): its conflict
+#: budget then restarts small, so a time limit is overrun by at most about one slice, not by one
+#: full-size conflict chunk (which on the larger master formulas took up to 25 s on a loaded machine).
+SAT_SLICE_SECONDS = 2.0
+
+
+def solve_sliced(solver: Any, assumptions: list[int], deadline: Deadline, name: str) -> bool | None:
+    """:func:`~robustcheck.engines.solvers.solve_sat` within ``deadline``, in slices of at most
+    :data:`SAT_SLICE_SECONDS`; None when the deadline passes first."""
+    while True:
+        remaining = deadline.remaining()
+        if remaining is None:
+            return solve_sat(solver, assumptions, deadline, name)
+        if remaining <= 0:
+            return None
+        answer = solve_sat(solver, assumptions, Deadline(min(remaining, SAT_SLICE_SECONDS)), name)
+        if answer is not None:
+            return answer
+
 
 @dataclass(frozen=True)
 class MasterAnswer:
@@ -388,7 +408,7 @@ class SatMaster(Master):
         if k < 0:
             return True
         weighted_at_most(self._add, self._fresh, [(self.x[a], self.problem.arc_units(a)) for a in self.arcs], k)
-        answer = solve_sat(self.solver, [], deadline, self.solver_name)
+        answer = solve_sliced(self.solver, [], deadline, self.solver_name)
         return None if answer is None else not answer
 
     def add_lex_leader(self, perm: Sequence[int]) -> bool:
@@ -459,7 +479,7 @@ class SatMaster(Master):
                     probe = min(probe, cap)
             else:
                 probe = (self.k + high - 1) // 2
-            answer = solve_sat(self.solver, self._at_most(probe), deadline, self.solver_name)
+            answer = solve_sliced(self.solver, self._at_most(probe), deadline, self.solver_name)
             if answer is None:
                 return MasterAnswer("limit", self.k)
             if not answer:
