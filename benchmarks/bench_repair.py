@@ -247,19 +247,18 @@ NOTES = """## Where the time goes
 * Trivial +1 rows (1-2 arcs) are settled in one master solve by the degree cuts; their time is the
   verdict on the original graph and the final exhaustive re-verification (n = 20).
 * The hard rows (target r close to the minimum in-degree: G(20,0.3) seed 9 to 5, G(30,0.3) seed 5 to 6,
-  most +2 rows, the larger undirected circulants) spend 80-99 % of their time in the SAT master: its
-  linear search must prove "cost <= k" UNSAT at every k below the optimum, over hundreds of disjunctive
-  cuts with cardinality counters. The oracle (SAT engine) answers in milliseconds per call.
-* Measured outside this script: seed 9 to 5 with a 900 s limit ends at 12..18 (905 s in the master,
-  870 cuts); the cuts of a 30 s run solved by pysat's core-guided RC2 take 19 s, about as long as the
-  linear search, so the master problem itself, not the search order, is what is hard.
+  most +2 rows) still end at the limit. With the counts the master spends about half the time it did;
+  the SAT answers at the proved bound (a model of cost k) take seconds as well as the UNSAT proofs.
+  The oracle (one SAT decision per call, with the completion's drop pass asking it once per chosen
+  arc) is now 30-80 % of these rows under load; fewer or cheaper oracle calls are the next lead
+  (not in this change: that code is outside the master).
+* Measured before issue 22: seed 9 to 5 with a 900 s limit ends at 12..18 (905 s in the master,
+  870 cuts): the optimum may need far more cuts than 60 s allows, whatever the master.
 * Circulants: rotations (and reflections) are used for orbit cuts and lex-leader constraints
-  (robustcheck.repair.pairs, *Symmetry*): C_15(1..5) 17 s -> 2 s, C_12(±1..±2) 14 s -> 2 s,
-  C_16(±1..±3) from 8..12 at 45 s to optimal.
-* 200,000 nodes: the greedy itself is 1-3 s; the rest is the peel of the original graph (with its
-  one-off array build), the definitions' re-check of the counterexample and of the repaired graph's
-  order certificate. The packing lower bound is 1 there: the largest counterexample holds ~94 % of the
-  nodes, so the bound is honest but weak ("upper bound only").
+  (robustcheck.repair.pairs, *Symmetry*).
+* 200,000 nodes: the greedy itself is 1-3 s; the rest is the peel of the original graph, the
+  definitions' re-check of the counterexample and of the repaired graph's order certificate. The
+  packing lower bound is 1 there (the largest counterexample holds ~94 % of the nodes).
 """
 
 SECTIONS = ("circulant", "gnp20", "gnp30", "gnp", "paper", "medium", "large")
