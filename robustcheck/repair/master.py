@@ -7,10 +7,12 @@ that they are valid are in :mod:`.pairs` and :mod:`.activation`). Two
 backends give the same answers:
 
 * :class:`SatMaster` (integer costs; the default): the cuts as clauses, the
-  objective as a totalizer (``pysat.card.ITotalizer``) over the arc
-  literals, each repeated ``cost`` times; linear search from below, so an
-  UNSAT answer at cost k is the solver's proof that every repair costs more
-  than k.
+  objective as a totalizer (``pysat.card.ITotalizer``) over unit literals,
+  each repeated ``cost`` times: in a directed problem the literals of each
+  node's exact count of chosen in-arcs (:meth:`SatMaster.node_count`, also
+  linked to every cut member of that node), else the arc literals; linear
+  search from below, so an UNSAT answer at cost k is the solver's proof that
+  every repair costs more than k.
 * :class:`MilpMaster` (any nonnegative costs, through PuLP and HiGHS): the
   cuts as rows; the solver's optimum (or, at a time limit, its dual bound)
   is the lower bound. For integer costs a *cutoff* row ``cost <= best - 1``
