@@ -4,6 +4,7 @@ Run from the repository root::
 
     python benchmarks/bench_rs_encoding.py --seeds 1 2 3 --limit 5 --out benchmarks/rs_encoding/tuned.jsonl
     python benchmarks/bench_rs_encoding.py --seeds 101 102 --limit 5 --out benchmarks/rs_encoding/heldout.jsonl
+    python benchmarks/bench_rs_encoding.py --s-star instances/bench/kin_n30_k8.graphml --limit 60
 
 For each seed it draws graphs (n = 14..20): G(n, p) directed and undirected,
 sparse and dense, and a circulant with shuffled labels. For every r in
@@ -28,7 +29,15 @@ engine, of each variant:
   ``pb-xdef``: a counted node has >= r outside in-neighbours (as ``sat-xdef``);
   ``sat-nobound`` / ``pb-nobound``: a diagnostic, the engine's model
   without the bound |X1| + |X2| <= s-1 (not checked against the truth);
-  ``pb-max``: the model's own ``maximality`` option (the constraint above).
+  ``pb-max``: the model's own ``maximality`` option (the constraint above);
+* ``sat-implied``: the engine's formula with its ``implied_size`` option
+  (a stuck member i of S_k forces |S_k| >= d_i - r + 2, and stuck members
+  i of S1, j of S2 need (d_i - r + 2) + (d_j - r + 2) <= n);
+* whole engines, through their deciders: ``exhaustive``; the portfolio with
+  its (r,s) routing (``portfolio.RS_SAT_ONLY``) set per variant:
+  ``portfolio-race`` (every open question raced, pb against sat),
+  ``portfolio-mid`` (bounds with 0.3 <= (s-1)/n < 0.8 go on with SAT alone),
+  ``portfolio-sat`` (every (r,s) question with s >= 2 goes on with SAT alone).
 
 Every SAT/fails answer's pair is re-checked with rs_value and the
 reachability condition; a wrong answer aborts the run. Times are
@@ -38,18 +47,20 @@ wall-clock seconds of one solve (model building included).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import random
 import sys
 import time
 from typing import Any
 
-from robustcheck.engines import exhaustive, pb
+from robustcheck.engines import exhaustive, pb, portfolio
 from robustcheck.engines.base import Deadline
 from robustcheck.engines.sat import pairs
 from robustcheck.engines.solvers import solve_sat
 from robustcheck.families import circulant, random_digraph
 from robustcheck.graph import Digraph
+from robustcheck.properties import RSRobust
 
 
 def shuffled(D: Digraph, seed: int) -> Digraph:
@@ -154,9 +165,9 @@ class SatVariant(pairs._Formula):
 
 def run_sat(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, Any]:
     t0 = time.perf_counter()
-    if variant in ("sat", "sat-nobound"):
-        f: Any = pairs.RSFormula(D, r)
-        assumptions = f.at_most(s - 1) if variant == "sat" else []
+    if variant in ("sat", "sat-nobound", "sat-implied"):
+        f: Any = pairs.RSFormula(D, r, implied_size=variant == "sat-implied")
+        assumptions = [] if variant == "sat-nobound" else f.at_most(s - 1)
     else:
         opts = {"sat-seq": {"card": "seq"}, "sat-xdef": {"xdef": True}, "sat-card": {"bound": True},
                 "sat-nosym": {"sym": False}, "sat-max": {"maximal": True}, "sat-all": {"xdef": True, "bound": True}}[variant]
@@ -182,8 +193,8 @@ def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, 
     t0 = time.perf_counter()
     if s == 1:
         return {"status": "skip"}  # the engine asks the pair model at s = 1
-    opts = {"pb-size": pb.with_options(pb.DEFAULTS, sym="size"),
-            "pb-max": pb.with_options(pb.DEFAULTS, maximality=True)}.get(variant, pb.DEFAULTS)
+    opts = {"pb-size": dataclasses.replace(pb.DEFAULTS, sym="size"),
+            "pb-max": dataclasses.replace(pb.DEFAULTS, maximality=True)}.get(variant, pb.DEFAULTS)
     model = pb.RSModel(D, r, opts)
     if variant == "pb-card":
         G = model.D
@@ -209,6 +220,65 @@ def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, 
     return res
 
 
+#: The portfolio's routing of (r,s) questions per variant (portfolio.RS_SAT_ONLY).
+ROUTES: dict[str, tuple[float, float] | None] = {
+    "portfolio-race": None, "portfolio-mid": (0.3, 0.8), "portfolio-sat": (0.0, 2.0)}
+
+
+def run_engine(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, Any]:
+    """The question through a whole engine's decider: ``exhaustive`` or the portfolio with a routing."""
+    prop = RSRobust(r=r, s=s)
+    t0 = time.perf_counter()
+    if variant == "exhaustive":
+        search = exhaustive.decide_rs_robust(D, prop, Deadline(limit))
+    else:
+        saved = portfolio.RS_SAT_ONLY
+        portfolio.RS_SAT_ONLY = ROUTES[variant]
+        try:
+            search = portfolio.decide_rs_robust(D, prop, Deadline(limit))
+        finally:
+            portfolio.RS_SAT_ONLY = saved
+    secs = time.perf_counter() - t0
+    res: dict[str, Any] = {"status": {"limit": "unknown", "violation": "fails", "none": "holds"}[search.status],
+                           "seconds": secs, "engine": search.engine or variant,
+                           "raced": bool(search.stats.get("raced", False))}
+    if search.witness is not None:
+        res["pair_ok"] = ok_pair(D, r, s, frozenset(search.witness["S1"]), frozenset(search.witness["S2"]))
+    return res
+
+
+def s_star_runs(files: list[str], limit: float, configs: list[str], out: Any) -> None:
+    """``--s-star``: s*(r(D)) of each graph file through the portfolio, per configuration
+    (``race``/``mid``/``sat`` routing, ``-fresh``: a new SAT formula per bound instead of one kept
+    for the whole descent); r(D) from the portfolio first (not timed). A run that hits ``limit`` is
+    recorded with its bounds, never as a value."""
+    from robustcheck.io import read_graph
+
+    for name in files:
+        D = read_graph(name)
+        rd = portfolio.robustness(D, Deadline(None))
+        if rd.lower != rd.upper:
+            raise SystemExit(f"r(D) of {name} not proved")
+        for config in configs:
+            route, _, fresh = config.partition("-")
+            saved = portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA
+            portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA = ROUTES[f"portfolio-{route}"], fresh != "fresh"
+            t0 = time.perf_counter()
+            try:
+                got = portfolio.s_star(D, Deadline(limit), rd.lower, lower=1)
+            finally:
+                portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA = saved
+            secs = time.perf_counter() - t0
+            if got.witness is not None and not ok_pair(D, rd.lower, got.upper + 1, frozenset(got.witness["S1"]),
+                                                       frozenset(got.witness["S2"])):
+                raise SystemExit(f"BAD PAIR: {config} {name}")
+            levels = got.stats.get("levels", [])
+            row = {"graph": name, "n": D.n, "r": rd.lower, "config": config, "lower": got.lower, "upper": got.upper,
+                   "seconds": secs, "questions": len(levels), "raced": sum(bool(x.get("raced")) for x in levels),
+                   "winners": [x.get("winner") for x in levels]}
+            print(json.dumps(row), file=out, flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
@@ -218,8 +288,14 @@ def main() -> None:
     ap.add_argument("--out", default="-")
     ap.add_argument("--n", type=int, nargs=2, default=[14, 18], help="node-count range")
     ap.add_argument("--all-r", action="store_true", help="r = 1..max in-degree+1, not 1..r(D)+1")
+    ap.add_argument("--s-star", nargs="+", metavar="GRAPH", help="time s*(r(D)) of these graph files instead")
+    ap.add_argument("--configs", nargs="+", default=["race", "mid", "sat", "race-fresh"],
+                    help="with --s-star: portfolio routings, '-fresh' for a formula per bound")
     args = ap.parse_args()
     out = sys.stdout if args.out == "-" else open(args.out, "w")  # noqa: SIM115
+    if args.s_star:
+        s_star_runs(args.s_star, args.limit, args.configs, out)
+        return
     for seed in args.seeds:
         for name, D in graphs(seed, *args.n):
             r_d = exhaustive.robustness(D, Deadline(None)).lower
@@ -232,7 +308,8 @@ def main() -> None:
                         continue
                     truth = "holds" if s <= star else "fails"
                     for v in args.variants:
-                        res = (run_sat if v.startswith("sat") else run_pb)(D, r, s, args.limit, v)
+                        run = run_sat if v.startswith("sat") else run_pb if v.startswith("pb") else run_engine
+                        res = run(D, r, s, args.limit, v)
                         if v.endswith("-nobound"):  # a diagnostic: the same model without the X bound
                             res.pop("pair_ok", None)
                         elif res["status"] in ("holds", "fails") and res["status"] != truth:

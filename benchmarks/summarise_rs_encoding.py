@@ -3,8 +3,11 @@
     python benchmarks/summarise_rs_encoding.py benchmarks/rs_encoding/tuned.jsonl
 
 "hard" questions are those on which the base model (``sat`` for sat-*,
-``pb`` for pb-*) took at least 0.1 s; ratios are base time / variant time
+``pb`` for pb-*, ``exhaustive`` for the whole engines: portfolio-* and
+exhaustive) took at least 0.1 s; ratios are base time / variant time
 on the same question (> 1: the variant is faster), as a geometric mean.
+"<= 5x exh." counts the questions a variant answered within 5 times the
+exhaustive engine's time (or within 0.05 s, below which timings are noise).
 """
 
 from __future__ import annotations
@@ -19,6 +22,11 @@ def gm(xs: list[float]) -> float:
     return math.exp(sum(math.log(max(x, 1e-4)) for x in xs) / len(xs)) if xs else float("nan")
 
 
+def kind(variant: str) -> int:
+    """0: a SAT model variant, 1: a pb model variant, 2: a whole engine (portfolio-*, exhaustive)."""
+    return 0 if variant.startswith("sat") else 1 if variant.startswith("pb") else 2
+
+
 def main() -> None:
     rows = []
     for name in sys.argv[1:]:
@@ -27,12 +35,12 @@ def main() -> None:
     by: dict[tuple, dict] = collections.defaultdict(dict)
     for r in rows:
         by[(r["graph"], r["r"], r["s"])][r["variant"]] = r
-    variants = sorted({r["variant"] for r in rows}, key=lambda v: (not v.startswith("sat"), v))
+    variants = sorted({r["variant"] for r in rows}, key=lambda v: (kind(v), v))
     print("| variant | questions | unknown | total s | geomean s, holds | geomean s, fails | max s "
-          "| ratio vs base, all | hard | ratio vs base, hard |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| ratio vs base, all | hard | ratio vs base, hard | <= 5x exh. |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for v in variants:
-        base = "sat" if v.startswith("sat") else "pb"
+        base = ("sat", "pb", "exhaustive")[kind(v)]
         qs = [q for q in by.values() if v in q and q[v]["status"] != "skip"]
         rs = [q[v] for q in qs]
         unk = sum(r["status"] == "unknown" for r in rs)
@@ -41,8 +49,27 @@ def main() -> None:
         gf = gm([r["seconds"] for r in rs if r["truth"] == "fails"])
         ratio = [q[base]["seconds"] / max(q[v]["seconds"], 1e-4) for q in qs if base in q]
         hard = [q[base]["seconds"] / max(q[v]["seconds"], 1e-4) for q in qs if base in q and q[base]["seconds"] >= 0.1]
+        exh = [q for q in qs if "exhaustive" in q]
+        within = sum(q[v]["status"] != "unknown"
+                     and q[v]["seconds"] <= max(5 * q["exhaustive"]["seconds"], 0.05) for q in exh)
         print(f"| {v} | {len(rs)} | {unk} | {tot:.1f} | {gh:.3f} | {gf:.3f} | {max(r['seconds'] for r in rs):.2f} "
-              f"| {gm(ratio):.2f} | {len(hard)} | {gm(hard):.2f} |")
+              f"| {gm(ratio):.2f} | {len(hard)} | {gm(hard):.2f} | {f'{within}/{len(exh)}' if exh else '-'} |")
+    engines = [v for v in variants if kind(v) == 2]
+    if engines:
+        print()
+        print("| (s-1)/n | questions | " + " | ".join(f"{v} geomean s (max)" for v in engines) + " |")
+        print("|---|---|" + "---|" * len(engines))
+        buckets: dict[str, list[dict]] = collections.defaultdict(list)
+        for q in by.values():
+            if all(v in q for v in engines):
+                x = (q[engines[0]]["s"] - 1) / q[engines[0]]["n"]
+                buckets["< 0.3" if x < 0.3 else "0.3–0.8" if x < 0.8 else ">= 0.8"].append(q)
+        for name in ("< 0.3", "0.3–0.8", ">= 0.8"):
+            qs = buckets.get(name, [])
+            if qs:
+                cells = [f"{gm([q[v]['seconds'] for q in qs]):.3f} ({max(q[v]['seconds'] for q in qs):.2f})"
+                         for v in engines]
+                print(f"| {name} | {len(qs)} | " + " | ".join(cells) + " |")
     print()
     print("| graph | r | s | s* | truth | sat s | sat conflicts | sat vars | pb s | pb status | pb conflicts |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")

@@ -88,6 +88,12 @@ ENGINE = define_engine("portfolio", "probes, then races the exact engines (pb wh
 RACERS = ("pb", "sat")
 #: Seconds a question is probed in-process before it is raced.
 PROBE_S = 0.25
+#: (r,s) questions whose bound, (s-1)/n, lies in [low, high) are not raced: after the probe the SAT
+#: engine goes on alone in this process (None: every open (r,s) question is raced). See _sat_only.
+RS_SAT_ONLY: tuple[float, float] | None = None
+#: Whether the s*(r) descent asks every bound of one SAT formula (learned clauses kept) instead of
+#: building one per bound.
+REUSE_RS_FORMULA = False
 #: Seconds a losing racer gets to end after SIGTERM before SIGKILL.
 GRACE_S = 0.2
 #: The local search for r(D) runs on dense graphs (arc density >= this) that are not circulants...
@@ -294,8 +300,13 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     return _run(racers, deadline, probe)
 
 
-def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Parallel | None) -> Search:
-    """A pair failing (a), (b) and (c) of (r,s)-robustness?"""
+def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Parallel | None,
+               formulas: dict[int, sat_pairs.RSFormula] | None = None) -> Search:
+    """A pair failing (a), (b) and (c) of (r,s)-robustness?
+
+    ``formulas``: where the s* descent keeps its SAT formula for r, so each bound is asked of the
+    same solver (its learned clauses hold for every bound: the bound is an assumption); the caller
+    closes it. Without it the formula is built and closed here."""
     if r == 0 or D.n < 2:
         return Search("none", stats={"solver_calls": 0}, engine="portfolio")
     if s == 1:
@@ -312,12 +323,16 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
 
         return _answer(pb.decide_rs_robust(D, prop, deadline, parallel=parallel), "pb", {"split": True})
     began = time.perf_counter()
-    formula = sat_pairs.RSFormula(D, r)
+    formula = formulas.get(r) if formulas is not None else None
+    if formula is None:
+        formula = sat_pairs.RSFormula(D, r)
+        if formulas is not None:
+            formulas[r] = formula
     try:
         assumptions = formula.at_most(s - 1)
         status, pair = formula.solve(assumptions, _probe_deadline(deadline))
         probe = {"probe": "sat", "probe_s": round(time.perf_counter() - began, 4)}
-        if status != "limit" or deadline.expired() or not pb_available():
+        if status != "limit" or deadline.expired() or not pb_available() or _sat_only(D.n, s):
             if status == "limit" and not deadline.expired():
                 status, pair = formula.solve(assumptions, deadline)
             witness = {"S1": pair[0], "S2": pair[1]} if pair else None
@@ -331,7 +346,16 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
         racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
         return _run(racers, deadline, probe)
     finally:
-        formula.close()
+        if formulas is None:
+            formula.close()
+
+
+def _sat_only(n: int, s: int) -> bool:
+    """Whether the (r, s) question goes on with SAT alone after the probe (:data:`RS_SAT_ONLY`)."""
+    if RS_SAT_ONLY is None:
+        return False
+    low, high = RS_SAT_ONLY
+    return low <= (s - 1) / n < high
 
 
 def decide_r_robust(D: Digraph, prop: RRobust, deadline: Deadline, *, parallel: Parallel | None = None) -> Search:
@@ -412,8 +436,13 @@ def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: 
         return Extremum(n, n, None, {"solver_calls": 0}, engine="portfolio")
     # A counterexample to (r, bound)-robustness has |X1| + |X2| <= bound - 1; with bound = n that is
     # any pair failing (a) and (b), and with bound = 1 it is a counterexample to r-robustness.
-    lower, upper, best, levels = _descend(lambda bound: _decide_rs(D, r, bound, deadline, parallel),
-                                          lambda pair: sat_pairs.rs_value(D, r, *pair), deadline, lower, n)
+    formulas: dict[int, sat_pairs.RSFormula] | None = {} if REUSE_RS_FORMULA else None
+    try:
+        lower, upper, best, levels = _descend(lambda bound: _decide_rs(D, r, bound, deadline, parallel, formulas),
+                                              lambda pair: sat_pairs.rs_value(D, r, *pair), deadline, lower, n)
+    finally:
+        for formula in (formulas or {}).values():
+            formula.close()
     witness = {"S1": best[0], "S2": best[1]} if best is not None else None
     return Extremum(min(lower, upper), upper, witness, {"levels": levels}, engine=_label(levels, lower >= upper))
 
