@@ -155,6 +155,33 @@ def test_symmetry_breaking_and_maximality_keep_every_answer(batch, maximal):
             formula.close()
 
 
+@pytest.mark.parametrize("batch", sweep(range(BATCHES)))
+def test_implied_size_bounds_keep_every_rs_level(batch):
+    """With the implied cardinality bounds (RSFormula's implied_size), the (r,s) formula has a model
+    with |X_S1^r| + |X_S2^r| <= m exactly when m >= s*(r) (exhaustive engine), at every r up to
+    the largest in-degree + 1 and every m < n, and every model decodes to a counterexample."""
+    from robustcheck.engines.sat.pairs import RSFormula
+
+    grew = 0
+    for D in graphs(BATCH[batch]):
+        if D.n < 2:
+            continue
+        for r in range(1, max(len(v) for v in D.in_neighbors) + 2):
+            star = optimize(D, "s", engine="exhaustive", r=r).lower
+            formula, plain = RSFormula(D, r, implied_size=True), RSFormula(D, r, implied_size=False)
+            try:
+                grew += formula.solver.nof_clauses() > plain.solver.nof_clauses()
+                for m in range(D.n):
+                    status, pair = formula.solve(formula.at_most(m), Deadline(None))
+                    assert (status == "violation") == (m >= star), (r, m, star, D.arcs())
+                    if pair:
+                        assert defs.is_rs_counterexample(D, r, m + 1, *pair)
+            finally:
+                formula.close()
+                plain.close()
+    assert grew  # the bounds were added somewhere, so the batch tested them
+
+
 @pytest.mark.parametrize("undirected", (False, True))
 def test_circulant_rotation_break_keeps_every_answer(undirected):
     """The SAT formula fixes node 0 in S1 on circulants (valid by rotation symmetry);

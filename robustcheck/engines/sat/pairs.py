@@ -60,6 +60,18 @@ satisfies the symmetry break above (0 is the smallest node). The node order
 does not matter, only that D is a circulant under some order. Measured: 2 to 4
 times faster final UNSAT proofs on C_50(1..20) and C_60(1..30).
 
+*Implied sizes ((r,s), optional: :data:`IMPLIED_SIZE`).* A member i of S_k
+with at most r-1 in-neighbours outside S_k (a ``stuck`` one) has at least
+d_i - r + 1 in-neighbours inside S_k, none of them i itself, so
+|S_k| >= d_i - r + 2. The formula forbids a stuck i when S_k is smaller
+(a counter over the nodes outside S_k), and, since S1 and S2 are disjoint
+(|S1| + |S2| <= n), forbids i stuck in S1 together with j stuck in S2 when
+(d_i - r + 2) + (d_j - r + 2) > n. Every counterexample meets both: set
+``stuck`` true for exactly its members with at most r-1 outside
+in-neighbours (each set has one, since (a) and (b) fail), and the two
+inequalities hold for them. So no counterexample, and no value of
+|X_S1^r| + |X_S2^r|, is cut off (docs/definitions.md, *Implied sizes*).
+
 None of these constraints can change an answer, only shrink the search; the tests
 compare against the exhaustive engine with them on.
 
@@ -98,6 +110,10 @@ __all__ = ["PairFormula", "RSFormula", "pair_value", "rs_value", "cheap_pairs",
 #: valid (module docstring) and tested, but measured slower on dense G(n, p)
 #: graphs (n = 40, p = 0.5: 54 s with, 43 s without, CaDiCaL 1.9.5), so off by default.
 MAXIMALITY = False
+
+
+#: Whether (r,s) formulas carry the implied cardinality bounds (module docstring, *Implied sizes*).
+IMPLIED_SIZE = False
 
 
 # -- exact values of a pair (used to tighten bounds from a model) -------------
@@ -242,9 +258,10 @@ class RSFormula(_Formula):
     Assume :meth:`at_most` (m) to ask for a pair with |X_S1^r| + |X_S2^r| <= m.
     """
 
-    def __init__(self, D: Digraph, r: int, solver_name: str = SAT_SOLVER) -> None:
+    def __init__(self, D: Digraph, r: int, solver_name: str = SAT_SOLVER, implied_size: bool | None = None) -> None:
         super().__init__(D, solver_name)
         self.r = r
+        self.implied_size = IMPLIED_SIZE if implied_size is None else implied_size
         reached = []
         for k in (1, 2):
             stuck = []
@@ -263,8 +280,29 @@ class RSFormula(_Formula):
                     self.add([-is_stuck, -at_least_r])
             # Not (a) / not (b): some member of S_k has at most r-1 outside in-neighbours.
             self.add(stuck)
+        if self.implied_size:
+            self._implied_size()
         self.reached = reached
         self.total = self.counter(reached, len(reached)) if reached else None
+
+    def _implied_size(self) -> None:
+        """The implied cardinality bounds (module docstring, *Implied sizes*): a stuck member i of S_k
+        makes |S_k| >= d_i - r + 2, and stuck members i of S1 and j of S2 need room for both sets."""
+        D, r, n = self.D, self.r, self.D.n
+        need = [len(D.in_neighbors[i]) - r + 2 for i in range(n)]  # |S_k| >= need[i] when i is stuck in S_k
+        for k in (1, 2):
+            if max(need) < 2:
+                break
+            # rhs[t] of a counter over "j is not in S_k" is forced true when at least t+1 nodes are
+            # outside S_k, i.e. when |S_k| <= n - t - 1; so |S_k| >= L forbids rhs[n - L].
+            outside = self.counter([-self.member(k, j) for j in range(n)], n)
+            for i in range(n):
+                if need[i] >= 2:
+                    self.add([-self.pool.id(("stuck", k, i)), -outside.rhs[n - need[i]]])
+        for i in range(n):
+            for j in range(n):
+                if i != j and need[i] + need[j] > n:  # |S1| + |S2| <= n: not both stuck
+                    self.add([-self.pool.id(("stuck", 1, i)), -self.pool.id(("stuck", 2, j))])
 
     def at_most(self, m: int) -> list[int]:
         """Assumptions bounding |X_S1^r| + |X_S2^r| <= m (not (c) for s = m + 1)."""
