@@ -33,6 +33,7 @@ engine, of each variant:
 * ``sat-implied``: the engine's formula with its ``implied_size`` option
   (a stuck member i of S_k forces |S_k| >= d_i - r + 2, and stuck members
   i of S1, j of S2 need (d_i - r + 2) + (d_j - r + 2) <= n);
+  ``pb-implied``: the same bounds as the pb model's ``implied_size`` option;
 * whole engines, through their deciders: ``exhaustive``; the portfolio with
   its (r,s) routing (``portfolio.RS_SAT_ONLY``) set per variant:
   ``portfolio-race`` (every open question raced, pb against sat),
@@ -194,7 +195,8 @@ def run_pb(D: Digraph, r: int, s: int, limit: float, variant: str) -> dict[str, 
     if s == 1:
         return {"status": "skip"}  # the engine asks the pair model at s = 1
     opts = {"pb-size": dataclasses.replace(pb.DEFAULTS, sym="size"),
-            "pb-max": dataclasses.replace(pb.DEFAULTS, maximality=True)}.get(variant, pb.DEFAULTS)
+            "pb-max": dataclasses.replace(pb.DEFAULTS, maximality=True),
+            "pb-implied": dataclasses.replace(pb.DEFAULTS, implied_size=True)}.get(variant, pb.DEFAULTS)
     model = pb.RSModel(D, r, opts)
     if variant == "pb-card":
         G = model.D

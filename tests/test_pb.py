@@ -84,7 +84,8 @@ OPTIONS = [pb.Options(sym=sym, rotation=rotation, reflection=reflection, maximal
                ("first", "size", None), (True, False), (True, False), (True, False), ("deg-desc", "natural"))
            if rotation or not reflection]
 OPTIONS += [pb.Options(order="deg-asc"), pb.Options(solver_options=()), pb.Options(cubes=True),
-            pb.Options(cubes=True, maximality=True)]
+            pb.Options(cubes=True, maximality=True), pb.Options(implied_size=True),
+            pb.Options(implied_size=True, sym="size", maximality=True, order="natural")]
 
 
 def _expected_r(D):

@@ -39,6 +39,13 @@ image, and the tests compare every combination with the exhaustive engine):
 * ``maximality`` (3): a node outside both sets has at least t+1
   in-neighbours outside each set (r-robust) or at least r ((r,s)).
 
+``implied_size`` ((r,s) only, off by default) is not a WLOG constraint but
+an implied one (docs/definitions.md, *Implied sizes*): every solution of
+the model already meets it, so it removes none. A member i with
+x_i - u_i = 1 has at least d_i - r + 1 in-neighbours in S1, so
+``Σ x >= (d_i - r + 2)(x_i - u_i)`` (the same for S2), and two such members
+i in S1, j in S2 with (d_i - r + 2) + (d_j - r + 2) > n cannot coexist.
+
 Node order: the symmetry break and Exact's variable order follow the model's
 node order, so a non-circulant is relabelled by decreasing in-degree
 (``order="deg-desc"``; stable, so regular graphs keep their order). Witnesses

@@ -46,6 +46,7 @@ class Options:
     rotation: bool = True
     reflection: bool = True
     maximality: bool = False
+    implied_size: bool = False
     order: str = "deg-desc"
     cubes: bool | str = "auto"
     probe_s: float = PROBE_S
@@ -247,6 +248,24 @@ class RSModel(_Model):
                     # x_k = y_k = 0  ->  at most d - r in-neighbours of k inside the set
                     self.at_most([(1, B[j]) for j in G.in_neighbors[k]] + [(-r, self.X[k]), (-r, self.Y[k])], d - r)
             self.wlog.append("maximality")
+        if opts.implied_size:
+            self._implied_size()
+
+    def _implied_size(self) -> None:
+        """The implied cardinality bounds (docs/definitions.md, *Implied sizes*), which every
+        counterexample meets: a member i outside X (x_i - u_i = 1) has at least d_i - r + 1
+        in-neighbours inside its set, so Σ x >= (d_i - r + 2)(x_i - u_i); and a member i outside X
+        in S1 and j outside X in S2 need (d_i - r + 2) + (d_j - r + 2) <= n, as |S1| + |S2| <= n."""
+        G, r, n = self.D, self.r, self.D.n
+        need = {i: len(G.in_neighbors[i]) - r + 2 for i in range(n) if len(G.in_neighbors[i]) - r + 1 > 0}
+        for B, C in ((self.X, self.U), (self.Y, self.V)):
+            for i, size in need.items():
+                self.at_least([(1, b) for b in B] + [(-size, B[i]), (size, C[i])], 0)
+        for i, size_i in need.items():
+            for j, size_j in need.items():
+                if i != j and size_i + size_j > n:
+                    self.at_most([(1, self.X[i]), (-1, self.U[i]), (1, self.Y[j]), (-1, self.V[j])], 1)
+        self.wlog.append("implied-size")
 
     def bound(self, m: int) -> None:
         """Require |X1| + |X2| <= m from now on (valid for a downward search)."""
