@@ -1,6 +1,6 @@
 """How the final proof's time falls with the number of cube workers; writes reports/cubes.md.
 
-``python benchmarks/bench_cubes.py [--instance SPEC ...] [--workers 1 2 4] [--limit 300]``
+``python benchmarks/bench_cubes.py [--instance SPEC ...] [--workers 1 2 4] [--limit 300] [--dask]``
 
 For each instance (a bench file name or a held-out spec of bench_robustness,
 e.g. ``gnp:36:0.5:3``) r(D) is first found with ``auto`` (not timed). Then
@@ -10,6 +10,14 @@ on one process without a split, and with ``workers=N`` (cubes on N local
 processes, robustcheck/engines/cubes.py) for each N asked. Each verdict is
 re-checked as always; every run must say ``holds``.
 
+With ``--dask`` the N workers are a dask.distributed LocalCluster started for
+the run (N worker processes of one thread each, on the loopback interface),
+and the proof goes to it by its address, as ``--dask ADDRESS`` does; the
+cluster is started before the clock starts and closed after it stops.
+``--max-load L`` (default 2.5) times a run only when the 1-minute load
+average is below L, waiting up to ``--wait`` seconds for it; a run that
+never got a quiet machine is timed anyway and marked ``busy``.
+
 On a 2-core machine 4 workers oversubscribe the cores: the table shows what
 the split costs there, not what 4 cores would give.
 """
@@ -17,6 +25,7 @@ the split costs there, not what 4 cores would give.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import os
 import resource
@@ -40,12 +49,25 @@ def _cpu() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
+def _quiet(max_load: float, wait: float) -> bool:
+    """Wait (up to ``wait`` seconds) for the 1-minute load average to fall below ``max_load``."""
+    stop = time.monotonic() + wait
+    while os.getloadavg()[0] >= max_load:
+        if time.monotonic() >= stop:
+            return False
+        time.sleep(5)
+    return True
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--instance", nargs="*", default=["gnp:36:0.5:3", "gnp_n40_p50"])
     parser.add_argument("--workers", nargs="*", type=int, default=[1, 2, 4])
     parser.add_argument("--limit", type=float, default=300.0)
     parser.add_argument("--output", default=str(REPORT))
+    parser.add_argument("--dask", action="store_true", help="the workers are a Dask LocalCluster")
+    parser.add_argument("--max-load", type=float, default=2.5)
+    parser.add_argument("--wait", type=float, default=120.0, help="seconds to wait for the load to fall")
     args = parser.parse_args()
     started = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")
     rows = []
@@ -58,10 +80,21 @@ def main() -> int:
         r = bound.lower
         cells = []
         for workers in [None, *args.workers]:
-            load, cpu, start = os.getloadavg()[0], _cpu(), time.perf_counter()
-            result = verify(D, "r-robust", r=r, engine="pb", time_limit=args.limit, workers=workers)
-            wall = time.perf_counter() - start
-            cells.append((workers, result.verdict.value, wall, _cpu() - cpu, load, result.stats.get("cubes")))
+            with contextlib.ExitStack() as stack:
+                where: dict[str, object] = {"workers": workers}
+                if args.dask and workers is not None:
+                    from distributed import LocalCluster
+
+                    cluster = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                                               dashboard_address=":0", host="127.0.0.1"))
+                    where = {"dask": cluster.scheduler_address}
+                quiet = _quiet(args.max_load, args.wait)
+                load, cpu, start = os.getloadavg()[0], _cpu(), time.perf_counter()
+                result = verify(D, "r-robust", r=r, engine="pb", time_limit=args.limit, **where)  # type: ignore[arg-type]
+                wall = time.perf_counter() - start
+                load_after = os.getloadavg()[0]
+            cells.append((workers, result.verdict.value, wall, _cpu() - cpu, load, result.stats.get("cubes"),
+                          load_after, quiet))
             print(f"{name} r={r} workers={workers}: {result.verdict.value} {wall:.1f} s", file=sys.stderr)
         rows.append((name, D.n, D.arc_count, r, cells))
     lines = ["# Cube-and-conquer: the final proof of r(D) on 1, 2 and 4 workers", "",
@@ -70,14 +103,22 @@ def main() -> int:
              "is given. Wall and CPU seconds of `verify(D, 'r-robust', r=r(D), engine='pb', workers=N)`, "
              "which proves that no pair has both sets below r(D) outside in-neighbours (unsatisfiable).",
              "- `none`: one process, no split. `N`: the question is split into cubes "
-             "(robustcheck/engines/cubes.py; heavy cubes split again) on N worker processes.",
+             "(robustcheck/engines/cubes.py; heavy cubes split again) on N worker processes"
+             + (", the workers of a Dask LocalCluster (one thread each) started for the run." if args.dask else "."),
+             f"- load: the 1-minute load average before / after each run; `busy`: it stayed at or above "
+             f"{args.max_load} for {args.wait:.0f} s before the run, so the run was timed on a busy machine.",
              "- With 2 cores, 4 workers share 2 cores: the proof is CPU-bound, so beyond 2 workers the wall time "
              "cannot fall here.", "",
-             "| instance | n | m | r(D) | workers | verdict | wall s | CPU s | load |", "|---|---|---|---|---|---|---|---|---|"]
+             "| instance | n | m | r(D) | workers | verdict | wall s | speed-up vs 1 | CPU s | cubes (largest) | load | |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, n, m, r, cells in rows:
-        for workers, verdict, wall, cpu, load, _ in cells:
-            lines.append(f"| {name} | {n} | {m} | {r} | {workers or 'none'} | {verdict} | {wall:.1f} | {cpu:.1f} | "
-                         f"{load:.2f} |")
+        one = next((wall for workers, _, wall, *_ in cells if workers == 1), None)
+        for workers, verdict, wall, cpu, load, cube_stats, load_after, quiet in cells:
+            speed = f"{one / wall:.2f}" if one and workers else "—"
+            info = cube_stats if isinstance(cube_stats, dict) else {}
+            count = f"{info.get('done', '—')} ({info.get('largest_s', '—')} s)" if info else "—"
+            lines.append(f"| {name} | {n} | {m} | {r} | {workers or 'none'} | {verdict} | {wall:.1f} | {speed} | "
+                         f"{cpu:.1f} | {count} | {load:.2f} / {load_after:.2f} | {'' if quiet else 'busy'} |")
     Path(args.output).write_text("\n".join(lines) + "\n")
     return 0
 
