@@ -48,6 +48,7 @@ def raced(monkeypatch):
     if not portfolio.pb_available():
         pytest.skip("the pb extra (Exact) is not installed: without it the portfolio is the SAT engine, no race")
     monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    monkeypatch.setattr(portfolio, "RS_SAT_ONLY", None)  # (r,s) questions race too
     return monkeypatch
 
 
@@ -88,6 +89,32 @@ def test_the_result_names_the_winner_and_the_racers(raced):
     racers = result.stats["racers"]
     assert result.engine == f"portfolio({result.stats['winner']})"
     assert racers[result.stats["winner"]]["won"] is True
+
+
+def test_open_rs_questions_go_on_with_sat_alone(monkeypatch):
+    """By default an (r,s) question (s >= 2) still open after the probe is not raced: SAT goes on in this
+    process and proves or refutes it; with the routing off it is raced. Both answers match exhaustive."""
+    if not portfolio.pb_available():
+        pytest.skip("the pb extra (Exact) is not installed: without it there is no race to skip")
+    monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    D = random_digraph(12, 0.5, 4)
+    r = 2
+    star = optimize(D, "s", engine="exhaustive", r=r).lower
+    asked = 0
+    for s in (star, star + 1):
+        if not 2 <= s <= D.n or portfolio.linear.decide_pairs(D, r, s) is not None:
+            continue
+        asked += 1
+        want = verify(D, "rs-robust", r=r, s=s, engine="exhaustive").verdict
+        result = verify(D, "rs-robust", r=r, s=s, engine="portfolio")
+        assert (result.verdict, result.engine, result.stats["raced"]) == (want, "portfolio(sat)", False)
+        if portfolio.can_race():
+            monkeypatch.setattr(portfolio, "RS_SAT_ONLY", None)
+            raced = verify(D, "rs-robust", r=r, s=s, engine="portfolio")
+            assert (raced.verdict, raced.stats["raced"]) == (want, True)
+            monkeypatch.undo()
+            monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    assert asked == 2  # a proof (s*) and a counterexample (s* + 1), neither with a linear-time answer
 
 
 def test_auto_uses_exhaustive_on_small_graphs_and_the_portfolio_above():

@@ -5,8 +5,11 @@ process for :data:`PROBE_S` seconds by the engine that is usually fastest for
 it: the pb engine (Exact) for r-robustness, the SAT engine (CaDiCaL) for
 (r,s)-robustness (reports/pb.md: Exact was the fastest in-process engine on
 every small r-robust question measured, CaDiCaL the better one for (r,s)).
-Most questions end there, at no overhead. A question still open after the
-probe is *raced*: the racers of :data:`RACERS` run in separate processes
+Most questions end there, at no overhead. An (r,s) question (s >= 2) still
+open after the probe goes on with SAT alone in this process
+(:data:`RS_SAT_ONLY`): in reports/rs_encoding.md (issue 22) pb never won a
+raced (r,s) question and the race's second process slowed SAT on the
+shared two cores. Any other question still open after the probe is *raced*: the racers of :data:`RACERS` run in separate processes
 (``multiprocessing`` with the fork start method, so the child inherits the
 loaded modules and even the probe's solver, which it continues where the
 probe stopped), at most as many as this process may use cores. The first
@@ -48,7 +51,9 @@ counterexample's own value is the next level, and the first proof ends it.
 The lower bound comes from that proof and the upper bound from a
 certificate, whichever engine gave them.
 
-s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound; the last
+s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound, all
+asked of one SAT formula (:data:`REUSE_RS_FORMULA`; the bound is an
+assumption, so what the solver learned at one bound holds at the next); the last
 bound, 0, is the r-robustness question (docs/definitions.md, *(r,s) versus
 r*, 3), asked as such. ``lower=1`` (for callers that proved r-robustness)
 skips it.
@@ -60,6 +65,7 @@ workers instead of racing (it needs the pb engine).
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import time
@@ -89,8 +95,9 @@ RACERS = ("pb", "sat")
 #: Seconds a question is probed in-process before it is raced.
 PROBE_S = 0.25
 #: (r,s) questions whose bound, (s-1)/n, lies in [low, high) are not raced: after the probe the SAT
-#: engine goes on alone in this process (None: every open (r,s) question is raced). See _sat_only.
-RS_SAT_ONLY: tuple[float, float] | None = None
+#: engine goes on alone in this process (None: every open (r,s) question is raced). Every bound, as
+#: measured in reports/rs_encoding.md (issue 22).
+RS_SAT_ONLY: tuple[float, float] | None = (0.0, math.inf)
 #: Whether the s*(r) descent asks every bound of one SAT formula (learned clauses kept) instead of
 #: building one per bound.
 REUSE_RS_FORMULA = False
@@ -336,7 +343,7 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
             if status == "limit" and not deadline.expired():
                 status, pair = formula.solve(assumptions, deadline)
             witness = {"S1": pair[0], "S2": pair[1]} if pair else None
-            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", probe)
+            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
         from . import pb
 
         def continue_sat(dl: Deadline) -> Search:
