@@ -117,6 +117,21 @@ def test_open_rs_questions_go_on_with_sat_alone(monkeypatch):
     assert asked == 2  # a proof (s*) and a counterexample (s* + 1), neither with a linear-time answer
 
 
+def test_one_formula_for_the_whole_s_star_descent_gives_the_same_values(monkeypatch):
+    """REUSE_RS_FORMULA (off by default) asks every bound of the s* descent of one SAT formula: s*(r)
+    still matches the exhaustive engine, at r(D) and r(D) + 1."""
+    monkeypatch.setattr(portfolio, "REUSE_RS_FORMULA", True)
+    for n, p, seed in CASES[::3]:
+        D = random_digraph(n, p, seed)
+        r = max(optimize(D, "r", engine="exhaustive").lower, 1)
+        for rr in (r, r + 1):
+            want = optimize(D, "s", engine="exhaustive", r=rr)
+            got = optimize(D, "s", engine="portfolio", r=rr)
+            assert (got.lower, got.upper) == (want.lower, want.upper), (rr, D.arcs())
+            if got.witness:
+                assert recheck(D, got.witness, rr, got.upper + 1)
+
+
 def test_auto_uses_exhaustive_on_small_graphs_and_the_portfolio_above():
     from robustcheck.engines import AUTO_EXHAUSTIVE_MAX_NODES, AUTO_EXHAUSTIVE_RS_MAX_NODES
 

@@ -51,9 +51,10 @@ counterexample's own value is the next level, and the first proof ends it.
 The lower bound comes from that proof and the upper bound from a
 certificate, whichever engine gave them.
 
-s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound, all
-asked of one SAT formula (:data:`REUSE_RS_FORMULA`; the bound is an
-assumption, so what the solver learned at one bound holds at the next); the last
+s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound, each
+asked of a new SAT formula (:data:`REUSE_RS_FORMULA` asks them all of one,
+keeping what the solver learned, since the bound is an assumption; measured
+no clear gain, so off); the last
 bound, 0, is the r-robustness question (docs/definitions.md, *(r,s) versus
 r*, 3), asked as such. ``lower=1`` (for callers that proved r-robustness)
 skips it.
@@ -99,7 +100,7 @@ PROBE_S = 0.25
 #: measured in reports/rs_encoding.md (issue 22).
 RS_SAT_ONLY: tuple[float, float] | None = (0.0, math.inf)
 #: Whether the s*(r) descent asks every bound of one SAT formula (learned clauses kept) instead of
-#: building one per bound.
+#: building one per bound. Off: no clear gain in reports/rs_encoding.md (round 3, s* runs).
 REUSE_RS_FORMULA = False
 #: Seconds a losing racer gets to end after SIGTERM before SIGKILL.
 GRACE_S = 0.2
