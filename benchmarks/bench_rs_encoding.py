@@ -34,7 +34,9 @@ engine, of each variant:
   (a stuck member i of S_k forces |S_k| >= d_i - r + 2, and stuck members
   i of S1, j of S2 need (d_i - r + 2) + (d_j - r + 2) <= n);
   ``pb-implied``: the same bounds as the pb model's ``implied_size`` option;
-* whole engines, through their deciders: ``exhaustive``; the portfolio with
+* whole engines, through their deciders: ``exhaustive`` (``exhaustive-truth``:
+  the time of the truth's own :func:`exhaustive.min_pair_rs` call, which is
+  all the exhaustive decider does, for both questions at that r); the portfolio with
   its (r,s) routing (``portfolio.RS_SAT_ONLY``) set per variant:
   ``portfolio-race`` (every open question raced, pb against sat),
   ``portfolio-mid`` (bounds with 0.3 <= (s-1)/n < 0.8 go on with SAT alone),
@@ -303,15 +305,20 @@ def main() -> None:
             r_d = exhaustive.robustness(D, Deadline(None)).lower
             top = max(len(v) for v in D.in_neighbors) + 1 if args.all_r else r_d + 1
             for r in range(1, top + 1):
+                t0 = time.perf_counter()
                 found = exhaustive.min_pair_rs(D, r)
+                truth_s = time.perf_counter() - t0
                 star = D.n if found is None else min(found[0], D.n)
                 for s in sorted({max(star, 1), star + 1}):
                     if s > D.n:
                         continue
                     truth = "holds" if s <= star else "fails"
                     for v in args.variants:
-                        run = run_sat if v.startswith("sat") else run_pb if v.startswith("pb") else run_engine
-                        res = run(D, r, s, args.limit, v)
+                        if v == "exhaustive-truth":  # the truth's own computation: what exhaustive's decider does
+                            res = {"status": truth, "seconds": truth_s, "engine": "exhaustive"}
+                        else:
+                            run = run_sat if v.startswith("sat") else run_pb if v.startswith("pb") else run_engine
+                            res = run(D, r, s, args.limit, v)
                         if v.endswith("-nobound"):  # a diagnostic: the same model without the X bound
                             res.pop("pair_ok", None)
                         elif res["status"] in ("holds", "fails") and res["status"] != truth:

@@ -36,11 +36,12 @@ def main() -> None:
     for r in rows:
         by[(r["graph"], r["r"], r["s"])][r["variant"]] = r
     variants = sorted({r["variant"] for r in rows}, key=lambda v: (kind(v), v))
+    exhaustive = "exhaustive" if "exhaustive" in variants else "exhaustive-truth"
     print("| variant | questions | unknown | total s | geomean s, holds | geomean s, fails | max s "
           "| ratio vs base, all | hard | ratio vs base, hard | <= 5x exh. |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for v in variants:
-        base = ("sat", "pb", "exhaustive")[kind(v)]
+        base = ("sat", "pb", exhaustive)[kind(v)]
         qs = [q for q in by.values() if v in q and q[v]["status"] != "skip"]
         rs = [q[v] for q in qs]
         unk = sum(r["status"] == "unknown" for r in rs)
@@ -49,9 +50,9 @@ def main() -> None:
         gf = gm([r["seconds"] for r in rs if r["truth"] == "fails"])
         ratio = [q[base]["seconds"] / max(q[v]["seconds"], 1e-4) for q in qs if base in q]
         hard = [q[base]["seconds"] / max(q[v]["seconds"], 1e-4) for q in qs if base in q and q[base]["seconds"] >= 0.1]
-        exh = [q for q in qs if "exhaustive" in q]
+        exh = [q for q in qs if exhaustive in q]
         within = sum(q[v]["status"] != "unknown"
-                     and q[v]["seconds"] <= max(5 * q["exhaustive"]["seconds"], 0.05) for q in exh)
+                     and q[v]["seconds"] <= max(5 * q[exhaustive]["seconds"], 0.05) for q in exh)
         print(f"| {v} | {len(rs)} | {unk} | {tot:.1f} | {gh:.3f} | {gf:.3f} | {max(r['seconds'] for r in rs):.2f} "
               f"| {gm(ratio):.2f} | {len(hard)} | {gm(hard):.2f} | {f'{within}/{len(exh)}' if exh else '-'} |")
     engines = [v for v in variants if kind(v) == 2]
