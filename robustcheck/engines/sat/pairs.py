@@ -113,6 +113,8 @@ MAXIMALITY = False
 
 
 #: Whether (r,s) formulas carry the implied cardinality bounds (module docstring, *Implied sizes*).
+#: Off: on held-out graphs (n = 21-24) they were 0.86-0.87 times as fast on all questions and
+#: 1.09-1.16 on the hard ones, within noise (reports/rs_encoding.md, round 3).
 IMPLIED_SIZE = False
 
 
