@@ -5,8 +5,11 @@ process for :data:`PROBE_S` seconds by the engine that is usually fastest for
 it: the pb engine (Exact) for r-robustness, the SAT engine (CaDiCaL) for
 (r,s)-robustness (reports/pb.md: Exact was the fastest in-process engine on
 every small r-robust question measured, CaDiCaL the better one for (r,s)).
-Most questions end there, at no overhead. A question still open after the
-probe is *raced*: the racers of :data:`RACERS` run in separate processes
+Most questions end there, at no overhead. An (r,s) question (s >= 2) still
+open after the probe goes on with SAT alone in this process
+(:data:`RS_SAT_ONLY`): in reports/rs_encoding.md (issue 22) pb never won a
+raced (r,s) question and the race's second process slowed SAT on the
+shared two cores. Any other question still open after the probe is *raced*: the racers of :data:`RACERS` run in separate processes
 (``multiprocessing`` with the fork start method, so the child inherits the
 loaded modules and even the probe's solver, which it continues where the
 probe stopped), at most as many as this process may use cores. The first
@@ -48,7 +51,10 @@ counterexample's own value is the next level, and the first proof ends it.
 The lower bound comes from that proof and the upper bound from a
 certificate, whichever engine gave them.
 
-s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound; the last
+s*(r): a descent over |X_S1^r| + |X_S2^r|, one question per bound, each
+asked of a new SAT formula (:data:`REUSE_RS_FORMULA` asks them all of one,
+keeping what the solver learned, since the bound is an assumption; measured
+no clear gain, so off); the last
 bound, 0, is the r-robustness question (docs/definitions.md, *(r,s) versus
 r*, 3), asked as such. ``lower=1`` (for callers that proved r-robustness)
 skips it.
@@ -60,6 +66,7 @@ workers instead of racing (it needs the pb engine).
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import time
@@ -89,6 +96,13 @@ ENGINE = define_engine("portfolio", "probes, then races the exact engines (pb wh
 RACERS = ("pb", "sat")
 #: Seconds a question is probed in-process before it is raced.
 PROBE_S = 0.25
+#: (r,s) questions whose bound, (s-1)/n, lies in [low, high) are not raced: after the probe the SAT
+#: engine goes on alone in this process (None: every open (r,s) question is raced). Every bound, as
+#: measured in reports/rs_encoding.md (issue 22).
+RS_SAT_ONLY: tuple[float, float] | None = (0.0, math.inf)
+#: Whether the s*(r) descent asks every bound of one SAT formula (learned clauses kept) instead of
+#: building one per bound. Off: no clear gain in reports/rs_encoding.md (round 3, s* runs).
+REUSE_RS_FORMULA = False
 #: Seconds a losing racer gets to end after SIGTERM before SIGKILL.
 GRACE_S = 0.2
 #: The local search for r(D) runs on dense graphs (arc density >= this) that are not circulants...
@@ -295,8 +309,13 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     return _run(racers, deadline, probe)
 
 
-def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Parallel | None) -> Search:
-    """A pair failing (a), (b) and (c) of (r,s)-robustness?"""
+def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Parallel | None,
+               formulas: dict[int, sat_pairs.RSFormula] | None = None) -> Search:
+    """A pair failing (a), (b) and (c) of (r,s)-robustness?
+
+    ``formulas``: where the s* descent keeps its SAT formula for r, so each bound is asked of the
+    same solver (its learned clauses hold for every bound: the bound is an assumption); the caller
+    closes it. Without it the formula is built and closed here."""
     if r == 0 or D.n < 2:
         return Search("none", stats={"solver_calls": 0}, engine="portfolio")
     if s == 1:
@@ -313,16 +332,20 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
 
         return _answer(pb.decide_rs_robust(D, prop, deadline, parallel=parallel), "pb", {"split": True})
     began = time.perf_counter()
-    formula = sat_pairs.RSFormula(D, r)
+    formula = formulas.get(r) if formulas is not None else None
+    if formula is None:
+        formula = sat_pairs.RSFormula(D, r)
+        if formulas is not None:
+            formulas[r] = formula
     try:
         assumptions = formula.at_most(s - 1)
         status, pair = formula.solve(assumptions, _probe_deadline(deadline))
         probe = {"probe": "sat", "probe_s": round(time.perf_counter() - began, 4)}
-        if status != "limit" or deadline.expired() or not pb_available():
+        if status != "limit" or deadline.expired() or not pb_available() or _sat_only(D.n, s):
             if status == "limit" and not deadline.expired():
                 status, pair = formula.solve(assumptions, deadline)
             witness = {"S1": pair[0], "S2": pair[1]} if pair else None
-            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", probe)
+            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
         from . import pb
 
         def continue_sat(dl: Deadline) -> Search:
@@ -332,7 +355,16 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
         racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
         return _run(racers, deadline, probe)
     finally:
-        formula.close()
+        if formulas is None:
+            formula.close()
+
+
+def _sat_only(n: int, s: int) -> bool:
+    """Whether the (r, s) question goes on with SAT alone after the probe (:data:`RS_SAT_ONLY`)."""
+    if RS_SAT_ONLY is None:
+        return False
+    low, high = RS_SAT_ONLY
+    return low <= (s - 1) / n < high
 
 
 def decide_r_robust(D: Digraph, prop: RRobust, deadline: Deadline, *, parallel: Parallel | None = None) -> Search:
@@ -413,8 +445,13 @@ def s_star(D: Digraph, deadline: Deadline, r: int, *, lower: int = 0, parallel: 
         return Extremum(n, n, None, {"solver_calls": 0}, engine="portfolio")
     # A counterexample to (r, bound)-robustness has |X1| + |X2| <= bound - 1; with bound = n that is
     # any pair failing (a) and (b), and with bound = 1 it is a counterexample to r-robustness.
-    lower, upper, best, levels = _descend(lambda bound: _decide_rs(D, r, bound, deadline, parallel),
-                                          lambda pair: known(rs_value(D, r, *pair)), deadline, lower, n)
+    formulas: dict[int, sat_pairs.RSFormula] | None = {} if REUSE_RS_FORMULA else None
+    try:
+        lower, upper, best, levels = _descend(lambda bound: _decide_rs(D, r, bound, deadline, parallel, formulas),
+                                              lambda pair: known(rs_value(D, r, *pair)), deadline, lower, n)
+    finally:
+        for formula in (formulas or {}).values():
+            formula.close()
     witness = {"S1": best[0], "S2": best[1]} if best is not None else None
     return Extremum(min(lower, upper), upper, witness, {"levels": levels}, engine=_label(levels, lower >= upper))
 
