@@ -203,33 +203,34 @@ def _fix(problem: Problem, G: Digraph, prop: PairProperty, pair: Pair, current: 
         need = r - outside_in_degree(G, i, S)
         return problem.cheapest_into(i, need, lambda j: j not in S and j not in in_sets[i], current)
 
-    best: tuple[float, list[Arc]] | None = None
-    if s is None:
-        for S in (S1, S2):
-            for i in S:
-                found = member_fix(i, S)
-                if found is not None and (best is None or found[0] < best[0]):
-                    best = found
-        return None if best is None else best[1]
-    fixes: dict[tuple[int, int], tuple[float, list[Arc]] | None] = {}
-    for k, S in ((0, S1), (1, S2)):
-        for i in S:
-            if outside_in_degree(G, i, S) < r:
-                fixes[(k, i)] = member_fix(i, S)
-    for k, S in ((0, S1), (1, S2)):  # (a) or (b): all of one set (fixes of different nodes are disjoint)
-        options = [fixes[(k, i)] for i in S if (k, i) in fixes]
-        if all(o is not None for o in options):
-            total = sum(o[0] for o in options if o is not None)
-            if best is None or total < best[0]:
-                best = (total, [a for o in options if o is not None for a in o[1]])
-    have = sum(1 for k, S in ((0, S1), (1, S2)) for i in S if outside_in_degree(G, i, S) >= r)
-    need = s - have  # (c): that many more members
+    if s is None:  # one member of either set reaching r defuses the pair
+        found = [f for S in (S1, S2) for i in S if (f := member_fix(i, S)) is not None]
+        return min(found, key=lambda f: f[0])[1] if found else None
+    fixes = {(k, i): member_fix(i, S) for k, S in ((0, S1), (1, S2)) for i in S if outside_in_degree(G, i, S) < r}
+    have = sum(1 for S in (S1, S2) for i in S if outside_in_degree(G, i, S) >= r)
+    best = _whole_set_fix(fixes, (S1, S2))
+    # (c): s - have more members of either set reaching r
     usable = sorted((o for o in fixes.values() if o is not None), key=lambda o: o[0])
+    need = s - have
     if len(usable) >= need:
         total = sum(o[0] for o in usable[:need])
         if best is None or total < best[0]:
             best = (total, [a for o in usable[:need] for a in o[1]])
     return None if best is None else best[1]
+
+
+def _whole_set_fix(fixes: dict[tuple[int, int], tuple[float, list[Arc]] | None], sets: tuple[frozenset[int], ...]
+                   ) -> tuple[float, list[Arc]] | None:
+    """(a) or (b) of (r, s)-robustness: every member of one set made to reach r (the fixes of different members
+    are disjoint), the cheaper of the two sets; None when neither can be."""
+    best: tuple[float, list[Arc]] | None = None
+    for k, S in enumerate(sets):
+        options = [fixes[(k, i)] for i in S if (k, i) in fixes]
+        if all(o is not None for o in options):
+            total = sum(o[0] for o in options if o is not None)
+            if best is None or total < best[0]:
+                best = (total, [a for o in options if o is not None for a in o[1]])
+    return best
 
 
 def _add_cut(master: Master, prop: PairProperty, S1: frozenset[int], S2: frozenset[int]) -> bool:
