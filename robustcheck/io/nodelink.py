@@ -33,39 +33,9 @@ def read_nodelink(path: str, text: str, undirected: bool) -> Parsed:
     nodes, links = data["nodes"], data.get(key, [])
     if not isinstance(nodes, list) or not isinstance(links, list):
         raise GraphInputError(path, f"'nodes' and '{key}' must be lists")
-    labels: list[Hashable] = []
-    node_attributes: dict[Hashable, dict[str, Any]] = {}
-    for position, node in enumerate(nodes):
-        if not isinstance(node, dict) or "id" not in node:
-            raise GraphInputError(path, f"nodes[{position}] has no 'id'")
-        label = node["id"]
-        if not _is_json_label(label):
-            raise GraphInputError(path, f"nodes[{position}] has an id that is not a string or number: {label!r}")
-        check_label(path, label, f"nodes[{position}].id")
-        if label in node_attributes:
-            raise GraphInputError(path, f"node id {label!r} is declared twice")
-        labels.append(label)
-        node_attributes[label] = {k: v for k, v in node.items() if k != "id"}
-    edges = []
-    for position, link in enumerate(links):
-        if not isinstance(link, dict) or "source" not in link or "target" not in link:
-            raise GraphInputError(path, f"{key}[{position}] needs 'source' and 'target'")
-        for end in ("source", "target"):
-            value = link[end]
-            if not _is_json_label(value) or value not in node_attributes:
-                raise GraphInputError(path, f"{key}[{position}] has {end} {value!r}, which is not in 'nodes' "
-                                            "(missing node)")
-        edges.append((link["source"], link["target"]))
-    warnings = []
-    directed = data.get("directed")
-    if directed is None:
-        directed = not undirected
-        warnings.append(f"{path}: no 'directed' key; read as {'directed' if directed else 'undirected'} "
-                        "(like an edge list; --undirected changes that)")
-    elif not isinstance(directed, bool):
-        raise GraphInputError(path, f"'directed' must be true or false, got {directed!r}")
-    elif undirected and directed:
-        raise GraphInputError(path, DIRECTED_ONLY)
+    labels, node_attributes = _nodes(path, nodes)
+    edges = _links(path, key, links, node_attributes)
+    directed, warnings = _direction(path, data.get("directed"), undirected)
     graph_attributes = data.get("graph") or {}
     if not isinstance(graph_attributes, dict):
         raise GraphInputError(path, "'graph' must be an object of graph attributes")
@@ -79,3 +49,49 @@ def read_nodelink(path: str, text: str, undirected: bool) -> Parsed:
                               not directed))
     return Parsed(labels, edges, directed, dict(graph_attributes), node_attributes, warnings, edge_data=edge_data,
                   edge_numbering="edge")
+
+
+def _nodes(path: str, nodes: list[Any]) -> tuple[list[Hashable], dict[Hashable, dict[str, Any]]]:
+    """The labels in file order and each node's attributes (a label declared twice is refused)."""
+    labels: list[Hashable] = []
+    node_attributes: dict[Hashable, dict[str, Any]] = {}
+    for position, node in enumerate(nodes):
+        if not isinstance(node, dict) or "id" not in node:
+            raise GraphInputError(path, f"nodes[{position}] has no 'id'")
+        label = node["id"]
+        if not _is_json_label(label):
+            raise GraphInputError(path, f"nodes[{position}] has an id that is not a string or number: {label!r}")
+        check_label(path, label, f"nodes[{position}].id")
+        if label in node_attributes:
+            raise GraphInputError(path, f"node id {label!r} is declared twice")
+        labels.append(label)
+        node_attributes[label] = {k: v for k, v in node.items() if k != "id"}
+    return labels, node_attributes
+
+
+def _links(path: str, key: str, links: list[Any], nodes: dict[Hashable, Any]) -> list[tuple[Hashable, Hashable]]:
+    """Each link's (source, target), both declared nodes."""
+    edges = []
+    for position, link in enumerate(links):
+        if not isinstance(link, dict) or "source" not in link or "target" not in link:
+            raise GraphInputError(path, f"{key}[{position}] needs 'source' and 'target'")
+        for end in ("source", "target"):
+            value = link[end]
+            if not _is_json_label(value) or value not in nodes:
+                raise GraphInputError(path, f"{key}[{position}] has {end} {value!r}, which is not in 'nodes' "
+                                            "(missing node)")
+        edges.append((link["source"], link["target"]))
+    return edges
+
+
+def _direction(path: str, directed: Any, undirected: bool) -> tuple[bool, list[str]]:
+    """The file's ``directed`` (without one: as an edge list, with a warning), checked against --undirected."""
+    if directed is None:
+        directed = not undirected
+        return directed, [f"{path}: no 'directed' key; read as {'directed' if directed else 'undirected'} "
+                          "(like an edge list; --undirected changes that)"]
+    if not isinstance(directed, bool):
+        raise GraphInputError(path, f"'directed' must be true or false, got {directed!r}")
+    if undirected and directed:
+        raise GraphInputError(path, DIRECTED_ONLY)
+    return directed, []
