@@ -103,7 +103,7 @@ import time
 from collections.abc import Iterable
 from typing import Any
 
-from ..api import decide
+from ..api import check
 from ..definitions import outside_in_degree
 from ..engines.base import Deadline
 from ..errors import InternalError
@@ -142,15 +142,15 @@ class PairOracle:
         """None when D + arcs holds, the pair (S1, S2) by index when it fails, ``"limit"`` at the deadline."""
         G = with_arcs(self.problem.D, arcs)
         start = time.perf_counter()
-        result = decide(G, self.prop, engine=self.engine, time_limit=deadline.remaining())
+        answer = check(G, self.prop, Deadline(deadline.remaining()), engine=self.engine)
         self.seconds += time.perf_counter() - start
         self.calls += 1
-        if result.holds:
+        if answer.holds:
             return None
-        if not result.fails:
+        if not answer.fails or answer.witness is None:
             return "limit"
-        D = self.problem.D
-        return D.indices(result.certificate["S1"]), D.indices(result.certificate["S2"])
+        # G is D with arcs added: the same nodes at the same indices.
+        return frozenset(answer.witness["S1"]), frozenset(answer.witness["S2"])
 
 
 def grow_pair(G: Digraph, prop: PairProperty, S1: frozenset[int], S2: frozenset[int], first: int = 1) -> Pair:
