@@ -1,7 +1,8 @@
 """A class, not a seed: exact r(D) on freshly drawn directed G(n, p), against the published MILP.
 
 ``nice -n 5 python benchmarks/bench_class.py [--n 50] [--p 0.5] [--seeds 10] [--master SEED]
-[--limit 300] [--milp-limit 300] [--out reports/class_gnp50.md]``
+[--limit 300] [--milp-limit 300] [--out reports/class_gnp50.md]``, or ``--from RAW.jsonl`` (with the
+same ``--limit``/``--milp-limit``) to render the table of an earlier run again.
 
 The seeds are drawn at run time from a master seed (printed, and written into
 the report; a fresh one from the clock unless ``--master`` is given), so no
@@ -96,8 +97,10 @@ def render(rows: list[dict], args: argparse.Namespace, master: int, command: str
             if m["lower"] == m["upper"]:
                 ratios.append(m["seconds"] / p["seconds"])
                 ratio = f"{ratios[-1]:.1f}×"
+            elif args.milp_limit >= p["seconds"]:
+                ratio = f"> {args.milp_limit / p['seconds']:.1f}×"  # the MILP was still open at its limit
             else:
-                ratio = f"> {args.milp_limit / p['seconds']:.1f}×"
+                ratio = "— (MILP open at its limit)"
         lines.append(f"| {row['seed']} | {value} | {_cell(p, args.limit)} | {p['load'][0]}/{p['load'][1]} | "
                      f"{_cell(m, args.milp_limit)} | {m['load'][0]}/{m['load'][1]} | {ratio} |")
     lines.append("")
@@ -122,7 +125,14 @@ def main() -> int:
     ap.add_argument("--limit", type=float, default=300.0)
     ap.add_argument("--milp-limit", type=float, default=300.0)
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--from", dest="raw", type=Path, help="render the table of a raw file of an earlier run")
     args = ap.parse_args()
+    if args.raw is not None:
+        rows = [json.loads(line) for line in args.raw.read_text().splitlines() if line.strip()]
+        text = render(rows, args, rows[0]["master"], "python benchmarks/bench_class.py " + " ".join(sys.argv[1:]))
+        (args.out or ROOT / "reports" / f"class_{args.raw.stem}.md").write_text(text)
+        print(text)
+        return 0
     master = args.master if args.master is not None else int(time.time()) % 1_000_000
     print(f"master seed {master}", file=sys.stderr)
     seeds = random.Random(master).sample(range(10_000, 100_000), args.seeds)
