@@ -105,10 +105,13 @@ def render(rows: list[dict], args: argparse.Namespace, master: int, command: str
                      f"{_cell(m, args.milp_limit)} | {m['load'][0]}/{m['load'][1]} | {ratio} |")
     lines.append("")
     within = sum(1 for row in rows if row["project"]["lower"] == row["project"]["upper"])
-    if exact_times:
-        lines.append(f"robustcheck exact on {within} of {len(rows)} seeds; median of those "
-                     f"{statistics.median(exact_times):.1f} s, slowest {max(exact_times):.1f} s "
-                     f"(targets: median ≤ 60 s, every seed ≤ 300 s).")
+    if rows:
+        # An unfinished seed counts at its time (at least the limit): the median over all seeds is then a lower bound.
+        times = [row["project"]["seconds"] for row in rows]
+        lines.append(f"robustcheck exact on {within} of {len(rows)} seeds"
+                     + (f" (slowest exact {max(exact_times):.1f} s)" if exact_times else "")
+                     + f"; median over all {len(rows)} seeds {'at least ' if within < len(rows) else ''}"
+                     f"{statistics.median(times):.1f} s (targets: median ≤ 60 s, every seed ≤ 300 s).")
     if ratios:
         geo = statistics.geometric_mean(ratios)
         lines.append(f"Geometric mean MILP/robustcheck over the {len(ratios)} seeds both solved: {geo:.1f}×.")
@@ -124,6 +127,8 @@ def main() -> int:
     ap.add_argument("--master", type=int, help="the master seed (default: drawn from the clock)")
     ap.add_argument("--limit", type=float, default=300.0)
     ap.add_argument("--milp-limit", type=float, default=300.0)
+    ap.add_argument("--skip", type=int, default=0,
+                    help="draw --seeds seeds but run only those after the first SKIP (to extend an earlier run)")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--from", dest="raw", type=Path, help="render the table of a raw file of an earlier run")
     args = ap.parse_args()
@@ -135,7 +140,7 @@ def main() -> int:
         return 0
     master = args.master if args.master is not None else int(time.time()) % 1_000_000
     print(f"master seed {master}", file=sys.stderr)
-    seeds = random.Random(master).sample(range(10_000, 100_000), args.seeds)
+    seeds = random.Random(master).sample(range(10_000, 100_000), args.seeds)[args.skip:]
     name = f"gnp_n{args.n}_p{round(args.p * 100)}_master{master}"
     raw = ROOT / "benchmarks" / "class" / f"{name}.jsonl"
     raw.parent.mkdir(parents=True, exist_ok=True)
