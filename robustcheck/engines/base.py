@@ -239,9 +239,7 @@ class Engine:
         EngineUnavailable
             When ``parallel`` asks for a split this decider cannot do.
         """
-        func: Callable[..., Search] | None = self.deciders.get(type(prop))
-        if func is None and not prop.holds_needs_proof:
-            func = self.any_property
+        func: Callable[..., Search] | None = self._decider(type(prop))
         if func is None:
             raise EngineUnavailable(f"engine {self.name} does not support property {prop.name}")
         if parallel is None or not parallel.splits:
@@ -268,9 +266,15 @@ class Engine:
                                     "(workers, dask); use the engine pb or auto")
         return func(D, deadline, parallel=parallel, **fixed)
 
+    def _decider(self, property_type: type[Property]) -> Decider | None:
+        """The type's own decider, else the one for any property (not for a type whose holds needs a proof)."""
+        own = self.deciders.get(property_type)
+        if own is not None or property_type.holds_needs_proof:
+            return own
+        return self.any_property
+
     def supports(self, property_type: type[Property]) -> bool:
-        return property_type in self.deciders or (self.any_property is not None
-                                                   and not property_type.holds_needs_proof)
+        return self._decider(property_type) is not None
 
     def specialises(self, property_type: type[Property]) -> bool:
         """Whether this engine has a decider of its own for the type (not only :meth:`decides_any`'s)."""
