@@ -119,11 +119,15 @@ def test_two_local_processes_give_the_same_outcomes_as_one_thread():
 
 
 @pytest.fixture(scope="module")
-def dask_address():
+def dask_address(tmp_path_factory):
     distributed = pytest.importorskip("distributed")
-    # loopback only; threads in this process keep the test fast
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=":0") as cluster:
+    import dask
+
+    # loopback only; threads in this process keep the test fast. The scheduler's and worker's scratch folder is the
+    # module's own (a module fixture runs before each test's temporary root is set, so the default would be /tmp).
+    with dask.config.set({"temporary-directory": str(tmp_path_factory.mktemp("dask"))}), \
+            distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp",
+                                     host="127.0.0.1", dashboard_address=":0") as cluster:
         yield cluster.scheduler_address
 
 

@@ -38,7 +38,7 @@ def _find(*names: str) -> str | None:
 
 
 @pytest.fixture(scope="module")
-def browser():
+def browser(tmp_path_factory):
     """One headless Chromium for the module, driven through the system chromedriver (never downloaded)."""
     missing = []
     if importlib.util.find_spec("selenium") is None:
@@ -58,15 +58,19 @@ def browser():
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
+    # The browser's profile and temporary files go in the module's own folder (a module fixture runs before
+    # each test's temporary root is set; by default Chromium would leave a profile folder in /tmp).
+    own = tmp_path_factory.mktemp("chromium")
     options = webdriver.ChromeOptions()
     options.binary_location = chromium
     for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                     "--window-size=1200,2000", "--allow-file-access-from-files"):
+                     "--window-size=1200,2000", "--allow-file-access-from-files", f"--user-data-dir={own / 'profile'}"):
         options.add_argument(argument)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     # Naming the driver's path skips Selenium Manager, which would otherwise try to
     # download a driver (CI has no network beyond PyPI and Debian).
-    driver = webdriver.Chrome(service=Service(executable_path=driver_path), options=options)
+    service = Service(executable_path=driver_path, env={**os.environ, "TMPDIR": str(own)})
+    driver = webdriver.Chrome(service=service, options=options)
     try:
         yield driver
     finally:

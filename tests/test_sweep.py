@@ -143,10 +143,14 @@ def test_unchecked_configurations_exit_3(cli):
 
 
 @pytest.fixture(scope="module")
-def dask_address():
+def dask_address(tmp_path_factory):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp",
-                                  host="127.0.0.1", dashboard_address=":0") as cluster:
+    import dask
+
+    # The scheduler's and worker's scratch folder is the module's own (the default, before a test's root is set, is /tmp).
+    with dask.config.set({"temporary-directory": str(tmp_path_factory.mktemp("dask"))}), \
+            distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp",
+                                     host="127.0.0.1", dashboard_address=":0") as cluster:
         yield cluster.scheduler_address
 
 

@@ -89,9 +89,10 @@ def load_graph(path: str | os.PathLike, format: str | None = None, *, undirected
     Examples
     --------
     >>> import tempfile, pathlib
-    >>> folder = pathlib.Path(tempfile.mkdtemp())
-    >>> _ = (folder / "g.edgelist").write_text("1 2\\n2 3\\n3 1\\n4  # isolated\\n")
-    >>> loaded = load_graph(folder / "g.edgelist")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = pathlib.Path(folder) / "g.edgelist"
+    ...     _ = path.write_text("1 2\\n2 3\\n3 1\\n4  # isolated\\n")
+    ...     loaded = load_graph(path)
     >>> loaded.digraph.labels, loaded.digraph.arc_count
     ((1, 2, 3, 4), 3)
     """
