@@ -151,6 +151,11 @@ def _proofs(D: Digraph, name: str, bound: Bound, fixed: dict[str, Any]) -> dict[
 
 # -- measure -------------------------------------------------------------------------------------
 
+#: The quantities read off the ledger the ladders fill (r(D) and s*(r(D)), and F_total and F_local with them);
+#: every other quantity is measured by one optimizer call (:class:`_OneCall`).
+_LADDERED = ("r", "s", "F_total", "F_local")
+
+
 def _registered() -> tuple[str, ...]:
     """Quantities registered beyond the built-in ones, that measure can take (no fixed parameter but the leaders)."""
     return tuple(name for name, q in QUANTITIES.items()
@@ -164,11 +169,12 @@ def _wanted(only: Iterable[str] | None, leaders: bool) -> tuple[str, ...]:
     if isinstance(only, str):
         only = only.split(",")
     asked = [name.strip() for name in only if name.strip()]
-    known = MEASURED + _registered()
+    registered = _registered()
+    known = MEASURED + registered
     unknown = [name for name in asked if name not in known]
     if unknown:
         raise InvalidParameter(f"only: unknown quantity {brief(unknown[0])}; choose from {', '.join(known)}")
-    names += tuple(name for name in _registered() if leaders or "leaders" not in QUANTITIES[name].fixed)
+    names += tuple(name for name in registered if leaders or "leaders" not in QUANTITIES[name].fixed)
     needs_leaders = [name for name in asked if name not in names]
     if needs_leaders:
         raise InvalidParameter(f"{needs_leaders[0]} needs leaders")
@@ -262,7 +268,7 @@ def _workers(search: _Search, wanted: Sequence[str], L: frozenset[int] | None) -
     if "F_total" in wanted:
         workers["F_total"] = _FTotalLadder(search)
     for name in wanted:
-        if name in ("strong_r", "tlf_F") or name in _registered():
+        if name not in _LADDERED:
             fixed = {"leaders": L} if "leaders" in QUANTITIES[name].fixed else {}
             workers[name] = _OneCall(search, name, fixed)
     return workers

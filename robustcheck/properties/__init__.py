@@ -153,14 +153,23 @@ def quantity(name: str) -> Quantity:
         raise InvalidParameter(f"unknown quantity {name!r}; choose one of {', '.join(QUANTITIES)}") from None
 
 
-def from_params(D: Digraph, name: str, params: Mapping[str, Any], *, witness_level: bool = False) -> Property:
+def from_params(D: Digraph, name: str, params: Mapping[str, Any], *, witness_level: bool = False,
+                by_text: bool = False) -> Property:
     """Rebuild a property from the JSON ``property`` and ``params`` of a result (labels, ``set`` for S).
+
+    With ``by_text`` the sets' labels are matched to D's leniently (:meth:`Digraph.resolve`: the text
+    ``"1"`` finds the node 1), as a result read back from a file needs.
 
     Raises InvalidParameter for an unknown property or bad parameters (see
     :meth:`Property.build`).
     """
     if not isinstance(params, Mapping):
         raise InvalidParameter(f"the parameters of {name!r} must be an object, got {params!r}")
-    by_key = {p.key: p.name for p in PARAMS.values()}
-    given = {by_key.get(key, key): value for key, value in params.items()}
+    by_key = {p.key: p for p in PARAMS.values()}
+    given: dict[str, Any] = {}
+    for key, value in params.items():
+        p = by_key.get(key)
+        if by_text and p is not None and p.kind == "set" and value is not None:
+            value = [D.labels[i] for i in D.resolve_each(value, p.what, by_text=True)]
+        given[p.name if p is not None else key] = value
     return property_type(name).build(D, witness_level=witness_level, **given)

@@ -17,7 +17,7 @@ from typing import Any
 
 from ..explanation import Explanation, NodeRow, SetExplanation
 from ..graph import Digraph
-from ..properties import PARAMS, Property, from_params
+from ..properties import Property, from_params
 
 __all__ = ["NodeRow", "SetExplanation", "Explanation", "explain", "describe", "property_of", "resolve_labels"]
 
@@ -29,11 +29,7 @@ def resolve_labels(D: Digraph, labels: Iterable[Any], what: str) -> list[Hashabl
 
 def property_of(D: Digraph, result: Mapping[str, Any]) -> Property:
     """The property of a saved result, its sets matched to D's labels leniently."""
-    params = dict(result.get("params") or {})
-    for p in PARAMS.values():
-        if p.kind == "set" and isinstance(params.get(p.key), list):
-            params[p.key] = resolve_labels(D, params[p.key], p.what)
-    return from_params(D, result["property"], params, witness_level=True)
+    return from_params(D, result["property"], result.get("params") or {}, witness_level=True, by_text=True)
 
 
 def explain(result: Mapping[str, Any], D: Digraph) -> Explanation:

@@ -79,13 +79,9 @@ class Assessment:
 
 
 def _property(D: Digraph, name: str, params: Mapping[str, Any], witness_level: bool = False) -> Any:
-    from ..properties import PARAMS, from_params
+    from ..properties import from_params
 
-    given = dict(params)
-    for p in PARAMS.values():
-        if p.kind == "set" and p.key in given:
-            given[p.key] = [D.labels[i] for i in D.resolve_each(given[p.key], p.what, by_text=True)]
-    return from_params(D, name, given, witness_level=witness_level)
+    return from_params(D, name, params, witness_level=witness_level, by_text=True)
 
 
 def _verdict_claims(data: Mapping[str, Any], D: Digraph, unproved: str) -> tuple[Claim, ...]:

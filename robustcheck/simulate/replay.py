@@ -233,9 +233,7 @@ def plan_attack(D: Digraph, result: Result, F: int | None = None, seed: int = 0)
     """
     if result.verdict is not Verdict.FAILS:
         raise InvalidParameter(f"replay needs a 'fails' verdict with a counterexample; this result {result.verdict}")
-    params = {key: (D.label_list(_indices(D, value, key)) if key in ("leaders", "set") else value)
-              for key, value in dict(result.params).items()}
-    prop = from_params(D, result.property, params)
+    prop = from_params(D, result.property, result.params, by_text=True)
     cert = result.certificate or {}
     rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(2)[1])
     plan = PLANS.get(prop.replayed_by or "")
