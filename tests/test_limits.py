@@ -122,3 +122,63 @@ def test_report_reprove_time_limit_inf_is_no_limit_not_the_default(tmp_path, cap
     from robustcheck.cli.report import REPROVE_TIME_LIMIT
 
     assert seen == [None, 5.0, REPROVE_TIME_LIMIT]
+
+
+# -- CaDiCaL's chunks end near the deadline (issue 22: a 5 s limit ran to 7.2-7.5 s) ----------------
+
+class _PacedSolver:
+    """A stand-in for CaDiCaL that never finishes: a chunk of b conflicts takes b / pace seconds on the
+    fake clock, and the pace changes at the given clock times (a machine getting busier)."""
+
+    def __init__(self, clock: list[float], paces: list[tuple[float, float]]) -> None:
+        self.clock, self.paces, self.budgets = clock, paces, []
+
+    def conf_budget(self, budget: int) -> None:
+        self.budgets.append(budget)
+
+    def solve_limited(self, assumptions=()):
+        pace = next(p for since, p in reversed(self.paces) if self.clock[0] >= since)
+        self.clock[0] += self.budgets[-1] / pace
+        return None
+
+
+@pytest.mark.parametrize("limit", (0.05, 0.7, 5.0, 60.0))
+@pytest.mark.parametrize("pace", (300.0, 5_000.0, 200_000.0))
+def test_cadical_chunks_stop_within_a_small_chunk_of_the_deadline(monkeypatch, limit, pace):
+    import time
+
+    from robustcheck.engines import solvers
+
+    clock = [1000.0]
+    monkeypatch.setattr(time, "monotonic", lambda: clock[0])
+    solver = _PacedSolver(clock, [(0.0, pace)])
+    assert solvers.solve_sat(solver, [], Deadline(limit), "cadical195") is None
+    over = clock[0] - 1000.0 - limit
+    # At a steady pace only the first chunk or the floor chunk can carry the solve past the deadline.
+    assert 0 <= over <= max(solver.budgets[0], 100) / pace
+    assert all(b1 <= 2 * b0 for b0, b1 in zip(solver.budgets, solver.budgets[1:]))
+
+
+def test_a_slower_pace_shortens_the_next_chunk(monkeypatch):
+    import time
+
+    from robustcheck.engines import solvers
+
+    clock = [0.0]
+    monkeypatch.setattr(time, "monotonic", lambda: clock[0])
+    solver = _PacedSolver(clock, [(0.0, 20_000.0), (3.0, 2_000.0)])  # ten times slower after 3 s
+    assert solvers.solve_sat(solver, [], Deadline(10.0), "cadical195") is None
+    assert clock[0] - 10.0 <= solvers.CHUNK_S  # the chunk that met the slowdown is the only long one
+    assert max(solver.budgets) <= 20_000.0 * solvers.CHUNK_S
+
+
+def test_next_budget_fits_the_pace_and_the_time_left():
+    from robustcheck.engines.solvers import CHUNK_S, next_budget
+
+    for budget in (100, 1000, 7000, 40_000):
+        for seconds in (0.0, 0.001, 0.3, 4.0):
+            for remaining in (0.01, 0.4, 3.0, 100.0):
+                b = next_budget(budget, seconds, remaining)
+                assert 100 <= b <= max(100, 2 * budget)
+                if seconds > 0 and b > 100:  # at the last chunk's pace, b fits the target
+                    assert b * seconds / budget <= min(CHUNK_S, remaining / 2) + 1e-9

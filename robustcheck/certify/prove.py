@@ -160,13 +160,19 @@ def solve(cnf_text: str, time_limit: float | None, on_unsat: Any) -> SolveOutcom
             if time_limit is None:
                 answer = bool(solver.solve())
             else:
-                budget = 2000
+                # Each chunk is sized from the last one's pace to take at most 0.5 s or half the time
+                # left, so the limit is overrun by a fraction of a second (the engines' solvers module,
+                # which this package does not import, sizes its chunks the same way).
+                budget = 1000
                 while True:
                     solver.conf_budget(budget)
+                    began = time.perf_counter()
                     answer = solver.solve_limited()
-                    if answer is not None or time.perf_counter() - start >= time_limit:
+                    left = time_limit - (time.perf_counter() - start)
+                    if answer is not None or left <= 0:
                         break
-                    budget = min(2 * budget, 20_000)
+                    pace = budget / max(time.perf_counter() - began, 1e-6)
+                    budget = max(100, min(2 * budget, int(pace * min(0.5, left / 2))))
         except Exception as error:  # python-sat reports Ctrl-C as pysolvers.error: make it the usual KeyboardInterrupt
             if type(error).__module__ == "pysolvers" and "keyboard interrupt" in str(error).lower():
                 raise KeyboardInterrupt from None

@@ -10,8 +10,12 @@ SAT (python-sat)
 :class:`~robustcheck.engines.base.Deadline` and answers True, False or None
 (the deadline passed). Solvers that honour ``interrupt()`` from another
 thread (Glucose, the MiniSat family) are stopped by a timer; CaDiCaL, which
-does not, runs in conflict budgets in a loop that checks the clock between
-them, keeping its learned clauses across the chunks. kissat is never used:
+does not, runs in chunks of a conflict budget in a loop that checks the clock
+between them, keeping its learned clauses across the chunks. Each chunk's
+budget is sized from the pace of the one before it to end within the time
+left (:func:`next_budget`), so a deadline is overrun by a fraction of a
+second, not by a whole fixed-size chunk (with a fixed doubling budget, a 5 s
+limit ran to 7.2-7.5 s on dense G(n, 0.5) at load 2). kissat is never used:
 it takes no assumptions.
 
 MILP (PuLP)
@@ -90,9 +94,12 @@ SAT_SOLVER = "cadical195"
 _INTERRUPTIBLE = {"glucose3", "glucose4", "glucose42", "minisat22", "minisatgh", "maplechrono", "maplecm",
                   "maplesat", "mergesat3", "minicard", "gluecard3", "gluecard4"}
 
-#: Conflict budget of the first CaDiCaL chunk, and the cap it doubles up to:
-#: small chunks, so that one chunk does not overrun the deadline by much.
-_FIRST_BUDGET, _MAX_BUDGET = 2000, 20_000
+#: Conflict budget of the first CaDiCaL chunk, and the least a chunk is given.
+_FIRST_BUDGET, _LEAST_BUDGET = 1000, 100
+
+#: Longest a CaDiCaL chunk is meant to run, in seconds; a chunk is also meant to
+#: take at most half the time left before the deadline (:func:`next_budget`).
+CHUNK_S = 0.5
 
 
 # -- SAT ---------------------------------------------------------------------------
@@ -152,12 +159,28 @@ def _solve_sat(solver: Any, assumptions: list[int], deadline: Deadline, name: st
     budget = _FIRST_BUDGET
     while True:
         solver.conf_budget(budget)
+        began = time.monotonic()
         answer = solver.solve_limited(assumptions=assumptions)
         if answer is not None:
             return bool(answer)
-        if deadline.expired():
+        remaining = deadline.remaining()
+        if remaining is None or remaining <= 0:
             return None
-        budget = min(budget * 2, _MAX_BUDGET)
+        budget = next_budget(budget, time.monotonic() - began, remaining)
+
+
+def next_budget(budget: int, seconds: float, remaining: float) -> int:
+    """The conflict budget of the next CaDiCaL chunk, after one of ``budget`` conflicts took ``seconds``.
+
+    Twice the last budget, but no more than the last chunk's pace would fit
+    into :data:`CHUNK_S` or half of the ``remaining`` seconds, whichever is
+    less, and never below a floor of a few conflicts. Halving the time left
+    makes the chunks shrink as the deadline nears, so only a pace more than
+    twice as slow as the last chunk's can carry the solve past it.
+    """
+    target = min(CHUNK_S, remaining / 2)
+    fit = budget * 2 if seconds <= 0 else int(budget * target / seconds)
+    return max(_LEAST_BUDGET, min(budget * 2, fit))
 
 
 # -- PB (Exact) ------------------------------------------------------------------------
