@@ -15,7 +15,7 @@ import pytest
 from conftest import INSTANCES, random_cases, random_digraph, sweep
 
 from robustcheck import definitions as defs
-from robustcheck.api import measure
+from robustcheck.api import measure, optimize
 from robustcheck.api.measurement import Budget
 from robustcheck.engines import Deadline
 from robustcheck.graph import Digraph
@@ -134,6 +134,55 @@ def test_bounds_bracket_the_truth_under_every_budget(case, engine):
     m = measure(D, engine=engine)
     check_measurement(D, m, true)
     assert {name: b.value for name, b in m.values.items()} == true
+
+
+#: Dense graphs of 10-13 nodes whose cheap proofs leave r a gap of two or more levels.
+TOP_CASES = [c for c in random_cases(14, 13, seed=23, n_min=10) if c[1] in (0.55, 0.7)]
+
+
+@pytest.mark.parametrize("case", sweep(TOP_CASES, fast=2), ids=lambda c: f"n{c[0]}p{c[1]}s{c[2] % 1000}")
+def test_r_searched_and_asked_at_its_top_first_still_brackets_the_truth(case, monkeypatch):
+    """r's heuristic search and the first proof at its upper end (robustcheck/api/ladders.py, *Schedule*) run
+    here on small dense graphs (the portfolio's size threshold lowered). Under every budget, with the top proof
+    cut or not, r's bounds bracket the exhaustive engine's value and each witness re-checks; with a limit to
+    spare, r's first engine call after the search proves the upper end, not the level above the lower one."""
+    from robustcheck.engines import portfolio
+
+    monkeypatch.setattr(portfolio, "SEARCH_MIN_NODES", 2)
+    n, p, seed = case
+    D = random_digraph(n, p, seed)
+    true = optimize(D, "r", engine="exhaustive").lower
+
+    def bracketed(m) -> None:
+        b = m.values["r"]
+        assert b.lower <= true <= b.upper and b.proofs["lower"] and b.proofs["upper"], b
+        if b.witness is not None:
+            witness = {k: D.indices(x) for k, x in b.witness.items()}
+            assert RRobust(r=b.upper + 1).is_counterexample(D, witness), b
+
+    for calls, limited in ((1, ()), (2, ()), (3, (2,)), (4, (2,)), (6, (2, 3))):
+        bracketed(measure(D, engine="sat", only=["r"], budget=CallBudget(calls, limited)))
+    events: list[tuple[str, tuple[int, int]]] = []
+    m = measure(D, engine="sat", only=["r"], time_limit=600,
+                progress=lambda e: events.append((e["activity"] or "", tuple(e["bounds"]["r"]))))
+    bracketed(m)
+    assert m.values["r"].exact
+    steps = [(a, b) for a, b in events if a.startswith("r: ") and "heuristic" not in a]
+    activity, (lower, upper) = steps[0]
+    assert upper - lower >= 2 and activity == f"r: proving {upper}-robust", steps[:3]
+
+
+def test_r_skips_the_search_where_the_portfolio_does():
+    """Below the portfolio's size or density threshold r's ladder runs no heuristic search (it cost 2-3 s on a
+    34-node graph whose exact r took 0.3 s); on a dense graph above it, it does."""
+    from robustcheck.engines import portfolio
+
+    for D, searched in ((random_digraph(30, 0.6, 3), False), (random_digraph(42, 0.2, 4), False),
+                        (random_digraph(portfolio.SEARCH_MIN_NODES, 0.7, 5), True)):
+        assert portfolio.worth_searching(D) is searched
+        events: list[str] = []
+        measure(D, engine="sat", only=["r"], budget=CallBudget(2), progress=lambda e: events.append(e["activity"]))
+        assert ("r: heuristic search" in events) is searched
 
 
 @pytest.mark.slow

@@ -11,9 +11,19 @@ Cheap proofs first (:func:`~robustcheck.api.ledger._cheap_facts`: *Measured
 bounds*, 9, 10 and the pairs of 8), then, quantity by quantity, a *ladder*
 between the proved lower end lo and the upper end hi:
 
-* a heuristic search for pairs (for r: a tabu search over bipartitions; for
-  s*(r) and F_total: a descent over pairs in P_r), within a fraction
-  :data:`HEURISTIC_SHARE` of the quantity's share;
+* a heuristic search for pairs (for r: a tabu search over bipartitions, on
+  the graphs where the portfolio's optimizer runs it,
+  :func:`~robustcheck.engines.portfolio.worth_searching`: elsewhere it took
+  2-3 s where the exact answer took 0.3 s; for s*(r) and F_total: a descent
+  over pairs in P_r), within a fraction :data:`HEURISTIC_SHARE` of the
+  quantity's share. It runs to its end: cut to the optimizer's 0.5 s on a
+  loaded machine it missed the value of a G(50, 0.5) by one, which cost a
+  50 s search for a counterexample;
+* for r, one proof at the upper end hi first, with :data:`TOP_FRACTION` of
+  the rest of the share: the heuristic's pair is usually the value, and this
+  proof alone makes it exact, where climbing to it level by level first
+  cost about a tenth more on G(50, 0.5) (levels 8 to 12 took 13 s of 122 s,
+  the proof at 13 the rest). If it is cut short the ladder goes on below;
 * then **lower steps** (decide the level lo + 1: ``none`` raises lo, a
   counterexample lowers hi), cheapest first, interleaved with **upper
   steps** (decide the level hi: a counterexample has a value below hi,
@@ -44,6 +54,7 @@ from typing import Any, Protocol, cast
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
 from ..engines.heuristics import rs_pairs
+from ..engines.portfolio import worth_searching
 from ..graph import Digraph
 from ..properties import QUANTITIES, PairProperty, Property, RRobust, RSRobust
 from ..result import Bound
@@ -59,9 +70,12 @@ class Budget(Protocol):
     def expired(self) -> bool: ...
     def call(self, cap: float | None) -> Deadline: ...
 
-#: Fraction of a quantity's share its heuristic search may use (and its seconds without a limit).
+#: Fraction of a quantity's share its heuristic search may use, and the most seconds it may use
+#: (r's search runs only on the graphs where the portfolio's optimizer runs it: :func:`worth_searching`).
 HEURISTIC_SHARE = 0.15
 HEURISTIC_SECONDS = 10.0
+#: Fraction of the rest of r's share the first proof at the top level may use (module docstring, *Schedule*).
+TOP_FRACTION = 0.75
 #: Upper steps may use at most this fraction of the time the lower steps used (after a first try).
 UPPER_FRACTION = 0.25
 #: The smallest cap a step gets, in seconds.
@@ -145,6 +159,8 @@ class _Ladder:
     """Alternating lower and upper steps between the proved ends of one quantity (module docstring, *Schedule*)."""
 
     name = ""
+    #: Whether a limited run first asks the top level with :data:`TOP_FRACTION` of the share.
+    top_first = True
 
     def __init__(self, search: _Search) -> None:
         self.search = search
@@ -152,6 +168,7 @@ class _Ladder:
         self.spent_low = 0.0
         self.spent_up = 0.0
         self.heuristics_done = False
+        self.top_tried = False
 
     # what each quantity defines
     def bounds(self) -> _Bounds:
@@ -163,6 +180,10 @@ class _Ladder:
 
     def heuristics(self, deadline: Deadline) -> None:
         """Add heuristic pairs to the ledger."""
+
+    def searches(self) -> bool:
+        """Whether :meth:`heuristics` is worth its time on this graph."""
+        return True
 
     def ready(self) -> bool:
         return True
@@ -185,13 +206,23 @@ class _Ladder:
         left = lambda: None if end is None else end - budget.now()
         if not self.exact() and self.whole(budget.call(left())):
             return s.calls - calls
-        if not self.heuristics_done and not self.exact():
+        if not self.heuristics_done and not self.exact() and self.searches():
             self.heuristics_done = True
             start = budget.now()
             s.report(f"{self.name}: heuristic search")
-            self.heuristics(budget.call(HEURISTIC_SECONDS if share is None else share * HEURISTIC_SHARE))
+            self.heuristics(budget.call(HEURISTIC_SECONDS if share is None else
+                                        min(HEURISTIC_SECONDS, share * HEURISTIC_SHARE)))
             s.charge(self.name, budget.now() - start)
             s.report()
+        if self.top_first and not self.top_tried and not self.exact() and end is not None:
+            # The top level first, with part of the share: usually the heuristic's end is the value, and
+            # one proof there makes it exact without the climb below it (module docstring, *Schedule*).
+            self.top_tried = True
+            b, rest = self.bounds(), left()
+            if b.upper - b.lower > 1 and rest is not None and rest > 0:
+                start = budget.now()
+                s.decide(self.name, self.at(b.upper), TOP_FRACTION * rest, "lower")
+                self.spent_low += budget.now() - start
         while not self.exact() and not budget.expired():
             rest = left()
             if rest is not None and rest <= 0:
@@ -230,12 +261,17 @@ def _uses_optimizer(search: _Search, prop: type[Property]) -> bool:
 
 class _RLadder(_Ladder):
     name = "r"
+    top_first = True
 
     def bounds(self) -> _Bounds:
         return _r_bounds(self.search.ledger)
 
     def at(self, level: int) -> Property:
         return RRobust(r=level)
+
+    def searches(self) -> bool:
+        # Elsewhere the cheap pairs' bound stands, and the descent's own counterexamples lower it sooner.
+        return worth_searching(self.search.D)
 
     def heuristics(self, deadline: Deadline) -> None:
         for S1, S2 in heuristic_r_pairs(self.search.D, deadline):

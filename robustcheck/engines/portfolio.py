@@ -85,8 +85,8 @@ from . import define_engine, heuristics, linear
 from .base import Deadline, Extremum, Parallel, Search
 from .sat import pairs as sat_pairs
 
-__all__ = ["ENGINE", "RACERS", "PROBE_S", "GRACE_S", "race", "Racer", "can_race", "pb_available",
-           "decide_r_robust", "decide_rs_robust", "robustness", "s_star", "preload"]
+__all__ = ["ENGINE", "RACERS", "PROBE_S", "GRACE_S", "SEARCH_S", "worth_searching", "race", "Racer", "can_race",
+           "pb_available", "decide_r_robust", "decide_rs_robust", "robustness", "s_star", "preload"]
 
 ENGINE = define_engine("portfolio", "probes, then races the exact engines (pb when installed, sat) in separate "
                                     "processes; what auto uses for pair properties on larger graphs",
@@ -400,7 +400,7 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
     best = min(sat_pairs.cheap_pairs(D), key=lambda p: known(r_value(D, *p)))
     upper, lower = known(r_value(D, *best)), 0
     stats: dict[str, Any] = {"start": upper}
-    if _worth_searching(D):
+    if worth_searching(D):
         began = time.perf_counter()
         for found in heuristics.r_pairs(D, Deadline(min(SEARCH_S, deadline.remaining() or SEARCH_S))):
             if known(r_value(D, *found)) < upper:
@@ -464,7 +464,7 @@ ENGINE.optimizer("s", parallel=True, lower=True)(s_star)
 
 # -- where the local search of engines/heuristics.py pays (the first upper bound on r(D)) ---------
 
-def _worth_searching(D: Digraph) -> bool:
+def worth_searching(D: Digraph) -> bool:
     """Dense graphs that are not circulants, n >= SEARCH_MIN_NODES (elsewhere its CPU is a loss)."""
     if D.n < SEARCH_MIN_NODES or D.arc_count < SEARCH_DENSITY * D.n * (D.n - 1):
         return False
