@@ -16,16 +16,19 @@ import difflib
 import gc
 import hashlib
 import json
+import sys
 from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from itertools import chain, islice
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 
 from .errors import InvalidParameter, brief
+
+if TYPE_CHECKING:
+    import networkx as nx  # imported where a conversion needs it: it costs about 0.1 s of every start-up
 
 __all__ = ["Digraph", "as_digraph", "EMPTY_GRAPH"]
 
@@ -278,6 +281,8 @@ class Digraph:
 
     def to_networkx(self) -> nx.DiGraph:
         """A networkx DiGraph on the labels, with every arc."""
+        import networkx as nx
+
         G = nx.DiGraph()
         G.add_nodes_from(self.labels)
         G.add_edges_from((self.labels[j], self.labels[i]) for j, i in self.arcs())
@@ -457,7 +462,9 @@ def as_digraph(G: Any) -> Digraph:
     >>> as_digraph(nx.path_graph(3))
     <Digraph n=3 edges=2 undirected>
     """
-    if isinstance(G, nx.Graph):
+    # A networkx graph means networkx is loaded: look it up rather than import it for the test.
+    networkx = sys.modules.get("networkx")
+    if networkx is not None and isinstance(G, networkx.Graph):
         G = Digraph.from_networkx(G)
     if isinstance(G, Digraph):
         if G.n == 0:

@@ -12,8 +12,6 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
-import networkx as nx
-
 from ..engines.heuristics import PairCounts, robust_core
 from ..graph import Digraph
 from ..properties import Property, RRobust, RSRobust
@@ -243,6 +241,8 @@ def _cheap_facts(D: Digraph, L: _Ledger) -> None:
     low = min(range(n), key=lambda i: (len(D.in_neighbors[i]), i))
     L.add_pair({low}, everyone - {low}, f"a least in-degree node against the rest ({_DEFS}, *Degree bounds*)")
     # 1-robustness: a root of an out-branching, or two source components.
+    import networkx as nx  # here, not at the top: a verify that never measures does not load it
+
     G = nx.DiGraph()
     G.add_nodes_from(range(n))
     G.add_edges_from((j, i) for i in range(n) for j in D.in_neighbors[i])

@@ -13,12 +13,13 @@ than ``source`` and ``target``), every edge's are kept in
 from __future__ import annotations
 
 import re
-from typing import Any
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any
 
 from ..errors import GraphInputError
 from ._common import DIRECTED_ONLY, MAX_DIGITS, Parsed, check_label, integer_labels
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["read_gml"]
 
@@ -50,6 +51,8 @@ def _check_flags(path: str, text: str) -> None:
 
 
 def _parse_gml(path: str, text: str) -> nx.Graph:
+    import networkx as nx
+
     lines = text.splitlines()
     try:
         return nx.parse_gml(lines, label="id")
@@ -65,6 +68,8 @@ def _parse_gml(path: str, text: str) -> nx.Graph:
 
 def read_gml(path: str, text: str, undirected: bool) -> Parsed:
     """Nodes, edges, direction and attributes of a GML file (networkx's parser)."""
+    import networkx as nx  # loaded for GML files only, to keep start-up short
+
     try:
         G = _parse_gml(path, text)
     except RecursionError:

@@ -5,13 +5,14 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Hashable, Iterable, Mapping
-from typing import Any
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any
 
 from ..errors import GraphInputError, InvalidParameter, OutputError
 from ..graph import Digraph
 from ._common import detect_format
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["write_graph"]
 
@@ -77,6 +78,8 @@ def write_graph(
         except (TypeError, ValueError) as error:
             raise GraphInputError(path, f"cannot write as JSON: {error}") from None
     else:
+        import networkx as nx  # its GraphML writer; loaded only here, to keep start-up short
+
         G: nx.Graph = nx.DiGraph() if D.directed else nx.Graph()
         for label in D.labels:
             G.add_node(label, **({"leader": label in leader_set} if leader_set is not None else {}))
