@@ -172,8 +172,8 @@ def test_notebook_tables_are_unchanged():
 # -- item 10: start-up imports only what the command needs ----------------------------------------------
 
 #: Heavy optional or third-party packages that neither `import robustcheck` nor a small `verify` needs
-#: (networkx, about 0.1 s of each start-up, is loaded where a networkx graph is converted or written,
-#: a GML file read, or a measurement's cheap bounds taken).
+#: (networkx, about 0.1 s of each start-up, is loaded where a networkx graph is converted, GraphML
+#: written or GML read).
 HEAVY = ("matplotlib", "jinja2", "pulp", "highspy", "exact", "dask", "distributed", "tqdm", "networkx")
 
 

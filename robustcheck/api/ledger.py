@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
+from ..engines import linear
 from ..engines.heuristics import PairCounts, robust_core
 from ..graph import Digraph
 from ..properties import Property, RRobust, RSRobust
@@ -240,21 +241,17 @@ def _cheap_facts(D: Digraph, L: _Ledger) -> None:
     L.add_pair(half, everyone - half, f"the bisection bound ({_DEFS}, *Extremal values*, 1)")
     low = min(range(n), key=lambda i: (len(D.in_neighbors[i]), i))
     L.add_pair({low}, everyone - {low}, f"a least in-degree node against the rest ({_DEFS}, *Degree bounds*)")
-    # 1-robustness: a root of an out-branching, or two source components.
-    import networkx as nx  # here, not at the top: a verify that never measures does not load it
-
-    G = nx.DiGraph()
-    G.add_nodes_from(range(n))
-    G.add_edges_from((j, i) for i in range(n) for j in D.in_neighbors[i])
-    C = nx.condensation(G)
-    sources = [c for c in C.nodes if C.in_degree(c) == 0]
-    if len(sources) == 1:
-        root = min(C.nodes[sources[0]]["members"])
-        L.prove(1, 1, f"node {D.labels[root]} reaches every node along directed paths, so D is 1-robust "
-                      f"({_DEFS}, *One-robustness and out-branchings*)")
+    # 1-robustness: a root of an out-branching, or two source components (the linear engine's traversals).
+    one = linear.decide_pairs(D, 1)
+    assert one is not None  # for r = s = 1 and n >= 2 there is always a linear answer
+    if one.status == "none":
+        L.prove(1, 1, f"node {D.labels[one.stats['root']]} reaches every node along directed paths, so D is "
+                      f"1-robust ({_DEFS}, *One-robustness and out-branchings*)")
     else:
-        K1, K2 = (frozenset(C.nodes[c]["members"]) for c in sorted(sources, key=lambda c: min(C.nodes[c]["members"]))[:2])
-        L.add_pair(K1, K2, f"two source components of the condensation ({_DEFS}, *One-robustness and out-branchings*)")
+        assert one.witness is not None
+        K1, K2 = sorted((one.witness["S1"], one.witness["S2"]), key=min)
+        L.add_pair(K1, K2,
+                   f"two source components of the condensation ({_DEFS}, *One-robustness and out-branchings*)")
     degrees = sorted(len(s) for s in D.in_neighbors)
     rho = min(min(degrees[k - 1] - k + 1 for k in range(1, n // 2 + 1)), (n + 1) // 2)
     if rho >= 2:
