@@ -22,6 +22,7 @@ the table to ``--out``.
 from __future__ import annotations
 
 import argparse
+import compileall
 import datetime
 import json
 import os
@@ -138,6 +139,9 @@ def main() -> int:
         (args.out or ROOT / "reports" / f"class_{args.raw.stem}.md").write_text(text)
         print(text)
         return 0
+    # Bytecode first, as pip's install does: where PYTHONDONTWRITEBYTECODE is set, each timed process would
+    # otherwise compile robustcheck's modules again (about 0.35 s of its start-up).
+    compileall.compile_dir(ROOT / "robustcheck", quiet=1)
     master = args.master if args.master is not None else int(time.time()) % 1_000_000
     print(f"master seed {master}", file=sys.stderr)
     seeds = random.Random(master).sample(range(10_000, 100_000), args.seeds)[args.skip:]
