@@ -40,7 +40,9 @@ sys.path.insert(0, str(ROOT))
 from robustcheck import families
 from robustcheck.io import write_graph
 
-_MILP = """
+__all__ = ["MILP", "timed", "run_seed", "main"]
+
+MILP = """
 import json, sys, time
 from robustcheck.api import optimize
 from robustcheck.engines import Deadline
@@ -52,22 +54,25 @@ print(json.dumps({"lower": b.lower, "upper": b.upper, "seconds": time.perf_count
 """
 
 
-def _timed(argv: list[str], limit: float) -> tuple[dict, float, list[float]]:
+def timed(argv: list[str], limit: float) -> tuple[dict, float, list[float]]:
+    """Run ``argv`` (its stdout is one JSON object): its JSON, wall seconds and the load before/after.
+
+    Exit statuses 0, 1 and 3 are answers (holds or exact; fails; unknown at the limit)."""
     load = os.getloadavg()[0]
     start = time.perf_counter()
     done = subprocess.run(argv, capture_output=True, text=True, timeout=limit + 120, check=False)
     seconds = time.perf_counter() - start
-    if done.returncode not in (0, 3):
+    if done.returncode not in (0, 1, 3):
         raise RuntimeError(f"{' '.join(argv)} exited {done.returncode}: {done.stderr[-500:]}")
     return json.loads(done.stdout), seconds, [round(load, 2), round(os.getloadavg()[0], 2)]
 
 
 def run_seed(path: Path, limit: float, milp_limit: float) -> dict:
-    measured, wall, load = _timed([sys.executable, "-m", "robustcheck", "measure", str(path), "--only", "r",
+    measured, wall, load = timed([sys.executable, "-m", "robustcheck", "measure", str(path), "--only", "r",
                                    "--time-limit", str(limit), "--json"], limit)
     r = measured["r"]
     row = {"project": {"lower": r["lower"], "upper": r["upper"], "seconds": wall, "load": load}}
-    milp, wall, load = _timed([sys.executable, "-c", _MILP, str(path), str(milp_limit)], milp_limit)
+    milp, wall, load = timed([sys.executable, "-c", MILP, str(path), str(milp_limit)], milp_limit)
     row["milp"] = {"lower": milp["lower"], "upper": milp["upper"], "seconds": wall, "load": load}
     return row
 

@@ -39,7 +39,6 @@ import json
 import os
 import random
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -49,20 +48,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
+from bench_class import MILP, timed  # the published MILP in its own process; a timed CLI run
 from bench_robustness import load_instance  # the spec strings gnp:N:P:SEED, ...
 
 from robustcheck.io import write_graph
-
-MILP = """
-import json, sys, time
-from robustcheck.api import optimize
-from robustcheck.engines import Deadline
-from robustcheck.io import load_graph
-D = load_graph(sys.argv[1]).digraph
-start = time.perf_counter()
-b = optimize(D, "r", engine="ilp:highs", deadline=Deadline(float(sys.argv[2])))
-print(json.dumps({"lower": b.lower, "upper": b.upper, "seconds": time.perf_counter() - start}))
-"""
 
 FAMILIES = ("gnp", "ugnp", "kin", "circ", "ucirc")
 
@@ -79,17 +68,6 @@ def draw(rng: random.Random, index: int) -> str:
     if family == "circ":
         return f"circ:{n}:{rng.randrange(n // 4, n // 2)}"
     return f"ucirc:{n}:{rng.randrange(n // 6, n // 4)}"
-
-
-def timed(argv: list[str], limit: float) -> tuple[dict, float, list[float]]:
-    """Run ``argv`` (its stdout is one JSON object); its JSON, wall seconds and the load before/after."""
-    load = os.getloadavg()[0]
-    start = time.perf_counter()
-    done = subprocess.run(argv, capture_output=True, text=True, timeout=limit + 120, check=False)
-    seconds = time.perf_counter() - start
-    if done.returncode not in (0, 1, 3):
-        raise RuntimeError(f"{' '.join(argv)} exited {done.returncode}: {done.stderr[-500:]}")
-    return json.loads(done.stdout), seconds, [round(load, 2), round(os.getloadavg()[0], 2)]
 
 
 def run_instance(path: Path, limit: float, milp_limit: float) -> dict:
