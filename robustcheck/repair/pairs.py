@@ -111,6 +111,7 @@ from ..graph import Digraph
 from ..pairs import refutes, shrink_pair
 from ..properties import PairProperty
 from .master import Master, MasterLoop, make_master
+from .oracle import WarmPairOracle
 from .outcome import Outcome
 from .problem import Arc, Problem, with_arcs
 
@@ -123,6 +124,10 @@ Pair = tuple[frozenset[int], frozenset[int]]
 #: maps counterexamples of D to counterexamples of D (C_16(±1..±3) to 4-robust: optimal in 44 s with
 #: them, 8..12 after 45 s without).
 ORBIT_CUTS = True
+
+#: r-robust with the SAT engine: one warm formula over D + every candidate answers every oracle call
+#: (:mod:`.oracle`), instead of a fresh formula per repaired graph.
+WARM_ORACLE = True
 
 
 def oracle_engine(n: int) -> str:
@@ -250,7 +255,11 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
     D, n = problem.D, problem.n
     r = prop.r
     engine = oracle_engine(n) if engine == "auto" else engine
-    oracle = PairOracle(problem, prop, engine)
+    fresh = PairOracle(problem, prop, engine)
+    # r-robust with the SAT engine: one warm formula for every repaired graph (.oracle).
+    warm = (WarmPairOracle(problem, prop) if WARM_ORACLE and engine == "sat" and prop.pair_level[1] is None
+            else None)
+    oracle: PairOracle | WarmPairOracle = fresh if warm is None else warm
     master = make_master(problem, problem.arcs, master_name)
     group = symmetries(problem)
     broken = sum(master.add_lex_leader(p) for p in group)
@@ -338,14 +347,19 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
                 break
     finally:
         lower = loop.finish(deadline)
+        if warm is not None:
+            warm.close()
     # Every cut is a counterexample of D itself (monotonicity), re-checked by the definitions.
     for S1, S2 in cut_pairs:
         if not prop.is_counterexample(D, {"S1": S1, "S2": S2}):
             raise InternalError("a cut's pair is not a counterexample of the original graph")
     status, proof, kind = loop.status, loop.proof, loop.kind
-    best = _drop_free_arcs(problem, oracle, loop.best, deadline)
+    best = _drop_free_arcs(problem, fresh, loop.best, deadline)
+    calls = fresh.calls + (0 if warm is None else warm.calls)
+    seconds = fresh.seconds + (0.0 if warm is None else warm.seconds)
     stats: dict[str, Any] = {
-        "oracle engine": engine, "oracle calls": oracle.calls, "oracle seconds": round(oracle.seconds, 3),
+        "oracle engine": engine if warm is None else warm.engine, "oracle calls": calls,
+        "oracle seconds": round(seconds, 3),
         "master": master.backend, "master seconds": round(loop.seconds, 3), "iterations": loop.iterations,
         "completions": completions, "cuts": len(cut_pairs), "symmetries broken": broken,
     }
