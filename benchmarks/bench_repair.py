@@ -250,8 +250,8 @@ NOTES = """## Where the time goes
   most +2 rows) still end at the limit. With the counts the master spends about half the time it did;
   the SAT answers at the proved bound (a model of cost k) take seconds as well as the UNSAT proofs.
   The oracle (one SAT decision per call, with the completion's drop pass asking it once per chosen
-  arc) is now 30-80 % of these rows under load; fewer or cheaper oracle calls are the next lead
-  (not in this change: that code is outside the master).
+  arc) was 30-80 % of these rows under load; since the warm oracle (robustcheck.repair.oracle) it is
+  3-5 % of G(20,0.3) seed 9 and about a third of G(30,0.3) seed 5, and the master is the larger part.
 * Measured before issue 22: seed 9 to 5 with a 900 s limit ends at 12..18 (905 s in the master,
   870 cuts): the optimum may need far more cuts than 60 s allows, whatever the master.
 * Circulants: rotations (and reflections) are used for orbit cuts and lex-leader constraints

@@ -50,13 +50,14 @@ measured: 8 calls of 0.35-0.39 s on G(30, 0.3) seed 5, 5 % of the run, and
 dropped.
 
 Measured (reports/repair.md, *Issue 22, the oracle*): the questions of one
-run replayed on each oracle, G(20, 0.3) seed 9 to 5 (681 questions): fresh
-10.1 s, warm 0.9-1.2 s; G(30, 0.3) seed 5 to 6 (287-332): fresh 28.4 s, warm
-7.3-11.6 s, nearly all of it inside CaDiCaL. Tried and dropped: a clause for
+run asked again of each oracle (benchmarks/bench_repair_rows.py --replay),
+CPU seconds: G(20, 0.3) seed 9 to 5, 681-844 questions, fresh 8.3-17.2 s,
+warm 1.1-2.6 s; G(30, 0.3) seed 5 to 6, 235-287 questions, fresh 14.2-19.6 s,
+warm 6.6-10.5 s, nearly all of it inside CaDiCaL. Tried and dropped: a clause for
 "the dropped arc's head is a member and its tail is outside that set" when
 the completion drops one arc of a repair (valid, no gain above the noise),
-and other solvers (glucose4 and minisat22 about the same, glucose42 and
-maplechrono slower).
+and other solvers (none clearly faster than CaDiCaL 1.9.5 under the
+machine's changing load).
 """
 
 from __future__ import annotations
