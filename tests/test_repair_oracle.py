@@ -118,3 +118,25 @@ def test_warm_oracle_decides_r_robustness_only():
     D = random_digraph(5, 0.3, 12)
     with pytest.raises(ValueError, match="r-robustness only"):
         WarmPairOracle(Problem(D), make_property(D, "rs-robust", r=2, s=2))
+
+
+def test_repair_uses_the_warm_oracle_up_to_its_arc_limit_and_the_fresh_one_above(monkeypatch):
+    """The same optimum either way; above WARM_MAX_ARCS candidates the fresh engine answers (no formula
+    over every candidate is written)."""
+    from robustcheck.repair import pairs as repair_pairs
+    from robustcheck.repair import repair
+
+    D = random_digraph(7, 0.3, 13)
+    r = optimize(D, "r").value + 1
+    warm = repair(D, "r-robust", r=r, undirected=False)
+    monkeypatch.setattr(repair_pairs, "WARM_MAX_ARCS", 5)
+    fresh = repair(D, "r-robust", r=r, undirected=False)
+    assert warm.stats["oracle engine"].startswith("sat (warm")
+    assert fresh.stats["oracle engine"] == "sat"
+    assert warm.status == fresh.status == "optimal"
+    assert warm.cost == fresh.cost
+    masks = [0] * 7
+    for arc in warm.arcs:
+        masks[arc["target"]] |= 1 << arc["source"]
+    base = list(D.in_masks)
+    assert not _brute_fails(7, [b | m for b, m in zip(base, masks)], r)

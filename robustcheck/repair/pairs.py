@@ -129,6 +129,12 @@ ORBIT_CUTS = True
 #: (:mod:`.oracle`), instead of a fresh formula per repaired graph.
 WARM_ORACLE = True
 
+#: ... up to this many candidate arcs: its formula has about six clauses and two totalizer inputs per
+#: candidate and is written in Python at 8,000-22,000 arcs a second (G(100, 0.3) with every arc
+#: allowed, 6,930 arcs: 0.9 s), before the deadline is first looked at; above, the fresh formula per
+#: graph, which grows only with the arcs of D + A.
+WARM_MAX_ARCS = 20_000
+
 
 def oracle_engine(n: int) -> str:
     """The engine that decides each repaired graph: SAT (milliseconds per call at n = 20..30)."""
@@ -258,7 +264,7 @@ def repair_pairs(problem: Problem, prop: PairProperty, first: Pair, deadline: De
     fresh = PairOracle(problem, prop, engine)
     # r-robust with the SAT engine: one warm formula for every repaired graph (.oracle).
     warm = (WarmPairOracle(problem, prop) if WARM_ORACLE and engine == "sat" and prop.pair_level[1] is None
-            else None)
+            and len(problem.arcs) <= WARM_MAX_ARCS else None)
     oracle: PairOracle | WarmPairOracle = fresh if warm is None else warm
     master = make_master(problem, problem.arcs, master_name)
     group = symmetries(problem)
