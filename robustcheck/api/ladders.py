@@ -159,8 +159,9 @@ class _Ladder:
     """Alternating lower and upper steps between the proved ends of one quantity (module docstring, *Schedule*)."""
 
     name = ""
-    #: Whether a limited run first asks the top level with :data:`TOP_FRACTION` of the share.
-    top_first = True
+    #: Whether a limited run first asks the top level with :data:`TOP_FRACTION` of the share (r only: measured
+    #: there, reports/class_gnp50.md; s*(r) and F_total keep the climb).
+    top_first = False
 
     def __init__(self, search: _Search) -> None:
         self.search = search
