@@ -115,6 +115,15 @@ def run_task(name: str, engine: str, quantity: str, limit: float, r: int | None,
             "finished": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S")}
 
 
+#: Which machine ran which results (the raw rows do not record it; written by hand when it changes).
+MACHINES = ("The two runs of 2026-12-20 (auto and ilp:highs, r(D) only) ran on that machine, one after the "
+            "other, so the r(D) ratios of auto and their geometric mean compare times from one machine; every "
+            "other result (the pb, sat, ilp:cbc, exhaustive and naive columns, the s*(r(D)) tables and the "
+            "held-out run) is from 2026-12-13/14 on an Intel Xeon. So in the r(D) table the pb and sat ratio "
+            "columns divide a time of today's machine by one of the other and are not a measure; the s*(r(D)) "
+            "tables and the held-out run compare the earlier machine with itself.")
+
+
 def _machine() -> str:
     model = "unknown CPU"
     try:
@@ -257,7 +266,8 @@ def render(command: str, started: str) -> str:
         "earlier results of the engines and instances it names):",
         *[f"  - {line.split('  ', 1)[0]}: `{line.split('  ', 1)[1]}`" for line in runs],
         f"- Report written by `{command}` at {started} UTC",
-        f"- Machine: {_machine()}; shared with other users. 1-minute load average at the start and end of each "
+        f"- Machine of the latest run: {_machine()}; shared with other users. {MACHINES} "
+        "1-minute load average at the start and end of each "
         f"run: {_loads(raw)} (held-out run: {_loads(held)}). Under load a wall time can be several times the "
         "CPU time; `cpu` in the raw files is the CPU time of each run (its processes included).",
         "- Each cell is the median wall time of `robustcheck.api.optimize` (model building, solving and the "
