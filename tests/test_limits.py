@@ -162,18 +162,19 @@ def test_cadical_chunks_stop_within_a_small_chunk_of_the_deadline(monkeypatch, l
 def test_a_slower_pace_shortens_the_next_chunk(monkeypatch):
     import time
 
+    from robustcheck import pacing
     from robustcheck.engines import solvers
 
     clock = [0.0]
     monkeypatch.setattr(time, "monotonic", lambda: clock[0])
     solver = _PacedSolver(clock, [(0.0, 20_000.0), (3.0, 2_000.0)])  # ten times slower after 3 s
     assert solvers.solve_sat(solver, [], Deadline(10.0), "cadical195") is None
-    assert clock[0] - 10.0 <= solvers.CHUNK_S  # the chunk that met the slowdown is the only long one
-    assert max(solver.budgets) <= 20_000.0 * solvers.CHUNK_S
+    assert clock[0] - 10.0 <= pacing.CHUNK_S  # the chunk that met the slowdown is the only long one
+    assert max(solver.budgets) <= 20_000.0 * pacing.CHUNK_S
 
 
 def test_next_budget_fits_the_pace_and_the_time_left():
-    from robustcheck.engines.solvers import CHUNK_S, next_budget
+    from robustcheck.pacing import CHUNK_S, next_budget
 
     for budget in (100, 1000, 7000, 40_000):
         for seconds in (0.0, 0.001, 0.3, 4.0):

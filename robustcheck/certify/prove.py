@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from typing import Any, BinaryIO
 
 from ..errors import EngineUnavailable
+from ..pacing import FIRST_BUDGET, next_budget
 
 __all__ = ["SolveOutcome", "CheckOutcome", "solve", "drat_text", "check", "require_checker", "checker_names",
            "Hashing", "CHUNK"]
@@ -160,10 +161,9 @@ def solve(cnf_text: str, time_limit: float | None, on_unsat: Any) -> SolveOutcom
             if time_limit is None:
                 answer = bool(solver.solve())
             else:
-                # Each chunk is sized from the last one's pace to take at most 0.5 s or half the time
-                # left, so the limit is overrun by a fraction of a second (the engines' solvers module,
-                # which this package does not import, sizes its chunks the same way).
-                budget = 1000
+                # Each chunk sized from the last one's pace (robustcheck.pacing, as the engines do), so the
+                # limit is overrun by a fraction of a second.
+                budget = FIRST_BUDGET
                 while True:
                     solver.conf_budget(budget)
                     began = time.perf_counter()
@@ -171,8 +171,7 @@ def solve(cnf_text: str, time_limit: float | None, on_unsat: Any) -> SolveOutcom
                     left = time_limit - (time.perf_counter() - start)
                     if answer is not None or left <= 0:
                         break
-                    pace = budget / max(time.perf_counter() - began, 1e-6)
-                    budget = max(100, min(2 * budget, int(pace * min(0.5, left / 2))))
+                    budget = next_budget(budget, time.perf_counter() - began, left)
         except Exception as error:  # python-sat reports Ctrl-C as pysolvers.error: make it the usual KeyboardInterrupt
             if type(error).__module__ == "pysolvers" and "keyboard interrupt" in str(error).lower():
                 raise KeyboardInterrupt from None

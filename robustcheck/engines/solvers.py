@@ -13,7 +13,7 @@ thread (Glucose, the MiniSat family) are stopped by a timer; CaDiCaL, which
 does not, runs in chunks of a conflict budget in a loop that checks the clock
 between them, keeping its learned clauses across the chunks. Each chunk's
 budget is sized from the pace of the one before it to end within the time
-left (:func:`next_budget`), so a deadline is overrun by a fraction of a
+left (:func:`robustcheck.pacing.next_budget`), so a deadline is overrun by a fraction of a
 second, not by a whole fixed-size chunk (with a fixed doubling budget, a 5 s
 limit ran to 7.2-7.5 s on dense G(n, 0.5) at load 2). kissat is never used:
 it takes no assumptions.
@@ -80,6 +80,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import EngineUnavailable
+from ..pacing import FIRST_BUDGET, next_budget
 from .base import Deadline
 
 __all__ = [
@@ -93,13 +94,6 @@ SAT_SOLVER = "cadical195"
 #: Backends that honour ``interrupt()`` from another thread.
 _INTERRUPTIBLE = {"glucose3", "glucose4", "glucose42", "minisat22", "minisatgh", "maplechrono", "maplecm",
                   "maplesat", "mergesat3", "minicard", "gluecard3", "gluecard4"}
-
-#: Conflict budget of the first CaDiCaL chunk, and the least a chunk is given.
-_FIRST_BUDGET, _LEAST_BUDGET = 1000, 100
-
-#: Longest a CaDiCaL chunk is meant to run, in seconds; a chunk is also meant to
-#: take at most half the time left before the deadline (:func:`next_budget`).
-CHUNK_S = 0.5
 
 
 # -- SAT ---------------------------------------------------------------------------
@@ -156,7 +150,7 @@ def _solve_sat(solver: Any, assumptions: list[int], deadline: Deadline, name: st
             timer.join()  # a timer already firing finishes its interrupt() before it is cleared
             solver.clear_interrupt()
         return answer
-    budget = _FIRST_BUDGET
+    budget = FIRST_BUDGET
     while True:
         solver.conf_budget(budget)
         began = time.monotonic()
@@ -167,20 +161,6 @@ def _solve_sat(solver: Any, assumptions: list[int], deadline: Deadline, name: st
         if remaining is None or remaining <= 0:
             return None
         budget = next_budget(budget, time.monotonic() - began, remaining)
-
-
-def next_budget(budget: int, seconds: float, remaining: float) -> int:
-    """The conflict budget of the next CaDiCaL chunk, after one of ``budget`` conflicts took ``seconds``.
-
-    Twice the last budget, but no more than the last chunk's pace would fit
-    into :data:`CHUNK_S` or half of the ``remaining`` seconds, whichever is
-    less, and never below a floor of a few conflicts. Halving the time left
-    makes the chunks shrink as the deadline nears, so only a pace more than
-    twice as slow as the last chunk's can carry the solve past it.
-    """
-    target = min(CHUNK_S, remaining / 2)
-    fit = budget * 2 if seconds <= 0 else int(budget * target / seconds)
-    return max(_LEAST_BUDGET, min(budget * 2, fit))
 
 
 # -- PB (Exact) ------------------------------------------------------------------------
