@@ -52,6 +52,18 @@ def raced(monkeypatch):
     return monkeypatch
 
 
+def _s_star_matches_exhaustive(D, r: int):
+    """The portfolio's s*(r) and s*(r + 1) have the exhaustive engine's bounds, and each witness re-checks;
+    returns the exhaustive s*(r + 1)."""
+    for rr in (r, r + 1):
+        want = optimize(D, "s", engine="exhaustive", r=rr)
+        got = optimize(D, "s", engine="portfolio", r=rr)
+        assert (got.lower, got.upper) == (want.lower, want.upper), (rr, D.arcs())
+        if got.witness:
+            assert recheck(D, got.witness, rr, got.upper + 1)
+    return want
+
+
 @pytest.mark.parametrize("forced", (False, True), ids=("probe", "race"))
 def test_verdicts_and_values_match_exhaustive(forced, request):
     if forced:
@@ -65,12 +77,7 @@ def test_verdicts_and_values_match_exhaustive(forced, request):
         if got.witness:
             assert recheck(D, got.witness, got.upper + 1)
         r = max(want.lower, 1)
-        for rr in (r, r + 1):
-            want_s = optimize(D, "s", engine="exhaustive", r=rr)
-            got_s = optimize(D, "s", engine="portfolio", r=rr)
-            assert (got_s.lower, got_s.upper) == (want_s.lower, want_s.upper), (rr, D.arcs())
-            if got_s.witness:
-                assert recheck(D, got_s.witness, rr, got_s.upper + 1)
+        want_s = _s_star_matches_exhaustive(D, r)
         for rr in (want.lower, want.lower + 1):
             result = verify(D, "r-robust", r=rr, engine="portfolio")
             assert result.verdict is verify(D, "r-robust", r=rr, engine="exhaustive").verdict
@@ -124,12 +131,7 @@ def test_one_formula_for_the_whole_s_star_descent_gives_the_same_values(monkeypa
     for n, p, seed in CASES[::3]:
         D = random_digraph(n, p, seed)
         r = max(optimize(D, "r", engine="exhaustive").lower, 1)
-        for rr in (r, r + 1):
-            want = optimize(D, "s", engine="exhaustive", r=rr)
-            got = optimize(D, "s", engine="portfolio", r=rr)
-            assert (got.lower, got.upper) == (want.lower, want.upper), (rr, D.arcs())
-            if got.witness:
-                assert recheck(D, got.witness, rr, got.upper + 1)
+        _s_star_matches_exhaustive(D, r)
 
 
 def test_auto_uses_exhaustive_on_small_graphs_and_the_portfolio_above():

@@ -140,14 +140,20 @@ def _cases(saved: dict[str, dict[str, Any]]):
             yield name, path, f
 
 
+def _with_wrong_type(data: dict, path: tuple, f) -> dict:
+    """A copy of ``data`` whose field at ``path`` holds a value of the wrong type for its declaration ``f``."""
+    bad = copy.deepcopy(data)
+    target = bad
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = _WRONG[f.type]
+    return bad
+
+
 def test_the_loader_refuses_a_wrong_type_in_each_declared_field_naming_it(saved):
     checked = set()
     for name, path, f in _cases(saved):
-        data = copy.deepcopy(saved[name])
-        target = data
-        for key in path[:-1]:
-            target = target[key]
-        target[path[-1]] = _WRONG[f.type]
+        data = _with_wrong_type(saved[name], path, f)
         with pytest.raises(GraphInputError) as error:
             resultfile.validate_result(data, "bad.json")
         message = str(error.value)
@@ -167,11 +173,7 @@ def test_the_design_loader_refuses_a_wrong_type_in_each_declared_field():
     fields = list(_typed_fields(schema.DESIGN, data))
     assert len(fields) >= 10
     for path, f in fields:
-        bad = copy.deepcopy(data)
-        target = bad
-        for key in path[:-1]:
-            target = target[key]
-        target[path[-1]] = _WRONG[f.type]
+        bad = _with_wrong_type(data, path, f)
         with pytest.raises(GraphInputError) as error:
             resultfile.validate_design(bad, "design.json")
         assert "\n" not in str(error.value) and ".".join(path) in str(error.value)
