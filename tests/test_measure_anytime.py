@@ -167,9 +167,54 @@ def test_r_searched_and_asked_at_its_top_first_still_brackets_the_truth(case, mo
                 progress=lambda e: events.append((e["activity"] or "", tuple(e["bounds"]["r"]))))
     bracketed(m)
     assert m.values["r"].exact
-    steps = [(a, b) for a, b in events if a.startswith("r: ") and "heuristic" not in a]
+    steps = [(a, b) for a, b in events if a.startswith("r: ")]
+    # First one short decision at the cheap pairs' upper end, then the search (PROBE_SECONDS) ...
     activity, (lower, upper) = steps[0]
-    assert upper - lower >= 2 and activity == f"r: proving {upper}-robust", steps[:3]
+    assert activity == f"r: looking for a counterexample to {upper}-robust", steps[:3]
+    searched = [k for k, (a, _) in enumerate(steps) if a == "r: heuristic search"]
+    assert searched or m.values["r"].exact, steps[:4]
+    after = [(a, b) for a, b in steps[searched[-1] + 1:] if a != "r: heuristic search"] if searched else []
+    # ... and after the search, the proof of the upper end where two or more levels are open.
+    if after and after[0][1][1] - after[0][1][0] >= 2:
+        activity, (_, upper) = after[0]
+        assert activity == f"r: proving {upper}-robust", after[:3]
+
+
+def test_r_decides_its_upper_end_once_before_the_search(monkeypatch):
+    """Before r's heuristic search, one decision at the cheap pairs' upper end (robustcheck/api/ladders.py,
+    *Schedule*): where that end is already r(D) (the exhaustive engine's value) it proves it and no search
+    runs; elsewhere its counterexample lowers the end. The cap is raised so that no machine's speed can
+    change which of the two happens."""
+    from robustcheck.api import ladders
+    from robustcheck.engines import portfolio
+    from robustcheck.engines.sat.pairs import cheap_pairs
+    from robustcheck.pairs import known, r_value
+
+    monkeypatch.setattr(portfolio, "SEARCH_MIN_NODES", 2)
+    monkeypatch.setattr(ladders, "PROBE_SECONDS", 600.0)
+    seen = {True: 0, False: 0}
+    for n, p, seed in random_cases(16, 12, seed=41, n_min=8):
+        D = random_digraph(n, p, seed)
+        if not portfolio.worth_searching(D):
+            continue
+        true = optimize(D, "r", engine="exhaustive").lower
+        cheap = min(known(r_value(D, *pair)) for pair in cheap_pairs(D))
+        events: list[tuple[str, tuple[int, int]]] = []
+        m = measure(D, engine="sat", only=["r"], time_limit=600,
+                    progress=lambda e: events.append((e["activity"] or "", tuple(e["bounds"]["r"]))))
+        assert m.values["r"].exact and m.values["r"].value == true
+        steps = [(a, b) for a, b in events if a.startswith("r: ")]
+        if not steps:
+            continue  # the cheap proofs alone made it exact
+        # The decision reports its activity with the bounds before its answer, then with those after it.
+        (asked, before), (answered, after) = steps[0], steps[1]
+        assert asked == answered == f"r: looking for a counterexample to {cheap}-robust" and before[1] == cheap
+        if cheap == true:
+            assert after == (true, true) and "r: heuristic search" not in [a for a, _ in steps], steps[:4]
+        else:
+            assert after[1] < cheap, (cheap, true, steps[:4])
+        seen[cheap == true] += 1
+    assert seen[True] and seen[False], seen
 
 
 def test_r_skips_the_search_where_the_portfolio_does():

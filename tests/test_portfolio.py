@@ -87,6 +87,35 @@ def test_verdicts_and_values_match_exhaustive(forced, request):
         assert result.verdict is verify(D, "rs-robust", r=r, s=min(want_s.lower + 1, n), engine="exhaustive").verdict
 
 
+def test_r_asks_the_cheap_end_once_before_its_local_search(monkeypatch):
+    """On the graphs where the portfolio's r(D) runs its local search (the size threshold lowered here), one
+    question at the cheap pairs' value comes first (PROBE_S, raised so that no machine's speed changes the
+    outcome): where that value is r(D) its proof ends the optimisation and no search runs; elsewhere the
+    value still matches the exhaustive engine's and the witness re-checks."""
+    from robustcheck.engines.sat.pairs import cheap_pairs
+    from robustcheck.pairs import known, r_value
+
+    monkeypatch.setattr(portfolio, "SEARCH_MIN_NODES", 2)
+    monkeypatch.setattr(portfolio, "PROBE_S", 60.0)
+    seen = {True: 0, False: 0}
+    for n, p, seed in CASES:
+        D = random_digraph(n, p, seed)
+        if not portfolio.worth_searching(D):
+            continue
+        want = optimize(D, "r", engine="exhaustive").lower
+        cheap = min(known(r_value(D, *pair)) for pair in cheap_pairs(D))
+        got = portfolio.robustness(D, Deadline(None))
+        assert (got.lower, got.upper) == (want, want), D.arcs()
+        if got.witness:
+            assert recheck(D, got.witness, want + 1)
+        first = got.stats["levels"][0]
+        assert first["level"] == cheap - 1, got.stats
+        if cheap == want:
+            assert first["status"] == "none" and "local_search" not in got.stats, got.stats
+        seen[cheap == want] += 1
+    assert seen[True] and seen[False], seen
+
+
 def test_the_result_names_the_winner_and_the_racers(raced):
     D = random_digraph(12, 0.5, 4)  # in-degrees >= 2: no linear-time answer (engines/linear.py), so a race
     assert portfolio.linear.decide_pairs(D, 2) is None

@@ -11,6 +11,11 @@ Cheap proofs first (:func:`~robustcheck.api.ledger._cheap_facts`: *Measured
 bounds*, 9, 10 and the pairs of 8), then, quantity by quantity, a *ladder*
 between the proved lower end lo and the upper end hi:
 
+* for r, where its search runs, first one decision at the upper end hi,
+  capped at :data:`PROBE_SECONDS`: where the cheap pairs already give the
+  value (an undirected G(43, 0.4): the proof took 0.05 s, the search 0.9 s)
+  this ends the ladder, and elsewhere it usually returns a counterexample
+  below hi in a hundredth of a second;
 * a heuristic search for pairs (for r: a tabu search over bipartitions, on
   the graphs where the portfolio's optimizer runs it,
   :func:`~robustcheck.engines.portfolio.worth_searching`: elsewhere it took
@@ -74,6 +79,8 @@ class Budget(Protocol):
 #: (r's search runs only on the graphs where the portfolio's optimizer runs it: :func:`worth_searching`).
 HEURISTIC_SHARE = 0.15
 HEURISTIC_SECONDS = 10.0
+#: Seconds of the decision at r's upper end that comes before its search (module docstring, *Schedule*).
+PROBE_SECONDS = 0.25
 #: Fraction of the rest of r's share the first proof at the top level may use (module docstring, *Schedule*).
 TOP_FRACTION = 0.75
 #: Upper steps may use at most this fraction of the time the lower steps used (after a first try).
@@ -162,6 +169,9 @@ class _Ladder:
     #: Whether a limited run first asks the top level with :data:`TOP_FRACTION` of the share (r only: measured
     #: there, reports/class_gnp50.md; s*(r) and F_total keep the climb).
     top_first = False
+    #: Whether one decision at the top level, capped at :data:`PROBE_SECONDS`, comes before the heuristic
+    #: search (r only: its search is the one that costs more than the answer on some graphs).
+    probes_first = False
 
     def __init__(self, search: _Search) -> None:
         self.search = search
@@ -207,6 +217,12 @@ class _Ladder:
         left = lambda: None if end is None else end - budget.now()
         if not self.exact() and self.whole(budget.call(left())):
             return s.calls - calls
+        if self.probes_first and not self.heuristics_done and not self.exact() and self.searches():
+            # A short look at the top level before the search: where the cheap pairs already give the
+            # value it proves it, and elsewhere its counterexample lowers the end (module docstring).
+            rest = left()
+            s.decide(self.name, self.at(self.bounds().upper),
+                     PROBE_SECONDS if rest is None else min(PROBE_SECONDS, rest), "upper")
         if not self.heuristics_done and not self.exact() and self.searches():
             self.heuristics_done = True
             start = budget.now()
@@ -263,6 +279,7 @@ def _uses_optimizer(search: _Search, prop: type[Property]) -> bool:
 class _RLadder(_Ladder):
     name = "r"
     top_first = True
+    probes_first = True
 
     def bounds(self) -> _Bounds:
         return _r_bounds(self.search.ledger)

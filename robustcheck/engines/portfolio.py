@@ -46,7 +46,9 @@ a bisection) or, for dense graphs that are not circulants with n >=
 :data:`SEARCH_MIN_NODES`, the local search of
 :func:`robustcheck.engines.heuristics.r_pairs` (at most :data:`SEARCH_S`
 seconds; on the dense benchmark graphs it matched or beat the cheap pairs
-by 1 to 5), then a descent: each level is one question as above, a
+by 1 to 5) after one question at the cheap pairs' value within
+:data:`PROBE_S` (where that value is r(D) this proof ends the search before
+it starts), then a descent: each level is one question as above, a
 counterexample's own value is the next level, and the first proof ends it.
 The lower bound comes from that proof and the upper bound from a
 certificate, whichever engine gave them.
@@ -400,7 +402,19 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
     best = min(sat_pairs.cheap_pairs(D), key=lambda p: known(r_value(D, *p)))
     upper, lower = known(r_value(D, *best)), 0
     stats: dict[str, Any] = {"start": upper}
-    if worth_searching(D):
+    first: list[dict[str, Any]] = []
+    if worth_searching(D) and not (parallel is not None and parallel.splits):
+        # One short decision at the cheap pairs' end before the search: where that end is r(D) it proves
+        # it (an undirected G(43, 0.4): 0.05 s, where the search took 0.5 s), elsewhere it lowers the end.
+        began = time.perf_counter()
+        probe = _decide_level(D, upper - 1, _probe_deadline(deadline), parallel)
+        first.append(_level_record(upper - 1, probe, began))
+        if probe.status == "none":
+            lower = upper
+        elif probe.status == "violation":
+            best = _pair_of(probe)
+            upper = known(r_value(D, *best))
+    if lower < upper and worth_searching(D):
         began = time.perf_counter()
         for found in heuristics.r_pairs(D, Deadline(min(SEARCH_S, deadline.remaining() or SEARCH_S))):
             if known(r_value(D, *found)) < upper:
@@ -409,6 +423,7 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
     lower, upper, last, levels = _descend(lambda bound: _decide_level(D, bound - 1, deadline, parallel),
                                           lambda pair: known(r_value(D, *pair)), deadline, lower, upper)
     best = last or best
+    levels = first + levels
     return Extremum(lower, upper, {"S1": best[0], "S2": best[1]}, {**stats, "levels": levels},
                     engine=_label(levels, lower == upper))
 
