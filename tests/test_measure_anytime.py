@@ -169,7 +169,7 @@ def test_r_searched_and_asked_at_its_top_first_still_brackets_the_truth(case, mo
     assert m.values["r"].exact
     steps = [(a, b) for a, b in events if a.startswith("r: ")]
     # First one short decision at the cheap pairs' upper end, then the search (PROBE_SECONDS) ...
-    activity, (lower, upper) = steps[0]
+    activity, (_, upper) = steps[0]
     assert activity == f"r: looking for a counterexample to {upper}-robust", steps[:3]
     searched = [k for k, (a, _) in enumerate(steps) if a == "r: heuristic search"]
     assert searched or m.values["r"].exact, steps[:4]
