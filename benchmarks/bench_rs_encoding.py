@@ -42,6 +42,11 @@ engine, of each variant:
   ``portfolio-mid`` (bounds with 0.3 <= (s-1)/n < 0.8 go on with SAT alone),
   ``portfolio-sat`` (every (r,s) question with s >= 2 goes on with SAT alone).
 
+Any variant may end in ``-nolex``: the same with the lex-leader constraints
+of circulants off (robustcheck/engines/symmetry.py); so may an ``--s-star``
+configuration (``sat-fresh-nolex``). ``--circulants K`` draws K shuffled
+circulants per seed (n in the ``--n`` range) instead of the mixed graphs.
+
 Every SAT/fails answer's pair is re-checked with rs_value and the
 reachability condition; a wrong answer aborts the run. Times are
 wall-clock seconds of one solve (model building included).
@@ -50,6 +55,7 @@ wall-clock seconds of one solve (model building included).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import random
@@ -57,7 +63,7 @@ import sys
 import time
 from typing import Any
 
-from robustcheck.engines import exhaustive, pb, portfolio
+from robustcheck.engines import exhaustive, pb, portfolio, symmetry
 from robustcheck.engines.base import Deadline
 from robustcheck.engines.sat import pairs
 from robustcheck.engines.solvers import solve_sat
@@ -88,6 +94,31 @@ def graphs(seed: int, lo: int = 14, hi: int = 18) -> list[tuple[str, Digraph]]:
     und = rng.random() < 0.5
     out.append((f"circ{'U' if und else 'D'} C{n}({k}) s{seed}", shuffled(circulant(n, k, undirected=und), seed)))
     return out
+
+
+def circulant_graphs(seed: int, lo: int, hi: int, count: int) -> list[tuple[str, Digraph]]:
+    """``--circulants``: ``count`` circulants per seed, n in lo..hi, directed or undirected, k drawn
+    from 2..n/2 (directed) or 2..n/4 (undirected), labels shuffled."""
+    rng = random.Random(seed * 7919)
+    out = []
+    for _ in range(count):
+        n = rng.randint(lo, hi)
+        und = rng.random() < 0.5
+        k = rng.randint(2, max(2, n // 4 if und else n // 2))
+        out.append((f"circ{'U' if und else 'D'} C{n}({k}) s{seed}", shuffled(circulant(n, k, undirected=und), seed)))
+    return out
+
+
+@contextlib.contextmanager
+def lex(on: bool):
+    """The lex-leader constraints of circulants (robustcheck/engines/symmetry.py) on or off, for every
+    model built inside (both engines read ``symmetry.LEX_MAX_NODES`` when they build one)."""
+    saved = symmetry.LEX_MAX_NODES
+    symmetry.LEX_MAX_NODES = saved if on else 0
+    try:
+        yield
+    finally:
+        symmetry.LEX_MAX_NODES = saved
 
 
 def ok_pair(D: Digraph, r: int, s: int, S1: frozenset[int], S2: frozenset[int]) -> bool:
@@ -261,12 +292,13 @@ def s_star_runs(files: list[str], limit: float, configs: list[str], out: Any) ->
         if rd.lower != rd.upper:
             raise SystemExit(f"r(D) of {name} not proved")
         for config in configs:
-            route, _, fresh = config.partition("-")
+            route, *flags = config.split("-")
             saved = portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA
-            portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA = ROUTES[f"portfolio-{route}"], fresh != "fresh"
+            portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA = ROUTES[f"portfolio-{route}"], "fresh" not in flags
             t0 = time.perf_counter()
             try:
-                got = portfolio.s_star(D, Deadline(limit), rd.lower, lower=1)
+                with lex("nolex" not in flags):
+                    got = portfolio.s_star(D, Deadline(limit), rd.lower, lower=1)
             finally:
                 portfolio.RS_SAT_ONLY, portfolio.REUSE_RS_FORMULA = saved
             secs = time.perf_counter() - t0
@@ -289,6 +321,8 @@ def main() -> None:
     ap.add_argument("--out", default="-")
     ap.add_argument("--n", type=int, nargs=2, default=[14, 18], help="node-count range")
     ap.add_argument("--all-r", action="store_true", help="r = 1..max in-degree+1, not 1..r(D)+1")
+    ap.add_argument("--circulants", type=int, default=0, metavar="K",
+                    help="draw K shuffled circulants per seed instead of the five mixed graphs")
     ap.add_argument("--s-star", nargs="+", metavar="GRAPH", help="time s*(r(D)) of these graph files instead")
     ap.add_argument("--configs", nargs="+", default=["race", "mid", "sat", "race-fresh"],
                     help="with --s-star: portfolio routings, '-fresh' for a formula per bound")
@@ -298,7 +332,8 @@ def main() -> None:
         s_star_runs(args.s_star, args.limit, args.configs, out)
         return
     for seed in args.seeds:
-        for name, D in graphs(seed, *args.n):
+        drawn = circulant_graphs(seed, *args.n, args.circulants) if args.circulants else graphs(seed, *args.n)
+        for name, D in drawn:
             r_d = exhaustive.robustness(D, Deadline(None)).lower
             top = max(len(v) for v in D.in_neighbors) + 1 if args.all_r else r_d + 1
             for r in range(1, top + 1):
@@ -315,7 +350,9 @@ def main() -> None:
                             res = {"status": truth, "seconds": truth_s, "engine": "exhaustive"}
                         else:
                             run = run_sat if v.startswith("sat") else run_pb if v.startswith("pb") else run_engine
-                            res = run(D, r, s, args.limit, v)
+                            base = v.removesuffix("-nolex")
+                            with lex(base == v):
+                                res = run(D, r, s, args.limit, base)
                         if v.endswith("-nobound"):  # a diagnostic: the same model without the X bound
                             res.pop("pair_ok", None)
                         elif res["status"] in ("holds", "fails") and res["status"] != truth:

@@ -83,7 +83,9 @@ OPTIONS = [pb.Options(sym=sym, rotation=rotation, reflection=reflection, maximal
            for sym, rotation, reflection, maximality, order in itertools.product(
                ("first", "size", None), (True, False), (True, False), (True, False), ("deg-desc", "natural"))
            if rotation or not reflection]
-OPTIONS += [pb.Options(order="deg-asc"), pb.Options(solver_options=()), pb.Options(cubes=True),
+OPTIONS += [pb.Options(lex="all"), pb.Options(lex="none"), pb.Options(lex="all", reflection=False, sym=None),
+            pb.Options(lex="all", maximality=True),
+            pb.Options(order="deg-asc"), pb.Options(solver_options=()), pb.Options(cubes=True),
             pb.Options(cubes=True, maximality=True), pb.Options(implied_size=True),
             pb.Options(implied_size=True, sym="size", maximality=True, order="natural")]
 
@@ -112,9 +114,18 @@ def test_every_wlog_option_keeps_r_and_s(option):
 
 
 def test_models_use_the_wlog_they_say():
-    """The rotation break is used on circulants in any node order, reflection only on undirected ones."""
+    """The rotation break is used on circulants in any node order, reflection only on undirected ones; the
+    lex-leader constraints (robustcheck/engines/symmetry.py) by default on the (r,s) models only, and never
+    with the |S1| <= |S2| break."""
     assert pb.PairModel(circulant(10, 3), 1).wlog == ["first", "rotation"]
-    assert pb.PairModel(shuffled(circulant(11, 2, undirected=True), 2), 1).wlog == ["first", "rotation", "reflection"]
+    assert pb.RSModel(circulant(10, 3), 2).wlog == ["first", "rotation", "lex-leader"]
+    all_lex = pb.Options(lex="all")
+    assert pb.PairModel(shuffled(circulant(11, 2, undirected=True), 2), 1, all_lex).wlog == [
+        "first", "rotation", "reflection", "lex-leader"]
+    assert pb.RSModel(circulant(10, 3), 2, pb.Options(lex="none")).wlog == ["first", "rotation"]
+    assert pb.PairModel(circulant(10, 3), 1, pb.Options(sym="size", lex="all")).wlog == ["size", "rotation"]
+    with pytest.raises(ValueError, match="lex-leader"):
+        pb.Options(lex="yes")
     assert pb.PairModel(random_digraph(9, 0.5, 1), 1).wlog == ["first"]
     assert pb.PairModel(circulant(10, 3), 1, pb.Options(rotation=False, sym="size")).wlog == ["size"]
     model = pb.PairModel(random_digraph(12, 0.4, 2), 2)

@@ -36,6 +36,10 @@ image, and the tests compare every combination with the exhaustive engine):
 * ``reflection`` (4): on an undirected circulant the reflection p -> -p of
   the cyclic order fixes position 0; one lexicographic step
   ``2x_1 + y_1 >= 2x_{n-1} + y_{n-1}``.
+* ``lex`` (5): on a circulant, one pair per orbit of its rotations, its
+  reflections (undirected) and the swap of S1 and S2: the lex-leader
+  clauses of :mod:`robustcheck.engines.symmetry`, each written as "at least
+  one literal true". Not with ``sym="size"``.
 * ``maximality`` (3): a node outside both sets has at least t+1
   in-neighbours outside each set (r-robust) or at least r ((r,s)).
 

@@ -13,6 +13,7 @@ from typing import Any
 
 from ..graph import Digraph
 from ..theorems import Circulant, recognise_circulant
+from . import symmetry
 from .base import Deadline, Status
 from .solvers import PB_OPTIONS, pb_solver, solve_pb
 
@@ -32,11 +33,21 @@ FIRST_DIRECT_MAX_NODES = 2000
 
 Pair = tuple[frozenset[int], frozenset[int]]
 
+#: Where a circulant's pb models carry the lex-leader constraints (robustcheck/engines/symmetry.py):
+#: ``"rs"`` only the (r,s) models, ``"all"`` the r-robustness models too, ``"none"`` neither. Measured
+#: (reports/rs_encoding.md, round 4): on held-out circulants (n = 18-24) the (r,s) questions that pb
+#: left unknown at 10 s fell from 22 to 5 of 90; r(D) of the five bench circulants with n >= 41 was
+#: mixed (2.5-2.6 times faster on two, 1.3-5 times slower on two), so the r models go without.
+LEX_CHOICES = ("rs", "all", "none")
+
 
 @dataclass(frozen=True)
 class Options:
     """The WLOG constraints, node order and Exact options of a model (module docstring).
 
+    ``lex``: on which circulant models the lex-leader constraints are written
+    (:data:`LEX_CHOICES`): ``"rs"`` (the (r,s) models only: the default, by
+    :data:`LEX_CHOICES`' measurements), ``"all"``, ``"none"``.
     ``cubes``: ``"auto"`` (the density rule), True (always split the final
     proof into cubes), False (never); ``probe_s``: seconds of monolithic
     solving before a question is split.
@@ -47,6 +58,7 @@ class Options:
     reflection: bool = True
     maximality: bool = False
     implied_size: bool = False
+    lex: str = "rs"
     order: str = "deg-desc"
     cubes: bool | str = "auto"
     probe_s: float = PROBE_S
@@ -55,6 +67,8 @@ class Options:
     def __post_init__(self) -> None:
         if self.sym not in ("first", "size", None):
             raise ValueError(f"unknown symmetry break {self.sym!r}")
+        if self.lex not in LEX_CHOICES:
+            raise ValueError(f"unknown lex-leader choice {self.lex!r}")
         if self.order not in ("deg-desc", "deg-asc", "natural"):
             raise ValueError(f"unknown node order {self.order!r}")
 
@@ -109,6 +123,9 @@ Terms = list[tuple[int, str]]
 class _Model:
     """Sets, disjointness, nonemptiness and the WLOG constraints, on an Exact solver."""
 
+    #: The values of ``Options.lex`` under which this model carries the lex-leader constraints.
+    lex_choices: tuple[str, ...] = ("all",)
+
     def __init__(self, D: Digraph, opts: Options) -> None:
         self.original = D
         self.opts = opts
@@ -153,6 +170,27 @@ class _Model:
             if self.circulant.kind == "undirected" and opts.reflection and n >= 3:
                 self.at_least([(2, self.X[1]), (1, self.Y[1]), (-2, self.X[n - 1]), (-1, self.Y[n - 1])], 0)
                 self.wlog.append("reflection")
+            # Not with the |S1| <= |S2| break: the largest word of an orbit may have the larger S1.
+            if opts.lex in self.lex_choices and opts.sym != "size" and n <= symmetry.LEX_MAX_NODES:
+                self._lex_leader(self.circulant.kind == "undirected" and opts.reflection)
+                self.wlog.append("lex-leader")
+
+    def _lex_leader(self, reflections: bool) -> None:
+        """One pair per orbit of the circulant's rotations (and reflections) and the swap of S1 and S2
+        (robustcheck/engines/symmetry.py), each clause as "at least one literal true"."""
+        names: dict[symmetry.Key, str] = {}
+        for p in range(self.D.n):
+            names["in", 1, p], names["in", 2, p] = self.X[p], self.Y[p]
+        for clause in symmetry.lex_leader(self.D.n, reflections):
+            terms: Terms = []
+            negated = 0
+            for key, positive in clause:
+                if key not in names:
+                    names[key] = f"e{key[1]}_{key[2]}"
+                    self.solver.addVariable(names[key])
+                terms.append((1 if positive else -1, names[key]))
+                negated += not positive
+            self.at_least(terms, 1 - negated)
 
     def at_least(self, terms: Terms, bound: int) -> None:
         self.solver.addConstraint(terms, True, bound, False, 0)
@@ -217,6 +255,8 @@ class PairModel(_Model):
 
 class RSModel(_Model):
     """Counterexamples to (r,s)-robustness for one r >= 1; :meth:`bound` (m) asks for |X1| + |X2| <= m."""
+
+    lex_choices: tuple[str, ...] = ("all", "rs")
 
     def __init__(self, D: Digraph, r: int, opts: Options = DEFAULTS) -> None:
         super().__init__(D, opts)

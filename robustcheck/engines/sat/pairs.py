@@ -60,6 +60,13 @@ satisfies the symmetry break above (0 is the smallest node). The node order
 does not matter, only that D is a circulant under some order. Measured: 2 to 4
 times faster final UNSAT proofs on C_50(1..20) and C_60(1..30).
 
+*One pair per orbit of a circulant (:data:`LEX_LEADER`).* On top of the
+rotation, the lex-leader constraints of :mod:`robustcheck.engines.symmetry`
+keep only the largest word of each orbit of the pair under the rotations,
+the reflections (undirected circulants) and the swap of S1 and S2; that word
+has node 0 in S1, so it meets both constraints above (docs/definitions.md,
+*Symmetry constraints*, 5).
+
 *Implied sizes ((r,s), optional: :data:`IMPLIED_SIZE`).* A member i of S_k
 with at most r-1 in-neighbours outside S_k (a ``stuck`` one) has at least
 d_i - r + 1 in-neighbours inside S_k, none of them i itself, so
@@ -101,6 +108,7 @@ from ...graph import Digraph
 from ...pairs import known, r_value, rs_value
 from ...properties import RRobust, RSRobust
 from ...theorems import recognise_circulant
+from .. import symmetry
 from ..base import Deadline, Extremum, Search, Status
 from ..solvers import SAT_SOLVER, sat_solver, solve_sat
 
@@ -112,6 +120,11 @@ __all__ = ["PairFormula", "RSFormula", "cheap_pairs",
 #: graphs (n = 40, p = 0.5: 54 s with, 43 s without, CaDiCaL 1.9.5), so off by default.
 MAXIMALITY = False
 
+
+#: Whether the formulas of a circulant keep one pair per orbit of its rotations, reflections (undirected)
+#: and the swap of S1 and S2 (robustcheck/engines/symmetry.py). s*(r) of circulants 10-20 times
+#: faster than with the rotation constraint alone (reports/rs_encoding.md, round 4).
+LEX_LEADER = True
 
 #: Whether (r,s) formulas carry the implied cardinality bounds (module docstring, *Implied sizes*).
 #: Off: on held-out graphs (n = 21-24) they were 0.86-0.87 times as fast on all questions and
@@ -142,12 +155,23 @@ class _Formula:
         for i in range(n):
             self.add([-first(i), self.member(1, i)] + ([first(i - 1)] if i else []))
             self.add([-self.member(2, i)] + ([first(i - 1)] if i else []))
-        if n >= 2 and recognise_circulant(D, relabel=True) is not None:
+        circ = recognise_circulant(D, relabel=True) if n >= 2 else None
+        self.lex_clauses = 0
+        if circ is not None:
             # Rotations of the cyclic order are automorphisms of a circulant, whatever its
             # node order, and they take any node to any other: rotate a member of S1 to
             # node 0, the smallest node, so the symmetry break above still holds (module
             # docstring).
             self.add([self.member(1, 0)])
+            if LEX_LEADER and n <= symmetry.LEX_MAX_NODES:
+                # One pair per orbit of the circulant's symmetries (robustcheck/engines/symmetry.py).
+                inside = [self.member(k, node) for node in circ.positions for k in (1, 2)]
+                first = self.top_variable() + 1
+                clauses, chains = symmetry.numbered(n, circ.kind == "undirected", inside, first)
+                self.pool.occupy(first, first + chains - 1)
+                self.reserved_top = max(self.reserved_top, first + chains - 1)
+                self.solver.append_formula(clauses)
+                self.lex_clauses = len(clauses)
 
     def top_variable(self) -> int:
         """The largest variable id in use, named or auxiliary."""
