@@ -44,7 +44,8 @@ engine, of each variant:
 
 Any variant may end in ``-nolex``: the same with the lex-leader constraints
 of circulants off (robustcheck/engines/symmetry.py); so may an ``--s-star``
-configuration (``sat-fresh-nolex``). ``--circulants K`` draws K shuffled
+configuration (``sat-fresh-nolex``). ``sat-bitsN`` (and ``pb-bitsN``) is the
+engine's model with the lex-leader comparisons cut after N bits. ``--circulants K`` draws K shuffled
 circulants per seed (n in the ``--n`` range) instead of the mixed graphs.
 
 Every SAT/fails answer's pair is re-checked with rs_value and the
@@ -119,6 +120,17 @@ def lex(on: bool):
         yield
     finally:
         symmetry.LEX_MAX_NODES = saved
+
+
+@contextlib.contextmanager
+def lex_bits(bits: int | None):
+    """``symmetry.LEX_BITS`` set to ``bits`` (None: left as it is) for the models built inside."""
+    saved = symmetry.LEX_BITS
+    symmetry.LEX_BITS = saved if bits is None else bits
+    try:
+        yield
+    finally:
+        symmetry.LEX_BITS = saved
 
 
 def ok_pair(D: Digraph, r: int, s: int, S1: frozenset[int], S2: frozenset[int]) -> bool:
@@ -350,8 +362,8 @@ def main() -> None:
                             res = {"status": truth, "seconds": truth_s, "engine": "exhaustive"}
                         else:
                             run = run_sat if v.startswith("sat") else run_pb if v.startswith("pb") else run_engine
-                            base = v.removesuffix("-nolex")
-                            with lex(base == v):
+                            base, _, chain = v.removesuffix("-nolex").partition("-bits")
+                            with lex(not v.endswith("-nolex")), lex_bits(int(chain) if chain else None):
                                 res = run(D, r, s, args.limit, base)
                         if v.endswith("-nobound"):  # a diagnostic: the same model without the X bound
                             res.pop("pair_ok", None)
