@@ -12,13 +12,12 @@ from __future__ import annotations
 import itertools
 
 import pytest
-from conftest import recheck_pair
+from conftest import recheck_pair, shuffled
 
 from robustcheck.api import optimize
 from robustcheck.engines import portfolio, symmetry
 from robustcheck.engines.sat import pairs as sat_pairs
 from robustcheck.families import circulant
-from robustcheck.graph import Digraph
 from robustcheck.theorems import recognise_circulant
 
 
@@ -99,17 +98,6 @@ def test_the_maps_are_automorphisms_of_the_circulant():
             assert {(where[j], where[i]) for j, i in arcs} == arcs
 
 
-def _shuffled(D: Digraph, seed: int) -> Digraph:
-    import random
-
-    perm = list(range(D.n))
-    random.Random(seed).shuffle(perm)
-    ins: list[list[int]] = [[] for _ in range(D.n)]
-    for i in range(D.n):
-        ins[perm[i]] = [perm[j] for j in D.in_neighbors[i]]
-    return Digraph.from_in_neighbors(ins, directed=D.directed)
-
-
 #: Circulants C_n(1..k) and C_n(±1..±k), n = 5..13, their labels shuffled.
 CIRCULANTS = [(n, k, undirected) for n in range(5, 14) for undirected in (False, True)
               for k in range(1, (n // 2 if undirected else n - 1) + 1) if (n * 7 + k * 3 + undirected) % 3 == 0]
@@ -122,7 +110,7 @@ def test_engines_with_the_constraints_match_exhaustive_on_shuffled_circulants(en
     assert sat_pairs.LEX_LEADER
     checked = 0
     for n, k, undirected in CIRCULANTS:
-        D = _shuffled(circulant(n, k, undirected=undirected, labels=range(n)), seed=n * 31 + k)
+        D = shuffled(circulant(n, k, undirected=undirected, labels=range(n)), seed=n * 31 + k)
         assert recognise_circulant(D, relabel=True) is not None
         formula = sat_pairs.PairFormula(D, 0)
         assert formula.lex_clauses > 0  # the constraints are there

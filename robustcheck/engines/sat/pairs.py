@@ -166,10 +166,11 @@ class _Formula:
             if LEX_LEADER and n <= symmetry.LEX_MAX_NODES:
                 # One pair per orbit of the circulant's symmetries (robustcheck/engines/symmetry.py).
                 inside = [self.member(k, node) for node in circ.positions for k in (1, 2)]
-                first = self.top_variable() + 1
-                clauses, chains = symmetry.numbered(n, circ.kind == "undirected", inside, first)
-                self.pool.occupy(first, first + chains - 1)
-                self.reserved_top = max(self.reserved_top, first + chains - 1)
+                start = self.top_variable() + 1  # the chain variables: start, start + 1, ...
+                clauses, chains = symmetry.numbered(n, circ.kind == "undirected", inside, start)
+                if chains:
+                    self.pool.occupy(start, start + chains - 1)
+                    self.reserved_top = max(self.reserved_top, start + chains - 1)
                 self.solver.append_formula(clauses)
                 self.lex_clauses = len(clauses)
 
