@@ -217,13 +217,14 @@ class _Ladder:
         left = lambda: None if end is None else end - budget.now()
         if not self.exact() and self.whole(budget.call(left())):
             return s.calls - calls
-        if self.probes_first and not self.heuristics_done and not self.exact() and self.searches():
+        searching = not self.heuristics_done and not self.exact() and self.searches()
+        if searching and self.probes_first:
             # A short look at the top level before the search: where the cheap pairs already give the
             # value it proves it, and elsewhere its counterexample lowers the end (module docstring).
             rest = left()
             s.decide(self.name, self.at(self.bounds().upper),
                      PROBE_SECONDS if rest is None else min(PROBE_SECONDS, rest), "upper")
-        if not self.heuristics_done and not self.exact() and self.searches():
+        if searching and not self.exact():
             self.heuristics_done = True
             start = budget.now()
             s.report(f"{self.name}: heuristic search")

@@ -35,9 +35,10 @@ Pair = tuple[frozenset[int], frozenset[int]]
 
 #: Where a circulant's pb models carry the lex-leader constraints (robustcheck/engines/symmetry.py):
 #: ``"rs"`` only the (r,s) models, ``"all"`` the r-robustness models too, ``"none"`` neither. Measured
-#: (reports/rs_encoding.md, round 4): on held-out circulants (n = 18-24) the (r,s) questions that pb
-#: left unknown at 10 s fell from 22 to 5 of 90; r(D) of the five bench circulants with n >= 41 was
-#: mixed (2.5-2.6 times faster on two, 1.3-5 times slower on two), so the r models go without.
+#: (reports/rs_encoding.md, round 4): on two held-out draws of circulants (n = 18-24) the (r,s) questions
+#: that pb left unknown at 10 s fell from 22 to 5 of 90 and from 14 to 2 of 86; r(D) of the five bench
+#: circulants with n >= 41 was mixed (2.5-2.6 times faster on two, 1.3-5 times slower on two), so the
+#: r models go without.
 LEX_CHOICES = ("rs", "all", "none")
 
 

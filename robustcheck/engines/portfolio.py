@@ -403,7 +403,8 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
     upper, lower = known(r_value(D, *best)), 0
     stats: dict[str, Any] = {"start": upper}
     first: list[dict[str, Any]] = []
-    if worth_searching(D) and not (parallel is not None and parallel.splits):
+    searching = worth_searching(D)
+    if searching and not (parallel is not None and parallel.splits):
         # One short decision at the cheap pairs' end before the search: where that end is r(D) it proves
         # it (an undirected G(43, 0.4): 0.05 s, where the search took 0.5 s), elsewhere it lowers the end.
         began = time.perf_counter()
@@ -414,7 +415,7 @@ def robustness(D: Digraph, deadline: Deadline, *, parallel: Parallel | None = No
         elif probe.status == "violation":
             best = _pair_of(probe)
             upper = known(r_value(D, *best))
-    if lower < upper and worth_searching(D):
+    if lower < upper and searching:
         began = time.perf_counter()
         for found in heuristics.r_pairs(D, Deadline(min(SEARCH_S, deadline.remaining() or SEARCH_S))):
             if known(r_value(D, *found)) < upper:

@@ -62,8 +62,10 @@ kept by every map of the group, so the largest word of an orbit of
 maximal counterexamples is itself maximal. So all of them hold for the
 pair this module keeps.
 
-Measured (reports/rs_encoding.md, round 4): s*(r) of circulants by CaDiCaL
-10 to 20 times faster than with the rotation constraint alone.
+Measured (reports/rs_encoding.md, round 4), against the rotation constraint
+alone: s*(6) of circulant_n21_k10 by CaDiCaL in 0.8 s instead of 11.8 s; on
+held-out circulants with n = 18-24, the hard (r,s) questions in a third to a
+sixth of the time (geometric mean).
 """
 
 from __future__ import annotations

@@ -122,8 +122,9 @@ MAXIMALITY = False
 
 
 #: Whether the formulas of a circulant keep one pair per orbit of its rotations, reflections (undirected)
-#: and the swap of S1 and S2 (robustcheck/engines/symmetry.py). s*(r) of circulants 10-20 times
-#: faster than with the rotation constraint alone (reports/rs_encoding.md, round 4).
+#: and the swap of S1 and S2 (robustcheck/engines/symmetry.py). On held-out circulants (n = 18-24) the
+#: hard (r,s) questions took a third to a sixth of the time (geometric mean) and the slowest 0.4-1.2 s
+#: instead of 3.9-10 s (reports/rs_encoding.md, round 4).
 LEX_LEADER = True
 
 #: Whether (r,s) formulas carry the implied cardinality bounds (module docstring, *Implied sizes*).
