@@ -30,6 +30,13 @@ def _image(word: tuple[int, ...], shift: int, reflect: bool, swap: bool) -> tupl
     return tuple({2: 1, 1: 2}.get(v, v) if swap else v for v in moved)
 
 
+def _largest(n: int, undirected: bool) -> set[tuple[int, ...]]:
+    """The largest word of every orbit, the maps taken from their definition (as in _image)."""
+    maps = [(c, reflect, swap) for c in range(n) for reflect in ((False, True) if undirected else (False,))
+            for swap in (False, True)]
+    return {max(_image(word, *g) for g in maps) for word in _words(n)}
+
+
 def _words(n: int):
     """Every pair of disjoint nonempty sets of positions 0..n-1, as a word (2: in S1, 1: in S2, 0: neither)."""
     for word in itertools.product((0, 1, 2), repeat=n):
@@ -53,21 +60,15 @@ def _meets(n: int, undirected: bool, bits: int, word: tuple[int, ...]) -> bool:
 @pytest.mark.parametrize("undirected", (False, True), ids=("directed", "undirected"))
 @pytest.mark.parametrize("n", range(2, 7))
 def test_with_every_bit_exactly_the_largest_word_of_each_orbit_remains(n, undirected):
-    maps = [(c, reflect, swap) for c in range(n) for reflect in ((False, True) if undirected else (False,))
-            for swap in (False, True)]
     kept = {word for word in _words(n) if _meets(n, undirected, 2 * n, word)}
-    largest = {max(_image(word, *g) for g in maps) for word in _words(n)}
-    assert kept == largest
+    assert kept == _largest(n, undirected)
     assert all(word[0] == 2 for word in kept)  # position 0 (node 0) in S1: the models' rotation constraint
 
 
 @pytest.mark.parametrize("bits", (1, 2, 5))
 def test_a_cut_chain_keeps_every_largest_word(bits):
     for n, undirected in ((5, False), (6, True)):
-        maps = [(c, reflect, swap) for c in range(n) for reflect in ((False, True) if undirected else (False,))
-                for swap in (False, True)]
-        largest = {max(_image(word, *g) for g in maps) for word in _words(n)}
-        assert all(_meets(n, undirected, bits, word) for word in largest)
+        assert all(_meets(n, undirected, bits, word) for word in _largest(n, undirected))
 
 
 def test_the_numbered_clauses_are_the_clauses():
