@@ -18,6 +18,16 @@ cluster is started before the clock starts and closed after it stops.
 average is below L, waiting up to ``--wait`` seconds for it; a run that
 never got a quiet machine is timed anyway and marked ``busy``.
 
+``--split order lookahead`` and ``--slices tail every`` time each split rule of a heavy cube
+(robustcheck/engines/cubes.py, ``SPLIT``: the look-ahead choice of
+robustcheck/engines/lookahead.py, or the first free node in model order) and
+each slice rule (``SLICES``: slices for the cubes at the end of the queue only,
+or for every cube) on every worker count; the split happens in this process,
+so setting the rules here sets them for the run. Besides wall and CPU time each row gives the cube
+statistics: cubes solved, splits, the longest cube, and the busy seconds
+summed over the workers (cubes that ran out of their slice included). Raw
+rows go to ``--raw`` (JSON lines, appended).
+
 On a 2-core machine 4 workers oversubscribe the cores: the table shows what
 the split costs there, not what 4 cores would give.
 """
@@ -27,6 +37,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import datetime
+import json
 import os
 import resource
 import sys
@@ -40,6 +51,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from bench_robustness import load_instance
 
 from robustcheck.api import optimize, verify
+from robustcheck.engines import cubes
 
 REPORT = ROOT / "reports" / "cubes.md"
 
@@ -68,19 +80,36 @@ def main() -> int:
     parser.add_argument("--dask", action="store_true", help="the workers are a Dask LocalCluster")
     parser.add_argument("--max-load", type=float, default=2.5)
     parser.add_argument("--wait", type=float, default=120.0, help="seconds to wait for the load to fall")
+    parser.add_argument("--split", nargs="*", default=[cubes.SPLIT], choices=cubes.SPLIT_CHOICES,
+                        help="split rules of a heavy cube to time (default: the engine's)")
+    parser.add_argument("--slices", nargs="*", default=[cubes.SLICES], choices=cubes.SLICE_CHOICES,
+                        help="which cubes get a time slice (default: the engine's rule)")
+    parser.add_argument("--raw", help="append one JSON line per run to this file")
+    parser.add_argument("--no-unsplit", action="store_true", help="skip the one-process run without a split")
+    parser.add_argument("--r", type=int, help="r(D) of every instance, known from an earlier run (not searched; "
+                                              "each run must still say holds)")
     args = parser.parse_args()
     started = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")
     rows = []
     for name in args.instance:
         D = load_instance(name)
-        bound = optimize(D, "r", engine="auto")
-        if bound.lower != bound.upper:
-            print(f"{name}: r(D) not found exactly ({bound.lower}..{bound.upper}); skipped", file=sys.stderr)
-            continue
-        r = bound.lower
+        if args.r is None:
+            bound = optimize(D, "r", engine="auto")
+            if bound.lower != bound.upper:
+                print(f"{name}: r(D) not found exactly ({bound.lower}..{bound.upper}); skipped", file=sys.stderr)
+                continue
+            r = bound.lower
+        else:
+            r = args.r
         cells = []
-        for workers in [None, *args.workers]:
+        runs = ([] if args.no_unsplit else [(None, cubes.SPLIT, cubes.SLICES)])
+        runs += [(w, rule, sl) for w in args.workers for rule in args.split for sl in args.slices]
+        for workers, rule, slicing in runs:
             with contextlib.ExitStack() as stack:
+                saved = cubes.SPLIT, cubes.SLICES
+                cubes.SPLIT, cubes.SLICES = rule, slicing
+                stack.callback(setattr, cubes, "SPLIT", saved[0])
+                stack.callback(setattr, cubes, "SLICES", saved[1])
                 where: dict[str, object] = {"workers": workers}
                 if args.dask and workers is not None:
                     from distributed import LocalCluster
@@ -93,9 +122,18 @@ def main() -> int:
                 result = verify(D, "r-robust", r=r, engine="pb", time_limit=args.limit, **where)  # type: ignore[arg-type]
                 wall = time.perf_counter() - start
                 load_after = os.getloadavg()[0]
-            cells.append((workers, result.verdict.value, wall, _cpu() - cpu, load, result.stats.get("cubes"),
+            cpu = _cpu() - cpu
+            cells.append((workers, f"{rule}, {slicing}", result.verdict.value, wall, cpu, load, result.stats.get("cubes"),
                           load_after, quiet))
-            print(f"{name} r={r} workers={workers}: {result.verdict.value} {wall:.1f} s", file=sys.stderr)
+            if args.raw:
+                with open(args.raw, "a") as raw:
+                    raw.write(json.dumps({"instance": name, "n": D.n, "m": D.arc_count, "r": r, "workers": workers,
+                                          "split": rule if workers else None,
+                                          "slices": slicing if workers else None, "verdict": result.verdict.value,
+                                          "wall_s": round(wall, 3), "cpu_s": round(cpu, 3), "load": load,
+                                          "load_after": load_after, "quiet": quiet,
+                                          "cubes": result.stats.get("cubes"), "started": started}) + "\n")
+            print(f"{name} r={r} workers={workers} split={rule} slices={slicing}: {result.verdict.value} {wall:.1f} s", file=sys.stderr)
         rows.append((name, D.n, D.arc_count, r, cells))
     lines = ["# Cube-and-conquer: the final proof of r(D) on 1, 2 and 4 workers", "",
              f"- Command: `python benchmarks/bench_cubes.py {' '.join(sys.argv[1:])}`".rstrip() + f" ({started} UTC)",
@@ -109,16 +147,22 @@ def main() -> int:
              f"{args.max_load} for {args.wait:.0f} s before the run, so the run was timed on a busy machine.",
              "- With 2 cores, 4 workers share 2 cores: the proof is CPU-bound, so beyond 2 workers the wall time "
              "cannot fall here.", "",
-             "| instance | n | m | r(D) | workers | verdict | wall s | speed-up vs 1 | CPU s | cubes (largest) | load | |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "- split: the rule that picks a heavy cube's split node (`order` or `lookahead`), then which cubes "
+             "get a time slice (`tail` or `every`; robustcheck/engines/cubes.py); speed-up vs 1: the "
+             "1-worker wall time of the same rules over this row's; cubes: solved / split, the longest cube, and "
+             "the seconds the workers were busy (cubes cut off at their slice included).", "",
+             "| instance | n | m | r(D) | workers | split | verdict | wall s | speed-up vs 1 | CPU s "
+             "| cubes / splits | longest s | busy s | load | |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, n, m, r, cells in rows:
-        one = next((wall for workers, _, wall, *_ in cells if workers == 1), None)
-        for workers, verdict, wall, cpu, load, cube_stats, load_after, quiet in cells:
+        for workers, rule, verdict, wall, cpu, load, cube_stats, load_after, quiet in cells:
+            one = next((w for k, x, _, w, *_ in cells if k == 1 and x == rule), None)
             speed = f"{one / wall:.2f}" if one and workers else "—"
             info = cube_stats if isinstance(cube_stats, dict) else {}
-            count = f"{info.get('done', '—')} ({info.get('largest_s', '—')} s)" if info else "—"
-            lines.append(f"| {name} | {n} | {m} | {r} | {workers or 'none'} | {verdict} | {wall:.1f} | {speed} | "
-                         f"{cpu:.1f} | {count} | {load:.2f} / {load_after:.2f} | {'' if quiet else 'busy'} |")
+            count = f"{info.get('done', '—')} / {info.get('splits', '—')}" if info else "—"
+            lines.append(f"| {name} | {n} | {m} | {r} | {workers or 'none'} | {rule if workers else '—'} | {verdict} "
+                         f"| {wall:.1f} | {speed} | {cpu:.1f} | {count} | {info.get('largest_s', '—')} "
+                         f"| {info.get('busy_s', '—')} | {load:.2f} / {load_after:.2f} | {'' if quiet else 'busy'} |")
     Path(args.output).write_text("\n".join(lines) + "\n")
     return 0
 

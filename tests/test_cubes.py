@@ -171,3 +171,99 @@ def test_cubes_on_a_loopback_dask_cluster():
             assert got.stats["cubes"]["workers"] == 2
         result = verify(D, "r-robust", r=r + 1, engine="pb", dask=cluster.scheduler_address)
         assert result.verdict is Verdict.FAILS
+
+
+def recording(path, D, question, opts, cube, limit):
+    """run_cube, writing the limit each cube was given to ``path`` (one line per cube)."""
+    with open(path, "a") as out:
+        out.write(f"{limit}\n")
+    return cubes.run_cube(D, question, opts, cube, limit)
+
+
+def _limits_given(tmp_path, parallel):
+    import functools
+
+    D = random_digraph(16, 0.5, 4)
+    r = optimize(D, "r", engine="exhaustive").lower
+    path = tmp_path / "limits.txt"
+    got = cubes.solve_cubes(D, cubes.Question("r", r - 1), Deadline(None), parallel=parallel,
+                            task=functools.partial(recording, path), slice_s=30.0)
+    return got, path.read_text().split()
+
+
+@pytest.mark.parametrize("rule", ("tail", "every"))
+def test_only_the_last_cubes_of_the_queue_get_a_slice(tmp_path, monkeypatch, rule):
+    """Under "tail" a cube runs whole while every worker has a cube waiting after it; under "every"
+    each cube gets the slice. The proof (no pair: every cube refuted) is the same either way."""
+    monkeypatch.setattr(cubes, "SLICES", rule)
+    workers = 2
+    got, limits = _limits_given(tmp_path, Parallel(workers=workers))
+    assert got.status == "none" and got.stats["cubes"]["splits"] == 0
+    initial = got.stats["cubes"]["initial"]
+    assert len(limits) == initial
+    sliced = workers if rule == "tail" else initial
+    assert sorted(limits) == sorted(["30.0"] * sliced + ["None"] * (initial - sliced))
+    # each worker process built one model and gave it every cube it got
+    assert 1 <= got.stats["cubes"]["models"] <= workers
+
+
+def test_a_worker_keeps_one_model_for_equal_copies_of_the_graph():
+    """Each task brings its own unpickled copy of the graph; the worker's model is still reused, so
+    what its solver learnt on one cube serves the next."""
+    import pickle
+
+    from robustcheck.engines.pb_model import DEFAULTS
+
+    D, other = random_digraph(14, 0.5, 6), random_digraph(14, 0.5, 7)
+    question = cubes.Question("r", 2)
+    todo = cubes.initial_cubes(question.model(D, DEFAULTS))[:4]
+    calls = [cubes.run_cube(pickle.loads(pickle.dumps(D)), question, DEFAULTS, cube, None)["calls"]
+             for cube in todo]
+    assert calls == [1, 2, 3, 4]
+    assert cubes.run_cube(other, question, DEFAULTS, todo[0], None)["calls"] == 1  # another graph, a new model
+    assert cubes.run_cube(D, cubes.Question("r", 3), DEFAULTS, todo[0], None)["calls"] == 1
+
+
+def test_one_dask_worker_never_slices(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0",
+                                  host="127.0.0.1") as cluster:
+        got, limits = _limits_given(tmp_path, Parallel(dask=cluster.scheduler_address))
+    assert got.status == "none" and got.stats["cubes"]["workers"] == 1
+    assert limits == ["None"] * got.stats["cubes"]["initial"]
+
+
+def sleeper(path, D, question, opts, cube, limit):
+    """The first cube's worker sleeps (writing its pid to ``path``); every other cube is solved."""
+    import os
+    import time
+
+    if cube == cubes.initial_cubes(question.model(D, opts))[0]:
+        path.write_text(str(os.getpid()))
+        time.sleep(300)
+        path.with_suffix(".woke").write_text("the sleeper finished its cube")
+    return cubes.run_cube(D, question, opts, cube, limit)
+
+
+def test_a_worker_still_on_a_whole_cube_is_killed_once_a_counterexample_is_found(tmp_path):
+    import functools
+    import os
+    import time
+
+    D = random_digraph(12, 0.5, 2)
+    t = max(D.in_degrees)  # every pair is a counterexample to (t+1)-robustness
+    path = tmp_path / "pid"
+    got = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None), parallel=Parallel(workers=2),
+                            task=functools.partial(sleeper, path))
+    assert got.status == "violation"
+    assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+    assert not path.with_suffix(".woke").exists()  # the answer did not wait for the sleeping cube
+    pid = int(path.read_text())
+    for _ in range(100):  # reaped by the pool's shutdown; allow the kernel a moment
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        pytest.fail(f"worker {pid} still runs the first cube")

@@ -24,9 +24,22 @@ in S2, in neither) and its first non-empty state is "in S1".
   with node 0 in S1 remain.
 * :func:`split` (cube, node): three cubes, the node in S1, in S2, in
   neither; they partition the cube. A cube that runs longer than its time
-  slice is split on its first free node (the model's node order: highest
-  in-degree first) and the parts are queued first (depth-first), each with
+  slice is split and the parts are queued first (depth-first), each with
   twice the slice: the heavy cubes get split further, the light ones never.
+  Which node: with :data:`SPLIT` ``"order"`` (the default) the first free
+  node in model order (highest in-degree first); with ``"lookahead"`` the
+  free node whose three parts narrow most under propagation
+  (:mod:`robustcheck.engines.lookahead`; r questions only).
+* Which cubes get a slice (:data:`SLICES`): splitting costs work. A cube cut
+  off at its slice is solved again as three parts, and on a hard proof the
+  parts together took far longer than the whole (reports/cubes.md: one
+  worker slicing every cube ended unknown at 300 s where one process
+  solving the same cubes whole took 120 s). A split only pays when a
+  worker would otherwise wait, at the end of the queue. So with
+  ``"tail"`` (the default) a cube runs whole while the queue still holds
+  at least one cube per worker after it, and only the cubes taken after
+  that (and their parts) have slices; one worker never slices. With
+  ``"every"`` every cube has a slice (the rule before).
 
 tests/test_cubes.py checks by brute force, on every assignment of small n,
 that the cubes of each scheme and of a split cover each admissible pair
@@ -41,8 +54,9 @@ that splits, on the executor of :mod:`robustcheck.executor`: local worker
 processes or a Dask cluster (``--workers N``, ``--dask ADDRESS``). Each
 worker builds the model once per question and keeps it for every cube it
 gets (:func:`run_cube` caches it per thread). The first counterexample
-stops the search: cubes not started are cancelled, running ones end at
-their slice.
+stops the search: cubes not started are cancelled; local workers still
+running one are killed, and a Dask cluster's run to their limit (the time
+left, or their slice).
 """
 
 from __future__ import annotations
@@ -62,7 +76,8 @@ from .base import Deadline, Parallel, Search
 from .pb_model import DEFAULTS, Options, PairModel, RSModel
 
 __all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
-           "solve_cubes", "run_cube", "SLICE_S"]
+           "solve_cubes", "run_cube", "split_chooser", "SLICE_S", "SPLIT", "SPLIT_CHOICES", "SLICES",
+           "SLICE_CHOICES"]
 
 Cube = tuple[tuple[str, int], ...]
 
@@ -70,6 +85,12 @@ Cube = tuple[tuple[str, int], ...]
 SLICE_S = 2.0
 #: Seconds to wait for a Dask scheduler to answer (less when the deadline is nearer).
 CONNECT_S = 10.0
+#: How a heavy cube's split node is chosen (:data:`SPLIT_CHOICES`; module docstring).
+SPLIT = "order"
+SPLIT_CHOICES = ("order", "lookahead")
+#: Which cubes run with a time slice (:data:`SLICE_CHOICES`; module docstring).
+SLICES = "tail"
+SLICE_CHOICES = ("tail", "every")
 
 
 @dataclass(frozen=True)
@@ -129,6 +150,26 @@ def next_free(cube: Cube, n: int) -> int | None:
     return next((k for k in range(n) if k not in fixed), None)
 
 
+def split_chooser(model: PairModel | RSModel, choice: str | None = None) -> Callable[[Cube], int | None]:
+    """The rule that picks a heavy cube's split node (``choice``: one of :data:`SPLIT_CHOICES`,
+    default :data:`SPLIT`); it returns None for a cube that fixes every node."""
+    choice = SPLIT if choice is None else choice
+    if choice not in SPLIT_CHOICES:
+        raise ValueError(f"unknown split choice {choice!r}: use one of {', '.join(SPLIT_CHOICES)}")
+    n = model.D.n
+    if choice == "order" or not isinstance(model, PairModel):
+        return lambda cube: next_free(cube, n)
+    from .lookahead import Lookahead
+
+    lookahead = Lookahead(model)
+
+    def choose(cube: Cube) -> int | None:
+        fixed = _fixed(cube)
+        return lookahead.choose(cube, [k for k in range(n) if k not in fixed])
+
+    return choose
+
+
 def split(cube: Cube, node: int) -> list[Cube]:
     """The cube with ``node`` in S1, in S2, and in neither: a partition of the cube."""
     return [cube + ((f"x{node}", 1),), cube + ((f"y{node}", 1),), cube + tuple(_outside(node))]
@@ -147,7 +188,9 @@ _LOCAL = threading.local()
 
 
 def _cached_model(D: Digraph, question: Question, opts: Options) -> PairModel | RSModel:
-    key = (D, question, opts)
+    # Every task gets its own unpickled copy of D, and a Digraph compares by identity: the key is
+    # its arcs (compared in O(m), far less than a cube's solve), so equal copies share the model.
+    key = (D.directed, D.in_neighbors, question, opts)
     cached = getattr(_LOCAL, "cached", None)
     if cached is None or cached[0] != key:
         _LOCAL.cached = cached = (key, question.model(D, opts))
@@ -157,14 +200,16 @@ def _cached_model(D: Digraph, question: Question, opts: Options) -> PairModel | 
 def run_cube(D: Digraph, question: Question, opts: Options, cube: Cube, limit: float | None) -> dict[str, Any]:
     """Solve one cube within ``limit`` seconds (a task for :mod:`robustcheck.executor`).
 
-    Returns ``{"status", "pair", "seconds", "worker"}``; the model is built
-    once per question in each worker thread and reused for its next cubes.
+    Returns ``{"status", "pair", "seconds", "worker", "calls"}``; the model
+    is built once per question in each worker thread and reused for its next
+    cubes (``calls``: the cubes its solver has been given, this one included,
+    so 1 means the model was built for this cube).
     """
     model = _cached_model(D, question, opts)
     started = time.perf_counter()
     status, pair = model.solve(Deadline(limit), cube)
     return {"status": status, "pair": pair, "seconds": time.perf_counter() - started,
-            "worker": f"{os.getpid()}:{threading.get_ident()}"}
+            "worker": f"{os.getpid()}:{threading.get_ident()}", "calls": model.calls}
 
 
 # -- the driver -----------------------------------------------------------------------------------
@@ -204,14 +249,16 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
         stats["seconds"] = round(time.perf_counter() - started, 3)
         return _answer("none", None, stats)
     return _solve_on_executor(D, question, deadline, opts, parallel, queue, n, slice_s, stats, started,
-                              task or run_cube)
+                              task or run_cube, split_chooser(model))
 
 
 def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts: Options, parallel: Parallel,
                        queue: deque, n: int, slice_s: float, stats: dict[str, Any], started: float,
-                       task: Callable[..., dict[str, Any]]) -> Search:
+                       task: Callable[..., dict[str, Any]], choose: Callable[[Cube], int | None]) -> Search:
     from ..executor import default_workers, open_executor, worker_count
 
+    if SLICES not in SLICE_CHOICES:
+        raise ValueError(f"unknown slice rule {SLICES!r}: use one of {', '.join(SLICE_CHOICES)}")
     slices = dict.fromkeys(queue, slice_s)
     per_worker: dict[str, float] = {}
     status, pair = "none", None
@@ -230,8 +277,10 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                 while queue and len(running) < capacity and not deadline.expired():
                     cube = queue.popleft()
                     remaining = deadline.remaining()
-                    # a cube fixing every node cannot be split: it gets the time left
-                    limit = slices[cube] if next_free(cube, n) is not None else remaining
+                    # a cube fixing every node cannot be split, and under the "tail" rule a cube runs whole
+                    # while every worker still has a cube waiting after it: these get the time left
+                    whole = SLICES == "tail" and (capacity == 1 or len(queue) >= capacity)
+                    limit = slices[cube] if next_free(cube, n) is not None and not whole else remaining
                     limit = remaining if limit is None else limit if remaining is None else min(limit, remaining)
                     running[executor.submit(task, D, question, opts, cube, limit)] = cube
                 if not running:
@@ -245,6 +294,7 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                     cube = running.pop(future)
                     result = future.result()
                     per_worker[result["worker"]] = per_worker.get(result["worker"], 0.0) + result["seconds"]
+                    stats["models"] = stats.get("models", 0) + (result.get("calls") == 1)
                     stats["largest_s"] = max(stats["largest_s"], round(result["seconds"], 3))
                     if result["status"] == "violation":
                         status, pair = "violation", result["pair"]
@@ -253,7 +303,9 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                     elif deadline.expired():
                         status = "limit"
                     else:  # a heavy cube: split it, the parts first, each with twice the slice
-                        node = next_free(cube, n)
+                        t0 = time.perf_counter()
+                        node = choose(cube)
+                        stats["choose_s"] = round(stats.get("choose_s", 0.0) + time.perf_counter() - t0, 3)
                         assert node is not None  # a cube fixing every node ran without a slice
                         parts = split(cube, node)
                         for part in parts:
@@ -265,6 +317,10 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
         finally:
             for future in running:
                 future.cancel()
+            # a cube still running once the answer is known (a whole cube may run long) is abandoned:
+            # local workers are killed rather than awaited; a Dask cluster's end at their limit
+            if any(not future.done() for future in running) and hasattr(executor, "stop_workers"):
+                executor.stop_workers()
     stats["seconds"] = round(time.perf_counter() - started, 3)
     stats["busy_s"] = round(sum(per_worker.values()), 3)
     return _answer(status, pair, stats)
