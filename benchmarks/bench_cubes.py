@@ -18,12 +18,10 @@ cluster is started before the clock starts and closed after it stops.
 average is below L, waiting up to ``--wait`` seconds for it; a run that
 never got a quiet machine is timed anyway and marked ``busy``.
 
-``--split order lookahead`` and ``--slices tail every`` time each split rule of a heavy cube
-(robustcheck/engines/cubes.py, ``SPLIT``: the look-ahead choice of
-robustcheck/engines/lookahead.py, or the first free node in model order) and
-each slice rule (``SLICES``: slices for the cubes at the end of the queue only,
-or for every cube) on every worker count; the split happens in this process,
-so setting the rules here sets them for the run. Besides wall and CPU time each row gives the cube
+``--slices tail every`` times each rule for which cubes get a time slice
+(robustcheck/engines/cubes.py, ``SLICES``: the cubes at the end of the queue
+only, or every cube) on every worker count; the slices are given in this
+process, so setting the rule here sets it for the run. Besides wall and CPU time each row gives the cube
 statistics: cubes solved, splits, the longest cube, and the busy seconds
 summed over the workers (cubes that ran out of their slice included). Raw
 rows go to ``--raw`` (JSON lines, appended).
@@ -80,8 +78,6 @@ def main() -> int:
     parser.add_argument("--dask", action="store_true", help="the workers are a Dask LocalCluster")
     parser.add_argument("--max-load", type=float, default=2.5)
     parser.add_argument("--wait", type=float, default=120.0, help="seconds to wait for the load to fall")
-    parser.add_argument("--split", nargs="*", default=[cubes.SPLIT], choices=cubes.SPLIT_CHOICES,
-                        help="split rules of a heavy cube to time (default: the engine's)")
     parser.add_argument("--slices", nargs="*", default=[cubes.SLICES], choices=cubes.SLICE_CHOICES,
                         help="which cubes get a time slice (default: the engine's rule)")
     parser.add_argument("--raw", help="append one JSON line per run to this file")
@@ -102,14 +98,11 @@ def main() -> int:
         else:
             r = args.r
         cells = []
-        runs = ([] if args.no_unsplit else [(None, cubes.SPLIT, cubes.SLICES)])
-        runs += [(w, rule, sl) for w in args.workers for rule in args.split for sl in args.slices]
-        for workers, rule, slicing in runs:
+        runs = ([] if args.no_unsplit else [(None, cubes.SLICES)]) + [(w, sl) for w in args.workers for sl in args.slices]
+        for workers, slicing in runs:
             with contextlib.ExitStack() as stack:
-                saved = cubes.SPLIT, cubes.SLICES
-                cubes.SPLIT, cubes.SLICES = rule, slicing
-                stack.callback(setattr, cubes, "SPLIT", saved[0])
-                stack.callback(setattr, cubes, "SLICES", saved[1])
+                stack.callback(setattr, cubes, "SLICES", cubes.SLICES)
+                cubes.SLICES = slicing
                 where: dict[str, object] = {"workers": workers}
                 if args.dask and workers is not None:
                     from distributed import LocalCluster
@@ -123,17 +116,16 @@ def main() -> int:
                 wall = time.perf_counter() - start
                 load_after = os.getloadavg()[0]
             cpu = _cpu() - cpu
-            cells.append((workers, f"{rule}, {slicing}", result.verdict.value, wall, cpu, load, result.stats.get("cubes"),
+            cells.append((workers, slicing, result.verdict.value, wall, cpu, load, result.stats.get("cubes"),
                           load_after, quiet))
             if args.raw:
                 with open(args.raw, "a") as raw:
                     raw.write(json.dumps({"instance": name, "n": D.n, "m": D.arc_count, "r": r, "workers": workers,
-                                          "split": rule if workers else None,
                                           "slices": slicing if workers else None, "verdict": result.verdict.value,
                                           "wall_s": round(wall, 3), "cpu_s": round(cpu, 3), "load": load,
                                           "load_after": load_after, "quiet": quiet,
                                           "cubes": result.stats.get("cubes"), "started": started}) + "\n")
-            print(f"{name} r={r} workers={workers} split={rule} slices={slicing}: {result.verdict.value} {wall:.1f} s", file=sys.stderr)
+            print(f"{name} r={r} workers={workers} slices={slicing}: {result.verdict.value} {wall:.1f} s", file=sys.stderr)
         rows.append((name, D.n, D.arc_count, r, cells))
     lines = ["# Cube-and-conquer: the final proof of r(D) on 1, 2 and 4 workers", "",
              f"- Command: `python benchmarks/bench_cubes.py {' '.join(sys.argv[1:])}`".rstrip() + f" ({started} UTC)",
@@ -146,12 +138,12 @@ def main() -> int:
              f"- load: the 1-minute load average before / after each run; `busy`: it stayed at or above "
              f"{args.max_load} for {args.wait:.0f} s before the run, so the run was timed on a busy machine.",
              "- With 2 cores, 4 workers share 2 cores: the proof is CPU-bound, so beyond 2 workers the wall time "
-             "cannot fall here.", "",
-             "- split: the rule that picks a heavy cube's split node (`order` or `lookahead`), then which cubes "
-             "get a time slice (`tail` or `every`; robustcheck/engines/cubes.py); speed-up vs 1: the "
-             "1-worker wall time of the same rules over this row's; cubes: solved / split, the longest cube, and "
+             "cannot fall here.",
+             "- slices: which cubes get a time slice (`tail`: those at the end of the queue, `every`: all; "
+             "robustcheck/engines/cubes.py); speed-up vs 1: the 1-worker wall time of the same rule over this "
+             "row's; cubes: solved / split, the longest cube, and "
              "the seconds the workers were busy (cubes cut off at their slice included).", "",
-             "| instance | n | m | r(D) | workers | split | verdict | wall s | speed-up vs 1 | CPU s "
+             "| instance | n | m | r(D) | workers | slices | verdict | wall s | speed-up vs 1 | CPU s "
              "| cubes / splits | longest s | busy s | load | |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, n, m, r, cells in rows:

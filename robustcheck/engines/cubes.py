@@ -24,12 +24,11 @@ in S2, in neither) and its first non-empty state is "in S1".
   with node 0 in S1 remain.
 * :func:`split` (cube, node): three cubes, the node in S1, in S2, in
   neither; they partition the cube. A cube that runs longer than its time
-  slice is split and the parts are queued first (depth-first), each with
+  slice is split on its first free node (the model's node order: highest
+  in-degree first) and the parts are queued first (depth-first), each with
   twice the slice: the heavy cubes get split further, the light ones never.
-  Which node: with :data:`SPLIT` ``"order"`` (the default) the first free
-  node in model order (highest in-degree first); with ``"lookahead"`` the
-  free node whose three parts narrow most under propagation
-  (:mod:`robustcheck.engines.lookahead`; r questions only).
+  (A look-ahead choice of the split node, scored by propagation, was
+  measured against this order and dropped: reports/cubes.md.)
 * Which cubes get a slice (:data:`SLICES`): splitting costs work. A cube cut
   off at its slice is solved again as three parts, and on a hard proof the
   parts together took far longer than the whole (reports/cubes.md: one
@@ -76,8 +75,7 @@ from .base import Deadline, Parallel, Search
 from .pb_model import DEFAULTS, Options, PairModel, RSModel
 
 __all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
-           "solve_cubes", "run_cube", "split_chooser", "SLICE_S", "SPLIT", "SPLIT_CHOICES", "SLICES",
-           "SLICE_CHOICES"]
+           "solve_cubes", "run_cube", "SLICE_S", "SLICES", "SLICE_CHOICES"]
 
 Cube = tuple[tuple[str, int], ...]
 
@@ -85,9 +83,6 @@ Cube = tuple[tuple[str, int], ...]
 SLICE_S = 2.0
 #: Seconds to wait for a Dask scheduler to answer (less when the deadline is nearer).
 CONNECT_S = 10.0
-#: How a heavy cube's split node is chosen (:data:`SPLIT_CHOICES`; module docstring).
-SPLIT = "order"
-SPLIT_CHOICES = ("order", "lookahead")
 #: Which cubes run with a time slice (:data:`SLICE_CHOICES`; module docstring).
 SLICES = "tail"
 SLICE_CHOICES = ("tail", "every")
@@ -148,26 +143,6 @@ def next_free(cube: Cube, n: int) -> int | None:
     """The first node (in model order) whose state the cube does not fix, or None."""
     fixed = _fixed(cube)
     return next((k for k in range(n) if k not in fixed), None)
-
-
-def split_chooser(model: PairModel | RSModel, choice: str | None = None) -> Callable[[Cube], int | None]:
-    """The rule that picks a heavy cube's split node (``choice``: one of :data:`SPLIT_CHOICES`,
-    default :data:`SPLIT`); it returns None for a cube that fixes every node."""
-    choice = SPLIT if choice is None else choice
-    if choice not in SPLIT_CHOICES:
-        raise ValueError(f"unknown split choice {choice!r}: use one of {', '.join(SPLIT_CHOICES)}")
-    n = model.D.n
-    if choice == "order" or not isinstance(model, PairModel):
-        return lambda cube: next_free(cube, n)
-    from .lookahead import Lookahead
-
-    lookahead = Lookahead(model)
-
-    def choose(cube: Cube) -> int | None:
-        fixed = _fixed(cube)
-        return lookahead.choose(cube, [k for k in range(n) if k not in fixed])
-
-    return choose
 
 
 def split(cube: Cube, node: int) -> list[Cube]:
@@ -249,12 +224,12 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
         stats["seconds"] = round(time.perf_counter() - started, 3)
         return _answer("none", None, stats)
     return _solve_on_executor(D, question, deadline, opts, parallel, queue, n, slice_s, stats, started,
-                              task or run_cube, split_chooser(model))
+                              task or run_cube)
 
 
 def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts: Options, parallel: Parallel,
                        queue: deque, n: int, slice_s: float, stats: dict[str, Any], started: float,
-                       task: Callable[..., dict[str, Any]], choose: Callable[[Cube], int | None]) -> Search:
+                       task: Callable[..., dict[str, Any]]) -> Search:
     from ..executor import default_workers, open_executor, worker_count
 
     if SLICES not in SLICE_CHOICES:
@@ -303,9 +278,7 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                     elif deadline.expired():
                         status = "limit"
                     else:  # a heavy cube: split it, the parts first, each with twice the slice
-                        t0 = time.perf_counter()
-                        node = choose(cube)
-                        stats["choose_s"] = round(stats.get("choose_s", 0.0) + time.perf_counter() - t0, 3)
+                        node = next_free(cube, n)
                         assert node is not None  # a cube fixing every node ran without a slice
                         parts = split(cube, node)
                         for part in parts:
