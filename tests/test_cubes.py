@@ -196,12 +196,11 @@ def test_only_the_last_cubes_of_the_queue_get_a_slice(tmp_path, monkeypatch, rul
     """Under "tail" a cube runs whole while every worker has a cube waiting after it; under "every"
     each cube gets the slice. The proof (no pair: every cube refuted) is the same either way."""
     monkeypatch.setattr(cubes, "SLICES", rule)
-    workers = 2
-    got, limits = _limits_given(tmp_path, Parallel(workers=workers))
+    got, limits = _limits_given(tmp_path, Parallel(workers=2))
     assert got.status == "none" and got.stats["cubes"]["splits"] == 0
-    initial = got.stats["cubes"]["initial"]
+    initial, workers = got.stats["cubes"]["initial"], got.stats["cubes"]["workers"]  # 2, or 1 on one core
     assert len(limits) == initial
-    sliced = workers if rule == "tail" else initial
+    sliced = (0 if workers == 1 else workers) if rule == "tail" else initial
     assert sorted(limits) == sorted(["30.0"] * sliced + ["None"] * (initial - sliced))
     # each worker process built one model and gave it every cube it got
     assert 1 <= got.stats["cubes"]["models"] <= workers
@@ -250,6 +249,10 @@ def test_a_worker_still_on_a_whole_cube_is_killed_once_a_counterexample_is_found
     import os
     import time
 
+    from robustcheck.executor import worker_count
+
+    if worker_count(2) < 2:
+        pytest.skip("needs two worker processes (this process may use one core)")
     D = random_digraph(12, 0.5, 2)
     t = max(D.in_degrees)  # every pair is a counterexample to (t+1)-robustness
     path = tmp_path / "pid"
