@@ -21,10 +21,12 @@ never got a quiet machine is timed anyway and marked ``busy``.
 ``--slices tail every`` times each rule for which cubes get a time slice
 (robustcheck/engines/cubes.py, ``SLICES``: the cubes at the end of the queue
 only, or every cube) on every worker count; the slices are given in this
-process, so setting the rule here sets it for the run. Besides wall and CPU time each row gives the cube
-statistics: cubes solved, splits, the longest cube, and the busy seconds
-summed over the workers (cubes that ran out of their slice included). Raw
-rows go to ``--raw`` (JSON lines, appended).
+process, so setting the rule here sets it for the run. ``--r R`` takes r(D)
+as known instead of searching it first (each run must still say ``holds``),
+``--no-unsplit`` leaves out the one-process run. Besides wall and CPU time
+each row gives the cube statistics: cubes solved, splits, the longest cube,
+and the busy seconds summed over the workers (cubes that ran out of their
+slice included). Raw rows go to ``--raw`` (JSON lines, appended).
 
 On a 2-core machine 4 workers oversubscribe the cores: the table shows what
 the split costs there, not what 4 cores would give.
@@ -147,12 +149,12 @@ def main() -> int:
              "| cubes / splits | longest s | busy s | load | |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, n, m, r, cells in rows:
-        for workers, rule, verdict, wall, cpu, load, cube_stats, load_after, quiet in cells:
-            one = next((w for k, x, _, w, *_ in cells if k == 1 and x == rule), None)
+        for workers, slicing, verdict, wall, cpu, load, cube_stats, load_after, quiet in cells:
+            one = next((w for k, rule, _, w, *_ in cells if k == 1 and rule == slicing), None)
             speed = f"{one / wall:.2f}" if one and workers else "—"
             info = cube_stats if isinstance(cube_stats, dict) else {}
             count = f"{info.get('done', '—')} / {info.get('splits', '—')}" if info else "—"
-            lines.append(f"| {name} | {n} | {m} | {r} | {workers or 'none'} | {rule if workers else '—'} | {verdict} "
+            lines.append(f"| {name} | {n} | {m} | {r} | {workers or 'none'} | {slicing if workers else '—'} | {verdict} "
                          f"| {wall:.1f} | {speed} | {cpu:.1f} | {count} | {info.get('largest_s', '—')} "
                          f"| {info.get('busy_s', '—')} | {load:.2f} / {load_after:.2f} | {'' if quiet else 'busy'} |")
     Path(args.output).write_text("\n".join(lines) + "\n")

@@ -11,7 +11,11 @@ short that heavy cubes get split, and on a loopback Dask cluster.
 
 from __future__ import annotations
 
+import functools
 import itertools
+import os
+import pickle
+import time
 
 import pytest
 from conftest import random_cases, random_digraph
@@ -24,6 +28,8 @@ pytest.importorskip("exact")
 
 from robustcheck.api import optimize, verify
 from robustcheck.engines import pb
+from robustcheck.engines.pb_model import DEFAULTS
+from robustcheck.executor import worker_count
 from robustcheck.families import circulant
 from robustcheck.result import Verdict
 
@@ -181,8 +187,6 @@ def recording(path, D, question, opts, cube, limit):
 
 
 def _limits_given(tmp_path, parallel):
-    import functools
-
     D = random_digraph(16, 0.5, 4)
     r = optimize(D, "r", engine="exhaustive").lower
     path = tmp_path / "limits.txt"
@@ -209,10 +213,6 @@ def test_only_the_last_cubes_of_the_queue_get_a_slice(tmp_path, monkeypatch, rul
 def test_a_worker_keeps_one_model_for_equal_copies_of_the_graph():
     """Each task brings its own unpickled copy of the graph; the worker's model is still reused, so
     what its solver learnt on one cube serves the next."""
-    import pickle
-
-    from robustcheck.engines.pb_model import DEFAULTS
-
     D, other = random_digraph(14, 0.5, 6), random_digraph(14, 0.5, 7)
     question = cubes.Question("r", 2)
     todo = cubes.initial_cubes(question.model(D, DEFAULTS))[:4]
@@ -234,9 +234,6 @@ def test_one_dask_worker_never_slices(tmp_path):
 
 def sleeper(path, D, question, opts, cube, limit):
     """The first cube's worker sleeps (writing its pid to ``path``); every other cube is solved."""
-    import os
-    import time
-
     if cube == cubes.initial_cubes(question.model(D, opts))[0]:
         path.write_text(str(os.getpid()))
         time.sleep(300)
@@ -245,12 +242,6 @@ def sleeper(path, D, question, opts, cube, limit):
 
 
 def test_a_worker_still_on_a_whole_cube_is_killed_once_a_counterexample_is_found(tmp_path):
-    import functools
-    import os
-    import time
-
-    from robustcheck.executor import worker_count
-
     if worker_count(2) < 2:
         pytest.skip("needs two worker processes (this process may use one core)")
     D = random_digraph(12, 0.5, 2)
