@@ -116,6 +116,28 @@ def test_r_asks_the_cheap_end_once_before_its_local_search(monkeypatch):
     assert seen[True] and seen[False], seen
 
 
+def test_an_open_r_question_on_a_dense_graph_goes_to_cubes_on_every_core(raced):
+    """Past the probe, an r question on a graph whose final proof pb splits into cubes (dense, n >= 30,
+    not a circulant) goes to pb's cubes on local worker processes instead of a race (SPLIT_DENSE,
+    measured in reports/cubes.md); with SPLIT_DENSE off it is raced. The verdicts are pb's own, and
+    the counterexample re-checks."""
+    from robustcheck.engines import pb
+
+    D = random_digraph(30, 0.5, 11)
+    assert pb.uses_cubes(D)
+    r = optimize(D, "r", engine="pb").lower
+    for split in (True, False):
+        raced.setattr(portfolio, "SPLIT_DENSE", split)
+        held = verify(D, "r-robust", r=r, engine="portfolio")
+        failed = verify(D, "r-robust", r=r + 1, engine="portfolio")
+        assert (held.verdict, failed.verdict) == (Verdict.HOLDS, Verdict.FAILS)
+        assert recheck(D, failed.certificate, r + 1)
+        for result in (held, failed):
+            assert result.stats["raced"] is not split
+            assert result.stats.get("split", False) is split
+            assert result.engine == ("portfolio(pb)" if split else f"portfolio({result.stats['winner']})")
+
+
 def test_the_result_names_the_winner_and_the_racers(raced):
     D = random_digraph(12, 0.5, 4)  # in-degrees >= 2: no linear-time answer (engines/linear.py), so a race
     assert portfolio.linear.decide_pairs(D, 2) is None

@@ -9,7 +9,11 @@ Most questions end there, at no overhead. An (r,s) question (s >= 2) still
 open after the probe goes on with SAT alone in this process
 (:data:`RS_SAT_ONLY`): in reports/rs_encoding.md (issue 22) pb never won a
 raced (r,s) question and the race's second process slowed SAT on the
-shared two cores. Any other question still open after the probe is *raced*: the racers of :data:`RACERS` run in separate processes
+shared two cores. An r-robustness question still open after the probe on a graph whose final proof
+pb splits into cubes (``pb_model.uses_cubes``: dense, n >= 30, not a circulant) goes to pb's cubes on
+local worker processes, one per core (:data:`SPLIT_DENSE`; in reports/cubes.md, round 4, the second
+core proved 1.3-1.7 times more as a cube worker than as SAT's racer). Any other question still open
+after the probe is *raced*: the racers of :data:`RACERS` run in separate processes
 (``multiprocessing`` with the fork start method, so the child inherits the
 loaded modules and even the probe's solver, which it continues where the
 probe stopped), at most as many as this process may use cores. The first
@@ -107,6 +111,11 @@ RS_SAT_ONLY: tuple[float, float] | None = (0.0, math.inf)
 REUSE_RS_FORMULA = False
 #: Seconds a losing racer gets to end after SIGTERM before SIGKILL.
 GRACE_S = 0.2
+#: Whether an r-robustness question still open after the probe, on a graph whose final proof pb
+#: splits into cubes (pb_model.uses_cubes: dense, not a circulant), goes to pb's cubes on every core
+#: (local worker processes) instead of racing pb against SAT. Measured in reports/cubes.md (round 4):
+#: SAT never won such a race there, and the second core proves more as a cube worker.
+SPLIT_DENSE = True
 #: The local search for r(D) runs on dense graphs (arc density >= this) that are not circulants...
 SEARCH_DENSITY = 0.4
 #: ... with at least this many nodes, for at most this many seconds.
@@ -306,6 +315,11 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
     if status != "limit" or deadline.expired():
         witness = {"S1": pair[0], "S2": pair[1]} if pair else None
         return _answer(Search(status, witness, model.stats()), "pb", probe)
+    if SPLIT_DENSE and pb.uses_cubes(D) and can_race():
+        from ..executor import default_workers
+
+        split = Parallel(workers=default_workers())
+        return _answer(pb.finish_level(D, model, deadline, parallel=split), "pb", {**probe, "split": True, "raced": False})
     racers = [Racer("pb", lambda dl: pb.finish_level(D, model, dl)),
               Racer("sat", lambda dl: sat_pairs.decide_r_robust(D, prop, dl))]
     return _run(racers, deadline, probe)
