@@ -82,7 +82,7 @@ from multiprocessing.connection import wait
 from typing import Any
 
 from ..errors import EngineUnavailable, InternalError
-from ..executor import interrupts_blocked, start_child
+from ..executor import default_workers, interrupts_blocked, start_child
 from ..graph import Digraph
 from ..pairs import known, r_value, rs_value
 from ..properties import RRobust, RSRobust
@@ -159,8 +159,6 @@ class Racer:
 
 def can_race() -> bool:
     """Whether this process may start racers: fork exists, it is no daemon, and it has two cores."""
-    from ..executor import default_workers
-
     if "fork" not in multiprocessing.get_all_start_methods():
         return False
     return not multiprocessing.current_process().daemon and default_workers() >= 2
@@ -316,8 +314,6 @@ def _decide_level(D: Digraph, t: int, deadline: Deadline, parallel: Parallel | N
         witness = {"S1": pair[0], "S2": pair[1]} if pair else None
         return _answer(Search(status, witness, model.stats()), "pb", probe)
     if SPLIT_DENSE and pb.uses_cubes(D) and can_race():
-        from ..executor import default_workers
-
         split = Parallel(workers=default_workers())
         return _answer(pb.finish_level(D, model, deadline, parallel=split), "pb", {**probe, "split": True, "raced": False})
     racers = [Racer("pb", lambda dl: pb.finish_level(D, model, dl)),
