@@ -179,11 +179,11 @@ def test_cubes_on_a_loopback_dask_cluster():
         assert result.verdict is Verdict.FAILS
 
 
-def recording(path, D, question, opts, cube, limit):
+def recording(path, D, question, opts, cube, limit, stop=None):
     """run_cube, writing the limit each cube was given to ``path`` (one line per cube)."""
     with open(path, "a") as out:
         out.write(f"{limit}\n")
-    return cubes.run_cube(D, question, opts, cube, limit)
+    return cubes.run_cube(D, question, opts, cube, limit, stop)
 
 
 def _limits_given(tmp_path, parallel):
@@ -261,3 +261,41 @@ def test_a_worker_still_on_a_whole_cube_is_killed_once_a_counterexample_is_found
         time.sleep(0.05)
     else:
         pytest.fail(f"worker {pid} still runs the first cube")
+
+
+def waits_for_the_stop(path, D, question, opts, cube, limit, stop=None):
+    """The first cube waits on its task's deadline, whose limit is none, so only the driver's stop
+    can end it (it writes what it saw to ``path``); every other cube starts once it has begun."""
+    if cube == cubes.initial_cubes(question.model(D, opts))[0]:
+        deadline, began = cubes.task_deadline(limit, stop), time.monotonic()
+        path.with_suffix(".began").write_text("")
+        while not deadline.expired() and time.monotonic() - began < 120:
+            time.sleep(0.02)
+        path.write_text(f"{deadline.expired()} {limit}")
+        return {"status": "limit", "pair": None, "seconds": time.monotonic() - began, "worker": "w", "calls": 1}
+    for _ in range(1500):
+        if path.with_suffix(".began").exists():
+            break
+        time.sleep(0.02)
+    return cubes.run_cube(D, question, opts, cube, limit, stop)
+
+
+def test_a_dask_worker_still_on_a_cube_stops_once_a_counterexample_is_found(tmp_path):
+    """A Dask cluster's workers are not ours to kill: the cube still running is told to stop, and
+    ends long before its limit (here none)."""
+    distributed = pytest.importorskip("distributed")
+    D = random_digraph(12, 0.5, 2)
+    t = max(D.in_degrees)  # every pair is a counterexample to (t+1)-robustness
+    path = tmp_path / "seen"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                                  host="127.0.0.1") as cluster:
+        got = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None),
+                                parallel=Parallel(dask=cluster.scheduler_address),
+                                task=functools.partial(waits_for_the_stop, path))
+        assert got.status == "violation"
+        assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+        for _ in range(500):  # the cube asks every STOP_POLL_S; allow 10 s for a slow machine
+            if path.exists():
+                break
+            time.sleep(0.02)
+        assert path.read_text() == "True None"  # it saw the stop, with no limit of its own

@@ -54,16 +54,24 @@ processes or a Dask cluster (``--workers N``, ``--dask ADDRESS``). Each
 worker builds the model once per question and keeps it for every cube it
 gets (:func:`run_cube` caches it per thread). The first counterexample
 stops the search: cubes not started are cancelled; local workers still
-running one are killed, and a Dask cluster's run to their limit (the time
-left, or their slice).
+running one are killed. A Dask cluster's workers belong to whoever started
+them, so they are not killed: each Dask task is given the name of a Dask
+``Event`` (:func:`task_deadline`), which its solver asks between its
+chunks of at most a second (``solvers.PB_CHUNK``), every
+:data:`STOP_POLL_S` at most, and the driver sets it and returns the answer
+without waiting (the scheduler keeps the set event, a name and a flag, as
+long as it runs). A worker that cannot reach the scheduler runs on to its
+limit (the time left, or its slice).
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 import os
 import threading
 import time
+import uuid
 from collections import deque
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, wait
@@ -75,7 +83,8 @@ from .base import Deadline, Parallel, Search
 from .pb_model import DEFAULTS, Options, PairModel, RSModel
 
 __all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
-           "solve_cubes", "run_cube", "SLICE_S", "SLICES", "SLICE_CHOICES"]
+           "solve_cubes", "run_cube", "task_deadline", "SLICE_S", "SLICES", "SLICE_CHOICES",
+           "STOP_POLL_S"]
 
 Cube = tuple[tuple[str, int], ...]
 
@@ -83,6 +92,8 @@ Cube = tuple[tuple[str, int], ...]
 SLICE_S = 2.0
 #: Seconds to wait for a Dask scheduler to answer (less when the deadline is nearer).
 CONNECT_S = 10.0
+#: How often (seconds) at most a cube on a Dask worker asks whether the search has ended.
+STOP_POLL_S = 0.25
 #: Which cubes run with a time slice (:data:`SLICE_CHOICES`; module docstring).
 SLICES = "tail"
 SLICE_CHOICES = ("tail", "every")
@@ -172,8 +183,45 @@ def _cached_model(D: Digraph, question: Question, opts: Options) -> PairModel | 
     return cached[1]
 
 
-def run_cube(D: Digraph, question: Question, opts: Options, cube: Cube, limit: float | None) -> dict[str, Any]:
-    """Solve one cube within ``limit`` seconds (a task for :mod:`robustcheck.executor`).
+class _StoppableDeadline(Deadline):
+    """A cube's time limit on a Dask worker, which also ends once the driver sets the Dask ``Event``
+    named ``stop`` (asked at most every :data:`STOP_POLL_S`; an unreachable scheduler leaves the limit)."""
+
+    def __init__(self, seconds: float | None, stop: str) -> None:
+        super().__init__(seconds)
+        from distributed import Event
+
+        self._event = Event(stop)
+        self._asked = -math.inf
+        self._stopped = False
+
+    def _stop_seen(self) -> bool:
+        now = time.monotonic()
+        if not self._stopped and now - self._asked >= STOP_POLL_S:
+            self._asked = now
+            try:
+                self._stopped = bool(self._event.is_set())
+            except Exception:  # the scheduler is unreachable: the cube keeps its own limit
+                pass
+        return self._stopped
+
+    def remaining(self) -> float | None:
+        return 0.0 if self._stop_seen() else super().remaining()
+
+    def expired(self) -> bool:
+        return self._stop_seen() or super().expired()
+
+
+def task_deadline(limit: float | None, stop: str | None = None) -> Deadline:
+    """The deadline a cube task solves under: ``limit`` seconds, and on a Dask worker (``stop``: the
+    name of the search's Dask ``Event``) also until the driver sets that event (module docstring)."""
+    return Deadline(limit) if stop is None else _StoppableDeadline(limit, stop)
+
+
+def run_cube(D: Digraph, question: Question, opts: Options, cube: Cube, limit: float | None,
+             stop: str | None = None) -> dict[str, Any]:
+    """Solve one cube within ``limit`` seconds (a task for :mod:`robustcheck.executor`); ``stop``:
+    see :func:`task_deadline`.
 
     Returns ``{"status", "pair", "seconds", "worker", "calls"}``; the model
     is built once per question in each worker thread and reused for its next
@@ -182,7 +230,7 @@ def run_cube(D: Digraph, question: Question, opts: Options, cube: Cube, limit: f
     """
     model = _cached_model(D, question, opts)
     started = time.perf_counter()
-    status, pair = model.solve(Deadline(limit), cube)
+    status, pair = model.solve(task_deadline(limit, stop), cube)
     return {"status": status, "pair": pair, "seconds": time.perf_counter() - started,
             "worker": f"{os.getpid()}:{threading.get_ident()}", "calls": model.calls}
 
@@ -234,6 +282,8 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
 
     if SLICES not in SLICE_CHOICES:
         raise ValueError(f"unknown slice rule {SLICES!r}: use one of {', '.join(SLICE_CHOICES)}")
+    # a Dask task also gets the name of the event that ends its cube once the search has ended
+    stop = () if parallel.dask is None else (f"robustcheck-cubes-{uuid.uuid4().hex}",)
     slices = dict.fromkeys(queue, slice_s)
     per_worker: dict[str, float] = {}
     status, pair = "none", None
@@ -257,7 +307,7 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                     whole = SLICES == "tail" and (capacity == 1 or len(queue) >= capacity)
                     limit = slices[cube] if next_free(cube, n) is not None and not whole else remaining
                     limit = remaining if limit is None else limit if remaining is None else min(limit, remaining)
-                    running[executor.submit(task, D, question, opts, cube, limit)] = cube
+                    running[executor.submit(task, D, question, opts, cube, limit, *stop)] = cube
                 if not running:
                     status = "limit"
                     break
@@ -291,12 +341,25 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
             for future in running:
                 future.cancel()
             # a cube still running once the answer is known (a whole cube may run long) is abandoned:
-            # local workers are killed rather than awaited; a Dask cluster's end at their limit
-            if any(not future.done() for future in running) and hasattr(executor, "stop_workers"):
+            # local workers are killed rather than awaited; a Dask cluster's are told to stop (a Dask
+            # task cancelled here goes on running in its worker thread, so each is told)
+            if running and stop:
+                _stop_dask_cubes(executor, stop[0])
+            elif any(not future.done() for future in running) and hasattr(executor, "stop_workers"):
                 executor.stop_workers()
     stats["seconds"] = round(time.perf_counter() - started, 3)
     stats["busy_s"] = round(sum(per_worker.values()), 3)
     return _answer(status, pair, stats)
+
+
+def _stop_dask_cubes(executor: Any, stop: str) -> None:
+    """Set the search's stop event, which every cube still running on the cluster asks after."""
+    from distributed import Event
+
+    try:
+        Event(stop, client=executor._client).set()
+    except Exception:  # the scheduler went away: there is nothing left to stop
+        pass
 
 
 def _dask_threads(executor: Any, fallback: int, timeout: float) -> int:
