@@ -116,12 +116,13 @@ def run_task(name: str, engine: str, quantity: str, limit: float, r: int | None,
 
 
 #: Which machine ran which results (the raw rows do not record it; written by hand when it changes).
-MACHINES = ("The two runs of 2026-12-20 (auto and ilp:highs, r(D) only) ran on that machine, one after the "
-            "other, so the r(D) ratios of auto and their geometric mean compare times from one machine; every "
-            "other result (the pb, sat, ilp:cbc, exhaustive and naive columns, the s*(r(D)) tables and the "
-            "held-out run) is from 2026-12-13/14 on an Intel Xeon. So in the r(D) table the pb and sat ratio "
-            "columns divide a time of today's machine by one of the other and are not a measure; the s*(r(D)) "
-            "tables and the held-out run compare the earlier machine with itself.")
+MACHINES = ("The two runs of 2026-12-20 (auto and ilp:highs, r(D) only) and the two of 2026-12-24 (auto and "
+            "ilp:highs, s*(r(D)) only) ran on AMD EPYC machines of the same kind, each pair one run after the "
+            "other, so the ratios of auto and their geometric means compare times from one machine; every "
+            "other result (the pb, sat, ilp:cbc, exhaustive and naive columns and the held-out run) is from "
+            "2026-12-13/14 on an Intel Xeon. So the pb and sat ratio columns of the r(D) table divide a time of "
+            "an EPYC by one of the Xeon and are not a measure, nor is a comparison of the auto column with the "
+            "pb, sat or exhaustive columns; the held-out run compares the Xeon with itself.")
 
 
 def _machine() -> str:
