@@ -233,11 +233,16 @@ def test_one_dask_worker_never_slices(tmp_path):
 
 
 def sleeper(path, D, question, opts, cube, limit):
-    """The first cube's worker sleeps (writing its pid to ``path``); every other cube is solved."""
+    """The first cube's worker sleeps (writing its pid to ``path``); every other cube is solved once
+    the sleeper has begun (else the answer could come before the sleeper's worker starts its cube)."""
     if cube == cubes.initial_cubes(question.model(D, opts))[0]:
         path.write_text(str(os.getpid()))
         time.sleep(300)
         path.with_suffix(".woke").write_text("the sleeper finished its cube")
+    for _ in range(1500):
+        if path.exists():
+            break
+        time.sleep(0.02)
     return cubes.run_cube(D, question, opts, cube, limit)
 
 

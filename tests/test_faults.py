@@ -228,14 +228,14 @@ import json, os, signal, sys
 from pathlib import Path
 OUT = Path(sys.argv[1])
 
-def killer(D, question, opts, cube, limit):
+def killer(D, question, opts, cube, limit, stop=None):
     # a cube task whose first call anywhere SIGKILLs its own worker process; the others solve the cube
     from robustcheck.engines.cubes import run_cube
     (OUT / "pids" / str(os.getpid())).touch()
     try:
         os.close(os.open(str(OUT / "killed"), os.O_CREAT | os.O_EXCL))
     except FileExistsError:
-        return run_cube(D, question, opts, cube, limit)
+        return run_cube(D, question, opts, cube, limit, stop)
     os.kill(os.getpid(), signal.SIGKILL)
 
 if __name__ == "__main__":

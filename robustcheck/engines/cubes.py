@@ -250,8 +250,9 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
 
     ``model``: an existing model of the question to reuse (in-process only).
     ``cubes``: the starting cubes (default: the prefix cubes of length ``prefix``).
-    ``task``: what a worker runs per cube (default :func:`run_cube`; tests
-    substitute one that makes chosen cubes time out).
+    ``task``: what a worker runs per cube (default :func:`run_cube`, whose
+    arguments it takes: on a Dask cluster also ``stop``; tests substitute
+    one that makes chosen cubes time out).
     """
     if model is None:
         model = question.model(D, opts)
