@@ -232,6 +232,15 @@ def test_one_dask_worker_never_slices(tmp_path):
     assert limits == ["None"] * got.stats["cubes"]["initial"]
 
 
+def wait_until_exists(path, seconds=30.0):
+    """Poll for ``path`` for up to ``seconds`` (worker processes write it); True once it exists."""
+    for _ in range(int(seconds / 0.02)):
+        if path.exists():
+            return True
+        time.sleep(0.02)
+    return path.exists()
+
+
 def sleeper(path, D, question, opts, cube, limit):
     """The first cube's worker sleeps (writing its pid to ``path``); every other cube is solved once
     the sleeper has begun (else the answer could come before the sleeper's worker starts its cube)."""
@@ -239,10 +248,7 @@ def sleeper(path, D, question, opts, cube, limit):
         path.write_text(str(os.getpid()))
         time.sleep(300)
         path.with_suffix(".woke").write_text("the sleeper finished its cube")
-    for _ in range(1500):
-        if path.exists():
-            break
-        time.sleep(0.02)
+    wait_until_exists(path)
     return cubes.run_cube(D, question, opts, cube, limit)
 
 
@@ -278,10 +284,7 @@ def waits_for_the_stop(path, D, question, opts, cube, limit, stop=None):
             time.sleep(0.02)
         path.write_text(f"{deadline.expired()} {limit}")
         return {"status": "limit", "pair": None, "seconds": time.monotonic() - began, "worker": "w", "calls": 1}
-    for _ in range(1500):
-        if path.with_suffix(".began").exists():
-            break
-        time.sleep(0.02)
+    wait_until_exists(path.with_suffix(".began"))
     return cubes.run_cube(D, question, opts, cube, limit, stop)
 
 
@@ -299,8 +302,5 @@ def test_a_dask_worker_still_on_a_cube_stops_once_a_counterexample_is_found(tmp_
                                 task=functools.partial(waits_for_the_stop, path))
         assert got.status == "violation"
         assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
-        for _ in range(500):  # the cube asks every STOP_POLL_S; allow 10 s for a slow machine
-            if path.exists():
-                break
-            time.sleep(0.02)
+        assert wait_until_exists(path, 10.0)  # the cube asks every STOP_POLL_S; 10 s for a slow machine
         assert path.read_text() == "True None"  # it saw the stop, with no limit of its own
