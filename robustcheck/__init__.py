@@ -32,49 +32,61 @@ formats), :mod:`robustcheck.families` (graph families),
 :mod:`robustcheck.theorems` (circulant windows of Theorems 3 and 4).
 """
 
+import sys
+import types
 from typing import TYPE_CHECKING, Any
 
 from ._version import __version__
-from .api import (
-    decide,
-    is_r_reachable,
-    is_r_robust,
-    is_rs_robust,
-    is_strongly_robust,
-    is_tlf_robust,
-    measure,
-    optimize,
-    r_robustness,
-    rs_robustness,
-    strong_robustness,
-    tlf_robustness,
-    verify,
-)
 from .errors import EngineUnavailable, GraphInputError, InternalError, InvalidParameter, RobustcheckError
-from .graph import Digraph, as_digraph
-from .io import load_graph, read_graph
 
-# Eager: importing the subpackage robustcheck.repair binds the name "repair" in this
-# package to the module, so the function must be bound after it, here.
-from .repair import Repair, repair
-from .result import Bound, Measurement, Result, Verdict
-
-#: Public names whose subpackage is imported on first use (PEP 562), so that
-#: ``import robustcheck`` and a ``verify`` do not load leader design and
-#: the simulator: name -> submodule.
+#: The public names, each imported from its submodule on first use (PEP 562): name -> submodule.
+#: ``import robustcheck`` (and every ``import robustcheck.<module>``, which runs this file first)
+#: then loads only what is used: ``robustcheck --version`` needs no numpy, and a ``verify`` does not
+#: load the repair search, leader design or the simulator.
 _LAZY = {
+    **dict.fromkeys(("decide", "is_r_reachable", "is_r_robust", "is_rs_robust", "is_strongly_robust", "is_tlf_robust",
+                     "measure", "optimize", "r_robustness", "rs_robustness", "strong_robustness", "tlf_robustness",
+                     "verify"), "api"),
+    "Digraph": "graph", "as_digraph": "graph",
+    "load_graph": "io", "read_graph": "io",
+    "Repair": "repair", "repair": "repair",
+    **dict.fromkeys(("Bound", "Measurement", "Result", "Verdict"), "result"),
     "LeaderDesign": "leaders", "minimum_leaders": "leaders",
     "simulate_wmsr": "simulate",
 }
 
 
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
+class _Package(types.ModuleType):
+    """The type of this package's module: ``robustcheck.repair`` is the function :func:`repair`.
 
+    Importing the subpackage of the same name makes the import system bind the subpackage here
+    (``setattr(robustcheck, "repair", <module>)``); that one binding is ignored, so the name keeps
+    meaning the function whichever is imported first. The subpackage stays reachable as
+    ``sys.modules["robustcheck.repair"]`` and through ``from robustcheck.repair import ...``.
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name == "repair" and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+
+
+def __getattr__(name: str) -> Any:
+    import importlib
+
+    if name in _LAZY:
         value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
         globals()[name] = value  # the next look-up is an ordinary attribute
         return value
+    if not name.startswith("_"):
+        import importlib.util
+
+        # A submodule (``rc.definitions``, ``rc.io``), as when this file imported them all eagerly.
+        if importlib.util.find_spec(f"{__name__}.{name}") is not None:
+            return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -83,7 +95,26 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:
+    from .api import (
+        decide,
+        is_r_reachable,
+        is_r_robust,
+        is_rs_robust,
+        is_strongly_robust,
+        is_tlf_robust,
+        measure,
+        optimize,
+        r_robustness,
+        rs_robustness,
+        strong_robustness,
+        tlf_robustness,
+        verify,
+    )
+    from .graph import Digraph, as_digraph
+    from .io import load_graph, read_graph
     from .leaders import LeaderDesign, minimum_leaders
+    from .repair import Repair, repair
+    from .result import Bound, Measurement, Result, Verdict
     from .simulate import simulate_wmsr
 
 __all__ = [

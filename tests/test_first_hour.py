@@ -194,6 +194,56 @@ def test_import_robustcheck_loads_no_heavy_package():
     assert _imported_after("import robustcheck") == []
 
 
+def test_import_robustcheck_defers_numpy_and_the_search_modules_until_a_name_is_used():
+    """The public names are bound on first use (PEP 562), so ``import robustcheck`` and every
+    ``import robustcheck.<module>`` (which runs the package's ``__init__`` first) load neither numpy
+    nor the engines, the API or the repair search; the first use of a name loads its module."""
+    import json
+    import subprocess
+    import sys
+
+    watched = ["numpy", "robustcheck.graph", "robustcheck.api.core", "robustcheck.api.measurement",
+               "robustcheck.repair.core", "robustcheck.engines"]
+    probe = ("import sys, json\nimport robustcheck as rc\nbefore = [m for m in {w!r} if m in sys.modules]\n"
+             "rc.repair\nafter = [m for m in {w!r} if m in sys.modules]\nprint(json.dumps([before, after]))")
+    done = subprocess.run([sys.executable, "-c", probe.format(w=watched)], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    before, after = json.loads(done.stdout)
+    assert before == []
+    assert "robustcheck.repair.core" in after and "numpy" in after  # the repair's graphs are numpy-backed
+
+
+def test_version_flag_loads_neither_numpy_nor_a_command():
+    """``robustcheck --version`` answers before any parser is built: no command module, no numpy."""
+    import subprocess
+    import sys
+
+    probe = ("import sys\nfrom robustcheck.cli import main\ntry:\n    code = main(['--version'])\n"
+             "except SystemExit as e:  # argparse's own --version action\n    code = e.code\nassert code in (0, None)\n"
+             "print(sorted(m for m in sys.modules if m == 'numpy' or m.startswith('robustcheck.cli.')))")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    version, loaded = done.stdout.strip().splitlines()
+    assert version == f"robustcheck {rc.__version__}"
+    assert loaded == "[]"
+
+
+def test_the_name_repair_stays_the_function_when_its_subpackage_is_imported_first():
+    """``robustcheck.repair`` is both a function and a subpackage; importing the subpackage (or one of its
+    modules) before the name is used must not rebind the name to the module."""
+    import subprocess
+    import sys
+
+    probe = ("import robustcheck.repair.pairs\nimport robustcheck as rc\nimport types\n"
+             "assert callable(rc.repair) and not isinstance(rc.repair, types.ModuleType), rc.repair\n"
+             "from robustcheck import repair\nassert repair is rc.repair\n"
+             "from robustcheck.repair import pairs\nassert pairs is sys.modules['robustcheck.repair.pairs']")
+    done = subprocess.run([sys.executable, "-c", "import sys\n" + probe], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+
+
 def test_a_small_verify_on_the_command_line_loads_no_heavy_package(tmp_path):
     """`python -m robustcheck verify` on a 10-node file: the exhaustive engine, no solver, plot or template."""
     path = _edgelist(tmp_path, nx.circulant_graph(10, [1, 2, 3]))
@@ -218,6 +268,9 @@ def test_every_public_name_resolves():
     assert rc.simulate_wmsr is robustcheck.simulate.simulate_wmsr
     assert callable(rc.repair) and rc.Repair.__name__ == "Repair"
     assert set(rc.__all__) <= set(dir(rc))
+    import robustcheck.definitions
+
+    assert rc.definitions is robustcheck.definitions  # submodules stay attributes, as when imported eagerly
     with pytest.raises(AttributeError):
         rc.no_such_name  # noqa: B018
 

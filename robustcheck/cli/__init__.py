@@ -20,10 +20,13 @@ import argparse
 import importlib
 import os
 import sys
+from typing import TYPE_CHECKING
 
 from .._version import __version__
 from ..errors import InternalError, RobustcheckError
-from ._common import ArgumentParser, emit_json, say
+
+if TYPE_CHECKING:
+    from ._common import ArgumentParser
 
 __all__ = ["main", "COMMANDS", "late_error"]
 
@@ -52,6 +55,8 @@ def build_parser(only: str | None = None) -> ArgumentParser:
     does not import the modules of the other eleven; ``--help`` and a mistyped
     command build them all.
     """
+    from ._common import ArgumentParser
+
     parser = ArgumentParser(
         prog="robustcheck",
         description="Decide r-robustness, (r,s)-robustness, strong r-robustness and TLF robustness of a digraph, "
@@ -81,6 +86,13 @@ def late_error(args: argparse.Namespace, error: RobustcheckError) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv == ["--version"]:
+        # Answered before any parser is built: the commands' modules (and numpy, which they load) are
+        # not needed to name the version, which then takes about 0.1 s instead of 0.4 s.
+        sys.stdout.write(f"robustcheck {__version__}\n")
+        return 0
+    from ._common import emit_json, say
+
     parser = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
     args, extras = parser.parse_known_args(argv)
     if extras:
