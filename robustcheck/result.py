@@ -11,7 +11,6 @@ either way. Every result type renders as a small table in a Jupyter notebook.
 from __future__ import annotations
 
 import builtins
-import html
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -32,6 +31,8 @@ def _no_bool(self: object) -> bool:
 
 
 def _html_table(caption: str, rows: list[tuple[str, Any]]) -> str:
+    import html  # only for notebooks' tables: about 9 ms of every start-up otherwise
+
     body = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
                    f"{html.escape(value_text(v))}</td></tr>" for k, v in rows)
     return f"<table><caption style='text-align:left'><b>{html.escape(caption)}</b></caption>{body}</table>"

@@ -177,14 +177,17 @@ def test_notebook_tables_are_unchanged():
 HEAVY = ("matplotlib", "jinja2", "pulp", "highspy", "exact", "dask", "distributed", "tqdm", "networkx")
 
 
-def _imported_after(code: str, *argv: str) -> list[str]:
-    """The heavy top-level packages in sys.modules after running ``code`` in a fresh interpreter."""
+def _imported_after(code: str, *argv: str, watch: tuple[str, ...] = ()) -> list[str]:
+    """The heavy top-level packages in sys.modules after running ``code`` in a fresh interpreter (with
+    ``watch``: which of those modules, by full name, are in sys.modules)."""
     import json
     import subprocess
     import sys
 
+    found = (f"set(sys.modules) & set({list(watch)!r})" if watch else
+             f"{{m.split('.')[0] for m in sys.modules}} & set({list(HEAVY)!r})")
     probe = (f"import sys, json\nsys.argv = {['robustcheck', *argv]!r}\n{code}\n"
-             f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({list(HEAVY)!r}))))")
+             f"print(json.dumps(sorted({found})))")
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout.strip().splitlines()[-1])
@@ -250,6 +253,20 @@ def test_a_small_verify_on_the_command_line_loads_no_heavy_package(tmp_path):
     run = ("import runpy\ntry:\n    runpy.run_module('robustcheck', run_name='__main__')\n"
            "except SystemExit as e:\n    assert e.code == 0, e.code")
     assert _imported_after(run, "verify", str(path), "--undirected", "--property", "r-robust", "-r", "2") == []
+
+
+def test_a_verify_without_certify_loads_no_certification_code(tmp_path):
+    """robustcheck.certify (and html, for notebooks' tables) are loaded only when asked for."""
+    path = _edgelist(tmp_path, nx.circulant_graph(10, [1, 2, 3]))
+    run = ("import runpy\ntry:\n    runpy.run_module('robustcheck', run_name='__main__')\n"
+           "except SystemExit as e:\n    assert e.code == 0, e.code")
+    watch = ("robustcheck.certify", "robustcheck.certify.core", "robustcheck.certify.prove", "html")
+    assert _imported_after(run, "verify", str(path), "--undirected", "--property", "r-robust", "-r", "2",
+                           watch=watch) == []
+    asked = "import robustcheck as rc\nrc.verify(rc.Digraph.from_edges('ab', [('a', 'b')]), 'r-robust', r=1)\n"
+    assert _imported_after(asked + "rc.Result._repr_html_", watch=watch) == []
+    assert _imported_after(asked + "rc.is_r_robust(__import__('networkx').path_graph(3), 1)._repr_html_()",
+                           watch=watch) == ["html"]
 
 
 def test_the_probe_sees_a_heavy_import():

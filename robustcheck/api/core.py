@@ -27,8 +27,6 @@ from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..certify.core import certifiable, certification, certify
-from ..certify.prove import require_checker
 from ..engines import Deadline, Extremum, Parallel, resolve_engine
 from ..errors import EngineUnavailable, InternalError, InvalidParameter
 from ..executor import check_dask_address, worker_count
@@ -211,6 +209,10 @@ def verify(
 
 def prepare_certify(prop: Property, directory: bool | str | os.PathLike) -> None:
     """Refuse certification before the search when it cannot be done: no checker installed, no such directory."""
+    # robustcheck.certify (hashlib, tempfile, the proof checker's glue) is loaded only when a proof is asked for.
+    from ..certify.core import certifiable
+    from ..certify.prove import require_checker
+
     if certifiable(prop):
         require_checker()
     if not isinstance(directory, bool) and not os.path.isdir(directory):
@@ -222,6 +224,8 @@ def certified(D: Digraph, prop: Property, result: Result, directory: str | os.Pa
     """``result`` with its certification record when it is a ``holds`` (others are returned unchanged)."""
     if not result.holds:
         return result
+    from ..certify.core import certification
+
     record = certification(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
     return result if record is None else dataclasses.replace(result, certification=record)
 
@@ -417,6 +421,8 @@ def certified_measurement(D: Digraph, m: Measurement, directory: str | os.PathLi
         targets.append(("r", {"r": values["r"].lower}))
     if "s" in values and values["s"].lower >= 1 and "r" in values and values["r"].exact:
         targets.append(("s", {"r": values["r"].lower, "s": values["s"].lower}))
+    from ..certify.core import certify
+
     for key, params in targets:
         prop = QUANTITIES[key].property.build(D, **params)  # r: D is L-robust; s: D is (r, L)-robust
         record = certify(D, prop, directory, graph_name=graph_name, time_limit=time_limit)
