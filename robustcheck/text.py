@@ -13,11 +13,12 @@ from __future__ import annotations
 import re
 import unicodedata
 from collections.abc import Mapping
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-from .graph import Digraph
-from .properties import from_params
 from .verdict import Verdict, certification_text
+
+if TYPE_CHECKING:
+    from .graph import Digraph
 
 # The shapes this module reads. result.py renders its types with this module, so this module names
 # no type of result.py: anything with these attributes prints (a Result, Bound or Measurement).
@@ -214,6 +215,8 @@ def format_result(result: Result, D: Digraph | None = None) -> str:
     """
     if D is None:
         return _without_graph(result)
+    from .properties import from_params
+
     prop = from_params(D, result.property, result.params)
     lines = _heading(result, prop.describe(D))
     verdict = result.verdict.value

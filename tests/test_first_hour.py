@@ -218,13 +218,15 @@ def test_import_robustcheck_defers_numpy_and_the_search_modules_until_a_name_is_
 
 
 def test_version_flag_loads_neither_numpy_nor_a_command():
-    """``robustcheck --version`` answers before any parser is built: no command module, no numpy."""
+    """``robustcheck --version`` answers before any parser is built: no command module, no numpy (the
+    one writer, cli/_common.py, loads neither)."""
     import subprocess
     import sys
 
     probe = ("import sys\nfrom robustcheck.cli import main\ntry:\n    code = main(['--version'])\n"
              "except SystemExit as e:  # argparse's own --version action\n    code = e.code\nassert code in (0, None)\n"
-             "print(sorted(m for m in sys.modules if m == 'numpy' or m.startswith('robustcheck.cli.')))")
+             "print(sorted(m for m in sys.modules if m in ('numpy', 'robustcheck.graph') or\n"
+             "             (m.startswith('robustcheck.cli.') and m != 'robustcheck.cli._common')))")
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     version, loaded = done.stdout.strip().splitlines()

@@ -86,13 +86,13 @@ def late_error(args: argparse.Namespace, error: RobustcheckError) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv == ["--version"]:
-        # Answered before any parser is built: the commands' modules (and numpy, which they load) are
-        # not needed to name the version, which then takes about 0.1 s instead of 0.4 s.
-        sys.stdout.write(f"robustcheck {__version__}\n")
-        return 0
     from ._common import emit_json, say
 
+    if argv == ["--version"]:
+        # Answered before any parser is built: the commands' modules (and numpy, which they load) are
+        # not needed to name the version, which then takes about 0.1 s instead of 0.5 s.
+        say(f"robustcheck {__version__}")
+        return 0
     parser = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
     args, extras = parser.parse_known_args(argv)
     if extras:

@@ -17,7 +17,6 @@ from contextlib import contextmanager
 from typing import Any, TypeVar
 
 from ..errors import EngineUnavailable, InvalidParameter
-from ..properties import PARAMS, PROPERTIES
 
 # The escaping of labels and file names lives below the command line (robustcheck/text.py), so
 # library results print the same words as the commands; re-exported here for every command.
@@ -300,6 +299,8 @@ def add_property_arguments(p: argparse.ArgumentParser, names: list[str], help: s
     """``--property`` (one of ``names``) and the flags of the parameters those properties take (``-r``, ``-s``,
     ``-F``, ``--set``), all from the property types' spec (:data:`robustcheck.properties.PARAMS`); the
     leaders come from :func:`add_graph_arguments`."""
+    from ..properties import PARAMS, PROPERTIES
+
     p.add_argument("--property", required=True, choices=names, help=help)
     for param in PARAMS.values():
         users = [name for name in names if param.name in PROPERTIES[name].parameters]
@@ -311,12 +312,16 @@ def add_property_arguments(p: argparse.ArgumentParser, names: list[str], help: s
 
 def property_flags(args: argparse.Namespace) -> dict[str, Any]:
     """The integer parameters given on the command line, by the API's names (None where not given)."""
+    from ..properties import PARAMS
+
     return {p.name: getattr(args, p.dest, None) for p in PARAMS.values() if p.kind == "int"}
 
 
 def check_property_flags(args: argparse.Namespace) -> None:
     """Refuse a missing or superfluous parameter flag of ``--property``, naming the flag (not the leaders:
     each command handles those itself)."""
+    from ..properties import PARAMS, PROPERTIES
+
     parameters = PROPERTIES[args.property].parameters
     flags = {p.name: p.flag for p in PARAMS.values() if p.name != "leaders" and hasattr(args, p.dest)}
     given = {name: getattr(args, PARAMS[name].dest) for name in flags}
