@@ -304,3 +304,110 @@ def test_a_dask_worker_still_on_a_cube_stops_once_a_counterexample_is_found(tmp_
         assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
         assert wait_until_exists(path, 10.0)  # the cube asks every STOP_POLL_S; 10 s for a slow machine
         assert path.read_text() == "True None"  # it saw the stop, with no limit of its own
+
+
+class _CutAfter:
+    """A model's solve that answers its first ``k`` cubes and then reports the limit, as a deadline
+    passing would, recording every cube it was given."""
+
+    def __init__(self, model, k: int) -> None:
+        self.real, self.k, self.given = model.solve, k, []
+
+    def __call__(self, deadline, cube=()):
+        self.given.append(cube)
+        if len(self.given) > self.k:
+            return "limit", None
+        return self.real(deadline, cube)
+
+
+def test_a_proof_cut_at_its_limit_resumes_from_its_open_cubes():
+    """Within resuming(), a proof cut after two cubes keeps the cubes it had not refuted; asked again,
+    the same question starts from exactly those, never solves a refuted cube again, and answers like
+    the exhaustive engine (docstring of robustcheck/engines/cubes.py, *Resuming*)."""
+    checked = 0
+    for D in GRAPHS:
+        for t, want in _levels(D):
+            question = cubes.Question("r", t)
+            every = cubes.initial_cubes(question.model(D, DEFAULTS))
+            if len(every) < 4:
+                continue
+            with cubes.resuming():
+                first = question.model(D, DEFAULTS)
+                first.solve = cut = _CutAfter(first, 2)
+                got = cubes.solve_cubes(D, question, Deadline(None), model=first)
+                refuted = cut.given[:-1]
+                if got.status == "violation":  # one of the first two cubes held the counterexample
+                    assert want == "violation"
+                    continue
+                assert got.status == "limit" and len(refuted) == 2
+                second = question.model(D, DEFAULTS)
+                second.solve = again = _CutAfter(second, 10**9)
+                got = cubes.solve_cubes(D, question, Deadline(None), model=second)
+            assert got.status == want, (t, D.arcs())
+            assert got.stats["cubes"]["resumed"] and got.stats["cubes"]["initial"] == len(every) - 2
+            assert not set(again.given) & set(refuted)
+            if want == "violation":
+                assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+            else:
+                assert again.given == every[2:]
+            checked += 1
+    assert checked >= 20
+
+
+def test_nothing_is_resumed_outside_the_block_or_for_another_question():
+    D = next(D for D in GRAPHS if D.n >= 8)
+    t = optimize(D, "r", engine="exhaustive").lower - 1  # D is (t+1)-robust: every cube is refuted
+    every = cubes.initial_cubes(cubes.Question("r", t).model(D, DEFAULTS))
+
+    def cut_run(question):
+        model = question.model(D, DEFAULTS)
+        model.solve = _CutAfter(model, 1)
+        return cubes.solve_cubes(D, question, Deadline(None), model=model)
+
+    assert cut_run(cubes.Question("r", t)).status == "limit"
+    again = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None))  # outside resuming(): from the start
+    assert again.status == "none" and "resumed" not in again.stats["cubes"]
+    assert again.stats["cubes"]["initial"] == len(every)
+    with cubes.resuming():
+        assert cut_run(cubes.Question("r", t)).status == "limit"
+        other = cubes.solve_cubes(D, cubes.Question("r", t - 1), Deadline(None))  # another level
+        assert "resumed" not in other.stats["cubes"]
+        given = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None), cubes=every)  # the caller's cubes
+        assert "resumed" not in given.stats["cubes"]
+        same = cubes.solve_cubes(D, cubes.Question("r", t), Deadline(None))
+        assert same.status == "none" and same.stats["cubes"]["resumed"]
+        assert same.stats["cubes"]["initial"] == len(every) - 1
+
+
+def holds_out_past(deadline_s, D, question, opts, cube, limit):
+    """A cube task: the cubes with node 0 in S1 are solved; the others wait out the search's deadline
+    of ``deadline_s`` seconds and come back at their limit, so they are still running when it passes."""
+    if any(name == "x0" and value == 1 for name, value in cube):
+        return cubes.run_cube(D, question, opts, cube, limit)
+    time.sleep(deadline_s + 0.3)
+    return {"status": "limit", "pair": None, "seconds": deadline_s + 0.3, "worker": "late", "calls": 1}
+
+
+def test_a_proof_cut_on_a_process_pool_resumes_with_its_running_and_waiting_cubes():
+    """On worker processes the open cubes are those still running or waiting at the limit; the
+    resumed proof answers like the exhaustive engine."""
+    if worker_count(2) < 2:
+        pytest.skip("needs two worker processes (this process may use one core)")
+    for D in (random_digraph(9, 0.6, 5), random_digraph(10, 0.5, 8)):
+        for t, want in _levels(D):
+            question = cubes.Question("r", t)
+            every = cubes.initial_cubes(question.model(D, DEFAULTS))
+            with cubes.resuming():
+                cut = cubes.solve_cubes(D, question, Deadline(1.0), parallel=Parallel(workers=2), slice_s=30.0,
+                                        task=functools.partial(holds_out_past, 1.0))
+                if cut.status == "violation":
+                    assert want == "violation"
+                    continue
+                assert cut.status == "limit"
+                got = cubes.solve_cubes(D, question, Deadline(None), parallel=Parallel(workers=2))
+            assert got.status == want, (t, D.arcs())
+            assert got.stats["cubes"]["resumed"]
+            # no cube is split before the deadline (30 s slices), so every cube was refuted or is still open
+            assert got.stats["cubes"]["initial"] == len(every) - cut.stats["cubes"]["done"]
+            if want == "violation":
+                assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])

@@ -29,6 +29,14 @@ between the proved lower end lo and the upper end hi:
   proof alone makes it exact, where climbing to it level by level first
   cost about a tenth more on G(50, 0.5) (levels 8 to 12 took 13 s of 122 s,
   the proof at 13 the rest). If it is cut short the ladder goes on below;
+  a split proof keeps its open cubes (``measure`` runs inside
+  :func:`robustcheck.engines.cubes.resuming`), so when the climb reaches
+  hi - 1 and asks hi again, that step goes on from the cubes the first proof
+  had not refuted instead of starting over. No upper step is taken at the
+  level of a cut top proof: on gnp_n60_p50 with a 400 s limit, after the top
+  proof was cut at 300 s, eight upper steps there (capped at 0.05 s and
+  doubling) took 56 s, each ending its cubes unfinished, and left the final
+  step 3 s;
 * then **lower steps** (decide the level lo + 1: ``none`` raises lo, a
   counterexample lowers hi), cheapest first, interleaved with **upper
   steps** (decide the level hi: a counterexample has a value below hi,
@@ -180,6 +188,8 @@ class _Ladder:
         self.spent_up = 0.0
         self.heuristics_done = False
         self.top_tried = False
+        #: The level whose first proof at the top was cut at its limit (None: not cut, or not tried).
+        self.top_cut: int | None = None
 
     # what each quantity defines
     def bounds(self) -> _Bounds:
@@ -239,7 +249,8 @@ class _Ladder:
             b, rest = self.bounds(), left()
             if b.upper - b.lower > 1 and rest is not None and rest > 0:
                 start = budget.now()
-                s.decide(self.name, self.at(b.upper), TOP_FRACTION * rest, "lower")
+                if s.decide(self.name, self.at(b.upper), TOP_FRACTION * rest, "lower") == "limit":
+                    self.top_cut = b.upper
                 self.spent_low += budget.now() - start
         while not self.exact() and not budget.expired():
             rest = left()
@@ -254,7 +265,9 @@ class _Ladder:
                     break
                 continue
             allowance = UPPER_FRACTION * self.spent_low - self.spent_up
-            if self.spent_up == 0 or allowance >= self.cap_up:
+            # Not at the level whose top proof was just cut: short steps there end its cubes unfinished
+            # again and again; the climb goes first, and the step at hi = lo + 1 resumes those cubes.
+            if b.upper != self.top_cut and (self.spent_up == 0 or allowance >= self.cap_up):
                 # An upper step, when the upper steps' part of the time allows its cap.
                 cap = min(rest, self.cap_up)
                 start = budget.now()

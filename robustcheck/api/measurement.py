@@ -242,9 +242,14 @@ def measure(G: Any, *, engine: str = "auto", time_limit: float | None = None,
     _cheap_facts(D, search.ledger)
     workers = _workers(search, wanted, L)
     search.snapshot = lambda: _snapshot(search, workers, wanted)
+    from ..engines.cubes import resuming
+
     try:
-        search.report("cheap bounds")
-        _take_turns(budget, workers)
+        # a split proof cut at its limit keeps its open cubes for the same question asked later
+        # (robustcheck/engines/cubes.py, *Resuming*)
+        with resuming():
+            search.report("cheap bounds")
+            _take_turns(budget, workers)
     except KeyboardInterrupt:  # Ctrl-C: what the ledger proved so far is still proved
         search.interrupted = True
     # the witnesses are shrunk within the time left (not at all after Ctrl-C)

@@ -62,6 +62,20 @@ chunks of at most a second (``solvers.PB_CHUNK``), every
 without waiting (the scheduler keeps the set event, a name and a flag, as
 long as it runs). A worker that cannot reach the scheduler runs on to its
 limit (the time left, or its slice).
+
+Resuming
+--------
+Within :func:`resuming` (``measure`` runs its ladders inside it), a split
+proof that stops at its limit keeps its *open cubes*: those waiting, those
+still running, and the parts of the cubes it split. Asking the same
+question again (the same arcs, level, options and prefix) starts from them
+instead of the prefix cubes, so the cubes it refuted are not solved again.
+This is sound because the cubes refuted and the open cubes together always
+cover the question's whole space: a cube leaves the queue only refuted,
+split into parts that cover it, or still open. It matters when ``measure``
+cuts its first proof at the top level and asks the same level again at the
+end of its climb (robustcheck/api/ladders.py, *Schedule*). Outside the block,
+and for cubes a caller passes in, nothing is kept.
 """
 
 from __future__ import annotations
@@ -73,8 +87,10 @@ import threading
 import time
 import uuid
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, wait
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any
 
@@ -83,10 +99,25 @@ from .base import Deadline, Parallel, Search
 from .pb_model import DEFAULTS, Options, PairModel, RSModel
 
 __all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
-           "solve_cubes", "run_cube", "task_deadline", "SLICE_S", "SLICES", "SLICE_CHOICES",
+           "solve_cubes", "run_cube", "task_deadline", "resuming", "SLICE_S", "SLICES", "SLICE_CHOICES",
            "STOP_POLL_S"]
 
 Cube = tuple[tuple[str, int], ...]
+
+#: While :func:`resuming` is active: the open cubes of each split proof that stopped at its limit, by
+#: question (module docstring, *Resuming*).
+_OPEN: ContextVar[dict[tuple[Any, ...], list[Cube]] | None] = ContextVar("robustcheck_open_cubes", default=None)
+
+
+@contextmanager
+def resuming() -> Iterator[None]:
+    """Within this block, a split proof cut at its limit keeps its open cubes, and the same question
+    asked again starts from them (module docstring, *Resuming*)."""
+    token = _OPEN.set({})
+    try:
+        yield
+    finally:
+        _OPEN.reset(token)
 
 #: Seconds a cube may run on a worker before it is split (doubling at each split).
 SLICE_S = 2.0
@@ -254,31 +285,42 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
     arguments it takes: on a Dask cluster also ``stop``; tests substitute
     one that makes chosen cubes time out).
     """
+    kept = _OPEN.get() if cubes is None else None
+    key = (D.directed, D.in_neighbors, question, opts, prefix)
+    resumed = kept.pop(key, None) if kept is not None else None
     if model is None:
         model = question.model(D, opts)
-    queue = deque(cubes if cubes is not None else initial_cubes(model, prefix))
+    queue = deque(cubes if cubes is not None else resumed if resumed is not None else initial_cubes(model, prefix))
     n = model.D.n
     stats: dict[str, Any] = {"initial": len(queue), "done": 0, "splits": 0, "largest_s": 0.0, "workers": 1}
+    if resumed is not None:
+        stats["resumed"] = True
     started = time.perf_counter()
+    open_cubes: list[Cube] = []
     if parallel is None or not parallel.splits:
+        status, pair = "none", None
         while queue:
             cube = queue.popleft()
             t0 = time.perf_counter()
             status, pair = model.solve(deadline, cube)
             stats["largest_s"] = max(stats["largest_s"], round(time.perf_counter() - t0, 3))
             if status != "none":
-                stats["seconds"] = round(time.perf_counter() - started, 3)
-                return _answer(status, pair, stats)
+                open_cubes = [cube, *queue]
+                break
             stats["done"] += 1
         stats["seconds"] = round(time.perf_counter() - started, 3)
-        return _answer("none", None, stats)
-    return _solve_on_executor(D, question, deadline, opts, parallel, queue, n, slice_s, stats, started,
-                              task or run_cube)
+    else:
+        status, pair, open_cubes = _solve_on_executor(D, question, deadline, opts, parallel, queue, n, slice_s,
+                                                      stats, started, task or run_cube)
+    if status == "limit" and kept is not None and open_cubes:  # a limit always leaves a cube open
+        kept[key] = open_cubes
+    return _answer(status, pair, stats)
 
 
 def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts: Options, parallel: Parallel,
                        queue: deque, n: int, slice_s: float, stats: dict[str, Any], started: float,
-                       task: Callable[..., dict[str, Any]]) -> Search:
+                       task: Callable[..., dict[str, Any]]) -> tuple[str, Any, list[Cube]]:
+    """The cubes of ``queue`` on the executor: (status, pair, the cubes still open at a limit)."""
     from ..executor import default_workers, open_executor, worker_count
 
     if SLICES not in SLICE_CHOICES:
@@ -288,6 +330,7 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
     slices = dict.fromkeys(queue, slice_s)
     per_worker: dict[str, float] = {}
     status, pair = "none", None
+    cut: list[Cube] = []  # cubes that came back at their limit once the search's own had passed
     remaining = deadline.remaining()
     # every Dask call waits at most the time left (and the connection at most CONNECT_S)
     connect_s = CONNECT_S if remaining is None else min(CONNECT_S, remaining)
@@ -328,6 +371,7 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                         stats["done"] += 1
                     elif deadline.expired():
                         status = "limit"
+                        cut.append(cube)
                     else:  # a heavy cube: split it, the parts first, each with twice the slice
                         node = next_free(cube, n)
                         assert node is not None  # a cube fixing every node ran without a slice
@@ -350,7 +394,7 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                 executor.stop_workers()
     stats["seconds"] = round(time.perf_counter() - started, 3)
     stats["busy_s"] = round(sum(per_worker.values()), 3)
-    return _answer(status, pair, stats)
+    return status, pair, [*cut, *running.values(), *queue]
 
 
 def _stop_dask_cubes(executor: Any, stop: str) -> None:
