@@ -428,32 +428,30 @@ def test_measure_keeps_the_open_cubes_of_a_cut_proof_for_the_same_question(monke
     assert cubes._OPEN.get() is None
 
 
-@pytest.mark.parametrize("case", sweep(TOP_CASES, fast=3), ids=lambda c: f"n{c[0]}p{c[1]}s{c[2] % 1000}")
-def test_no_upper_step_repeats_a_cut_top_proof_before_the_climb_reaches_it(case, monkeypatch):
+def test_no_upper_step_repeats_a_cut_top_proof_before_the_climb_reaches_it(monkeypatch):
     """When r's first proof at the upper end hi is cut (robustcheck/api/ladders.py, *Schedule*), the ladder
     does not ask hi again in short upper steps: the climb goes first, and hi is asked again only once the
     lower end is hi - 1 (that step resumes the cut proof's cubes). The bounds still bracket the truth."""
     from robustcheck.engines import portfolio
 
     monkeypatch.setattr(portfolio, "SEARCH_MIN_NODES", 2)
-    n, p, seed = case
-    D = random_digraph(n, p, seed)
-    true = optimize(D, "r", engine="exhaustive").lower
-    cut_any = False
-    for top in (4, 5):  # the call that is the top proof (after the probe and the search) or the one after it
-        events: list[tuple[str, tuple[int, int]]] = []
-        m = measure(D, engine="sat", only=["r"], budget=CallBudget(60, (top,)),
-                    progress=lambda e: events.append((e["activity"] or "", tuple(e["bounds"]["r"]))))
-        b = m.values["r"]
-        assert b.lower <= true <= b.upper and b.exact, (b, true)
-        steps = [(a, bounds) for a, bounds in events if a.startswith("r: ")]
-        proofs = [k for k, (a, (lo, hi)) in enumerate(steps) if a == f"r: proving {hi}-robust" and hi - lo >= 2]
-        if not proofs or steps[proofs[0] + 1][1] != steps[proofs[0]][1]:
-            continue  # no top proof, or it answered: nothing was cut
-        cut_any = True
-        hi = steps[proofs[0]][1][1]
-        for activity, (lo, upper) in steps[proofs[0] + 2:]:  # after the top proof's own two reports
-            if upper == hi and activity.endswith(f" {hi}-robust"):
-                assert lo >= hi - 1, (activity, lo, steps)
-    if not cut_any:
-        pytest.skip("no call cut this graph's top proof")
+    cut = 0
+    for n, p, seed in TOP_CASES:
+        D = random_digraph(n, p, seed)
+        true = optimize(D, "r", engine="exhaustive").lower
+        for top in (4, 5):  # the call that is the top proof (after the probe and the search) or the one after it
+            events: list[tuple[str, tuple[int, int]]] = []
+            m = measure(D, engine="sat", only=["r"], budget=CallBudget(60, (top,)),
+                        progress=lambda e: events.append((e["activity"] or "", tuple(e["bounds"]["r"]))))
+            b = m.values["r"]
+            assert b.lower <= true <= b.upper and b.exact, (b, true)
+            steps = [(a, bounds) for a, bounds in events if a.startswith("r: ")]
+            proofs = [k for k, (a, (lo, hi)) in enumerate(steps) if a == f"r: proving {hi}-robust" and hi - lo >= 2]
+            if not proofs or steps[proofs[0] + 1][1] != steps[proofs[0]][1]:
+                continue  # no top proof, or it answered: nothing was cut
+            cut += 1
+            hi = steps[proofs[0]][1][1]
+            for activity, (lo, upper) in steps[proofs[0] + 2:]:  # after the top proof's own two reports
+                if upper == hi and activity.endswith(f" {hi}-robust"):
+                    assert lo >= hi - 1, (activity, lo, steps)
+    assert cut >= 2, cut  # the check ran on cut top proofs
