@@ -263,11 +263,36 @@ class _Pool(ProcessPoolExecutor):
         with interrupts_blocked():
             return super().submit(fn, *args, **kwargs)
 
+    def _workers(self) -> list[Any]:
+        return list((getattr(self, "_processes", None) or {}).values())
+
     def stop_workers(self) -> None:
         """SIGKILL every worker (their running tasks are abandoned; shutdown then reaps them)."""
-        for process in list((getattr(self, "_processes", None) or {}).values()):
+        for process in self._workers():
             if process.is_alive():
                 process.kill()
+
+    def pause_workers(self) -> bool:
+        """SIGSTOP every worker: its task stays where it is, using no CPU, until :meth:`resume_workers`.
+
+        False (and nothing paused) where there is no SIGSTOP, or when a worker has ended, so that its
+        pool can no longer finish its tasks. A paused worker still dies with this process: SIGKILL,
+        which :func:`die_with_parent` asks for, ends a stopped process too.
+        """
+        workers = self._workers()
+        if not hasattr(signal, "SIGSTOP") or not workers or not all(p.is_alive() for p in workers):
+            return False
+        for process in workers:
+            os.kill(process.pid, signal.SIGSTOP)
+        return True
+
+    def resume_workers(self) -> bool:
+        """SIGCONT every worker paused by :meth:`pause_workers`; False when one of them has ended."""
+        workers = self._workers()
+        for process in workers:
+            if process.is_alive():
+                os.kill(process.pid, signal.SIGCONT)
+        return bool(workers) and all(p.is_alive() for p in workers)
 
 
 def run_tasks(executor: Executor, function: Callable[..., Any], tasks: Sequence[tuple],

@@ -411,3 +411,115 @@ def test_a_proof_cut_on_a_process_pool_resumes_with_its_running_and_waiting_cube
             assert got.stats["cubes"]["initial"] == len(every) - cut.stats["cubes"]["done"]
             if want == "violation":
                 assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+
+
+def slow_first_cube(path, seconds, D, question, opts, cube, limit):
+    """A cube task: the first cube notes each start in ``path`` (its worker's pid) and waits ``seconds``
+    before it is solved, so a short deadline cuts the proof while it runs; other cubes are solved at once.
+    The wait counts against the cube's own limit, as a solver's time would."""
+    deadline, began = Deadline(limit), time.perf_counter()
+    if cube == cubes.initial_cubes(question.model(D, opts))[0]:
+        with open(path, "a") as out:
+            out.write(f"{os.getpid()}\n")
+        time.sleep(seconds)
+    if deadline.expired():
+        return {"status": "limit", "pair": None, "seconds": time.perf_counter() - began, "worker": f"{os.getpid()}:0",
+                "calls": 1}
+    return cubes.run_cube(D, question, opts, cube, deadline.remaining())
+
+
+def process_state(pid):
+    """The state letter of ``pid`` in /proc (T: stopped), or None once it has ended."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return None
+
+
+def stopped(pid, seconds=5.0):
+    """Whether ``pid`` is seen stopped within ``seconds`` (a signal takes effect when the kernel next runs it)."""
+    for _ in range(int(seconds / 0.02)):
+        if process_state(pid) == "T":
+            return True
+        time.sleep(0.02)
+    return False
+
+
+def ended(pid, seconds=5.0):
+    """Whether ``pid`` ends (is reaped) within ``seconds``."""
+    for _ in range(int(seconds / 0.05)):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _needs_paused_workers():
+    if worker_count(2) < 2:
+        pytest.skip("needs two worker processes (this process may use one core)")
+    if not os.path.exists(f"/proc/{os.getpid()}/stat"):
+        pytest.skip("reads process states from /proc")
+
+
+def test_a_proof_cut_on_worker_processes_pauses_them_and_its_running_cube_goes_on(tmp_path):
+    """Within resuming(), a limit stops (SIGSTOP) the workers of a split proof instead of killing them; asked
+    again, the cube that was running goes on in its own worker, so it is never started twice, and the
+    answer is the exhaustive engine's (docstring of robustcheck/engines/cubes.py, *Resuming*)."""
+    _needs_paused_workers()
+    checked = 0
+    for D in (random_digraph(10, 0.5, 8), random_digraph(9, 0.6, 5)):
+        for t, want in _levels(D):
+            question = cubes.Question("r", t)
+            starts = tmp_path / f"starts-{D.n}-{t}"
+            task = functools.partial(slow_first_cube, starts, 1.5)
+            with cubes.resuming():
+                cut = cubes.solve_cubes(D, question, Deadline(0.5), parallel=Parallel(workers=2), task=task)
+                if cut.status == "violation":  # found in another cube before the limit
+                    assert want == "violation"
+                    continue
+                assert cut.status == "limit" and cut.stats["cubes"]["paused"] >= 1
+                pid = int(starts.read_text().split()[0])
+                assert stopped(pid)
+                got = cubes.solve_cubes(D, question, Deadline(None), parallel=Parallel(workers=2), task=task)
+            assert got.status == want, (t, D.arcs())
+            assert got.stats["cubes"]["resumed"] and got.stats["cubes"]["continued"] >= 1
+            assert starts.read_text().split() == [str(pid)]  # started once, finished by the same worker
+            assert got.stats["cubes"]["splits"] == 0  # with no limit of its own, it went on whole
+            if want == "violation":
+                assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
+            checked += 1
+            assert ended(pid)  # the proof ended, and with it the pool it went on in
+    assert checked >= 2
+
+
+def test_paused_workers_are_killed_past_the_limit_on_paused_proofs_elsewhere_and_at_the_block_end(
+        tmp_path, monkeypatch):
+    """At most MAX_PAUSED proofs keep paused workers (the oldest keeps only its open cubes); a paused proof
+    asked in this process starts its open cubes again; the block's end kills the workers still paused.
+    Each resumed proof still answers like the exhaustive engine."""
+    _needs_paused_workers()
+    monkeypatch.setattr(cubes, "MAX_PAUSED", 1)
+    graphs = [random_digraph(10, 0.5, 8), random_digraph(9, 0.6, 5), random_digraph(10, 0.6, 3)]
+    questions = [cubes.Question("r", optimize(D, "r", engine="exhaustive").lower - 1) for D in graphs]
+    pids = []
+    with cubes.resuming():
+        for k, (D, question) in enumerate(zip(graphs, questions)):
+            starts = tmp_path / f"starts-{k}"
+            cut = cubes.solve_cubes(D, question, Deadline(0.5), parallel=Parallel(workers=2),
+                                    task=functools.partial(slow_first_cube, starts, 30.0))
+            assert cut.status == "limit" and cut.stats["cubes"]["paused"] >= 1
+            pids.append(int(starts.read_text().split()[0]))
+            assert stopped(pids[-1])
+            if k:
+                assert ended(pids[k - 1])  # the proof paused before it keeps only its open cubes
+        # the first proof (cubes only) on workers again, the second (paused) in this process
+        for D, question, parallel in ((graphs[0], questions[0], Parallel(workers=2)), (graphs[1], questions[1], None)):
+            got = cubes.solve_cubes(D, question, Deadline(None), parallel=parallel)
+            assert got.status == "none" and got.stats["cubes"]["resumed"]
+            assert "continued" not in got.stats["cubes"]
+        assert ended(pids[1])  # killed once its proof went on without it
+        assert stopped(pids[2])
+    assert ended(pids[2])

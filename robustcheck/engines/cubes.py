@@ -76,6 +76,20 @@ split into parts that cover it, or still open. It matters when ``measure``
 cuts its first proof at the top level and asks the same level again at the
 end of its climb (robustcheck/api/ladders.py, *Schedule*). Outside the block,
 and for cubes a caller passes in, nothing is kept.
+
+On local worker processes the proof keeps its workers too: at the limit
+they are stopped (SIGSTOP) rather than killed, with their cubes where they
+were, and the same question asked again continues them (SIGCONT), so a cube
+that had run for minutes is not started again from nothing (a worker's
+solver, which keeps what it learnt, is the cube's whole state). For this,
+a whole cube on such workers gets no time limit of its own: the driver
+stops it, by pausing or killing its worker. Stopped workers use no CPU, so
+the steps in between (which open their own workers) have the cores; they
+still die with this process (SIGKILL ends a stopped process too). At most
+:data:`MAX_PAUSED` proofs keep paused workers; past it, and for the same
+question asked in this process, on a Dask cluster or with another worker
+count, a paused proof is reduced to its open cubes and its workers are
+killed, as are those still paused when the block ends.
 """
 
 from __future__ import annotations
@@ -89,7 +103,7 @@ import uuid
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, wait
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any
@@ -100,24 +114,86 @@ from .pb_model import DEFAULTS, Options, PairModel, RSModel
 
 __all__ = ["Cube", "Question", "first_node_cubes", "prefix_cubes", "split", "next_free", "initial_cubes",
            "solve_cubes", "run_cube", "task_deadline", "resuming", "SLICE_S", "SLICES", "SLICE_CHOICES",
-           "STOP_POLL_S"]
+           "STOP_POLL_S", "MAX_PAUSED"]
 
 Cube = tuple[tuple[str, int], ...]
 
-#: While :func:`resuming` is active: the open cubes of each split proof that stopped at its limit, by
-#: question (module docstring, *Resuming*).
-_OPEN: ContextVar[dict[tuple[Any, ...], list[Cube]] | None] = ContextVar("robustcheck_open_cubes", default=None)
+#: At most this many cut proofs keep their worker processes paused at once (module docstring,
+#: *Resuming*); past it, the one paused longest keeps only its open cubes.
+MAX_PAUSED = 2
+
+
+class _Paused:
+    """A split proof cut at its limit on local worker processes, kept with its workers stopped (SIGSTOP):
+    asked again, its running cubes continue where they were (module docstring, *Resuming*)."""
+
+    def __init__(self, executor: Any, closer: ExitStack, workers: int | None, capacity: int,
+                 running: dict[Future, Cube], queue: deque, cut: list[Cube], slices: dict[Cube, float],
+                 paused_s: dict[Future, float]) -> None:
+        self.executor, self.closer, self.workers, self.capacity = executor, closer, workers, capacity
+        self.running, self.queue, self.cut, self.slices, self.paused_s = running, queue, cut, slices, paused_s
+        self.pid = os.getpid()
+        self.since = time.perf_counter()
+        self.stopped = [future for future in running if not future.done()]  # those the pause held up
+
+    def cubes(self) -> list[Cube]:
+        """The proof's open cubes: together with those it refuted, they cover its whole space."""
+        return [*self.cut, *self.running.values(), *self.queue]
+
+    def fits(self, parallel: Parallel | None) -> bool:
+        """Whether a proof asked with ``parallel`` may continue on these workers (they are this process's)."""
+        return (parallel is not None and parallel.splits and parallel.dask is None
+                and parallel.workers == self.workers and os.getpid() == self.pid)
+
+    def go_on(self) -> bool:
+        """Continue the workers; False when one of them has ended (the pool cannot finish its cubes)."""
+        for future in self.stopped:
+            self.paused_s[future] = self.paused_s.get(future, 0.0) + time.perf_counter() - self.since
+        return bool(self.executor.resume_workers())
+
+    def close(self) -> None:
+        """Kill the workers and reap them (in a forked child, which does not own them, do nothing)."""
+        if os.getpid() != self.pid:
+            return
+        try:
+            self.executor.stop_workers()
+        finally:
+            self.closer.close()
+
+
+#: While :func:`resuming` is active: the open cubes of each split proof that stopped at its limit, or the
+#: proof itself with its workers paused, by question (module docstring, *Resuming*).
+_OPEN: ContextVar[dict[tuple[Any, ...], list[Cube] | _Paused] | None] = ContextVar("robustcheck_open_cubes",
+                                                                                     default=None)
 
 
 @contextmanager
 def resuming() -> Iterator[None]:
-    """Within this block, a split proof cut at its limit keeps its open cubes, and the same question
-    asked again starts from them (module docstring, *Resuming*)."""
-    token = _OPEN.set({})
+    """Within this block, a split proof cut at its limit keeps its open cubes (and, on local worker
+    processes, its paused workers), and the same question asked again goes on from them (module
+    docstring, *Resuming*). Paused workers still kept at the end are killed."""
+    kept: dict[tuple[Any, ...], list[Cube] | _Paused] = {}
+    token = _OPEN.set(kept)
     try:
         yield
     finally:
         _OPEN.reset(token)
+        with ExitStack() as closing:
+            for entry in kept.values():
+                if isinstance(entry, _Paused):
+                    closing.callback(entry.close)
+
+
+def _keep(kept: dict[tuple[Any, ...], list[Cube] | _Paused], key: tuple[Any, ...], entry: list[Cube] | _Paused) -> None:
+    """Keep a cut proof's open cubes or paused proof; past :data:`MAX_PAUSED` paused proofs, the one paused
+    longest is reduced to its open cubes and its workers are killed."""
+    kept[key] = entry
+    paused = [k for k, v in kept.items() if isinstance(v, _Paused)]
+    for old in paused[:max(0, len(paused) - MAX_PAUSED)]:
+        entry = kept[old]
+        assert isinstance(entry, _Paused)
+        kept[old] = entry.cubes()
+        entry.close()
 
 #: Seconds a cube may run on a worker before it is split (doubling at each split).
 SLICE_S = 2.0
@@ -287,7 +363,17 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
     """
     kept = _OPEN.get() if cubes is None else None
     key = (D.directed, D.in_neighbors, question, opts, prefix)
-    resumed = kept.pop(key, None) if kept is not None else None
+    found = kept.pop(key, None) if kept is not None else None
+    paused: _Paused | None = None
+    resumed: list[Cube] | None = None
+    if isinstance(found, _Paused):
+        if found.fits(parallel) and found.go_on():
+            paused = found
+        else:  # asked in this process, elsewhere, or a worker has ended: the open cubes start again
+            found.close()
+        resumed = found.cubes()
+    else:
+        resumed = found
     if model is None:
         model = question.model(D, opts)
     queue = deque(cubes if cubes is not None else resumed if resumed is not None else initial_cubes(model, prefix))
@@ -296,7 +382,7 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
     if resumed is not None:
         stats["resumed"] = True
     started = time.perf_counter()
-    open_cubes: list[Cube] = []
+    open_cubes: list[Cube] | _Paused = []
     if parallel is None or not parallel.splits:
         status, pair = "none", None
         while queue:
@@ -311,36 +397,51 @@ def solve_cubes(D: Digraph, question: Question, deadline: Deadline, *, opts: Opt
         stats["seconds"] = round(time.perf_counter() - started, 3)
     else:
         status, pair, open_cubes = _solve_on_executor(D, question, deadline, opts, parallel, queue, n, slice_s,
-                                                      stats, started, task or run_cube)
+                                                      stats, started, task or run_cube, paused, kept is not None)
     if status == "limit" and kept is not None and open_cubes:  # a limit always leaves a cube open
-        kept[key] = open_cubes
+        _keep(kept, key, open_cubes)
     return _answer(status, pair, stats)
 
 
 def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts: Options, parallel: Parallel,
                        queue: deque, n: int, slice_s: float, stats: dict[str, Any], started: float,
-                       task: Callable[..., dict[str, Any]]) -> tuple[str, Any, list[Cube]]:
-    """The cubes of ``queue`` on the executor: (status, pair, the cubes still open at a limit)."""
+                       task: Callable[..., dict[str, Any]], paused: _Paused | None = None,
+                       may_pause: bool = False) -> tuple[str, Any, list[Cube] | _Paused]:
+    """The cubes of ``queue`` on the executor, or those of the ``paused`` proof on its workers: (status,
+    pair, the cubes still open at a limit, or with ``may_pause`` on local workers, the proof paused)."""
     from ..executor import default_workers, open_executor, worker_count
 
     if SLICES not in SLICE_CHOICES:
         raise ValueError(f"unknown slice rule {SLICES!r}: use one of {', '.join(SLICE_CHOICES)}")
     # a Dask task also gets the name of the event that ends its cube once the search has ended
     stop = () if parallel.dask is None else (f"robustcheck-cubes-{uuid.uuid4().hex}",)
-    slices = dict.fromkeys(queue, slice_s)
     per_worker: dict[str, float] = {}
     status, pair = "none", None
-    cut: list[Cube] = []  # cubes that came back at their limit once the search's own had passed
-    remaining = deadline.remaining()
-    # every Dask call waits at most the time left (and the connection at most CONNECT_S)
-    connect_s = CONNECT_S if remaining is None else min(CONNECT_S, remaining)
-    with open_executor(parallel.workers, parallel.dask, connect_timeout=connect_s) as executor:
-        if parallel.dask is None:
-            capacity = worker_count(parallel.workers)  # at most the cores there are
+    kept: _Paused | None = None
+    with ExitStack() as stack:
+        if paused is not None:  # its workers go on with the cubes they had; waiting ones are queued again
+            executor, capacity = paused.executor, paused.capacity
+            stack.enter_context(paused.closer)
+            running, queue, cut, slices, paused_s = (paused.running, paused.queue, paused.cut, paused.slices,
+                                                     paused.paused_s)
+            stats["continued"] = len(running)
         else:
-            capacity = _dask_threads(executor, default_workers(), connect_s)
+            remaining = deadline.remaining()
+            # every Dask call waits at most the time left (and the connection at most CONNECT_S)
+            connect_s = CONNECT_S if remaining is None else min(CONNECT_S, remaining)
+            executor = stack.enter_context(open_executor(parallel.workers, parallel.dask,
+                                                         connect_timeout=connect_s))
+            if parallel.dask is None:
+                capacity = worker_count(parallel.workers)  # at most the cores there are
+            else:
+                capacity = _dask_threads(executor, default_workers(), connect_s)
+            running = {}
+            cut = []  # cubes that came back at their limit once the search's own had passed
+            slices = dict.fromkeys(queue, slice_s)
+            paused_s = {}  # seconds each running cube spent paused
         stats["workers"] = capacity
-        running: dict[Future, Any] = {}
+        # local workers that a limit pauses rather than kills: their whole cubes need no limit of their own
+        pausable = may_pause and hasattr(executor, "pause_workers")
         try:
             while queue or running:
                 while queue and len(running) < capacity and not deadline.expired():
@@ -349,8 +450,10 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                     # a cube fixing every node cannot be split, and under the "tail" rule a cube runs whole
                     # while every worker still has a cube waiting after it: these get the time left
                     whole = SLICES == "tail" and (capacity == 1 or len(queue) >= capacity)
-                    limit = slices[cube] if next_free(cube, n) is not None and not whole else remaining
-                    limit = remaining if limit is None else limit if remaining is None else min(limit, remaining)
+                    if next_free(cube, n) is None or whole:
+                        limit = None if pausable else remaining
+                    else:
+                        limit = slices[cube] if remaining is None else min(slices[cube], remaining)
                     running[executor.submit(task, D, question, opts, cube, limit, *stop)] = cube
                 if not running:
                     status = "limit"
@@ -362,9 +465,10 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                 for future in finished:
                     cube = running.pop(future)
                     result = future.result()
-                    per_worker[result["worker"]] = per_worker.get(result["worker"], 0.0) + result["seconds"]
+                    seconds = max(0.0, result["seconds"] - paused_s.pop(future, 0.0))
+                    per_worker[result["worker"]] = per_worker.get(result["worker"], 0.0) + seconds
                     stats["models"] = stats.get("models", 0) + (result.get("calls") == 1)
-                    stats["largest_s"] = max(stats["largest_s"], round(result["seconds"], 3))
+                    stats["largest_s"] = max(stats["largest_s"], round(seconds, 3))
                     if result["status"] == "violation":
                         status, pair = "violation", result["pair"]
                     elif result["status"] == "none":
@@ -382,18 +486,26 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                         stats["splits"] += 1
                 if status != "none":
                     break
+            if (status == "limit" and pausable and any(not future.done() for future in running)
+                    and executor.pause_workers()):
+                kept = _Paused(executor, stack.pop_all(), parallel.workers, capacity, running, queue, cut, slices,
+                               paused_s)
         finally:
-            for future in running:
-                future.cancel()
-            # a cube still running once the answer is known (a whole cube may run long) is abandoned:
-            # local workers are killed rather than awaited; a Dask cluster's are told to stop (a Dask
-            # task cancelled here goes on running in its worker thread, so each is told)
-            if running and stop:
-                _stop_dask_cubes(executor, stop[0])
-            elif any(not future.done() for future in running) and hasattr(executor, "stop_workers"):
-                executor.stop_workers()
+            if kept is None:
+                for future in running:
+                    future.cancel()
+                # a cube still running once the answer is known (a whole cube may run long) is abandoned:
+                # local workers are killed rather than awaited; a Dask cluster's are told to stop (a Dask
+                # task cancelled here goes on running in its worker thread, so each is told)
+                if running and stop:
+                    _stop_dask_cubes(executor, stop[0])
+                elif any(not future.done() for future in running) and hasattr(executor, "stop_workers"):
+                    executor.stop_workers()
     stats["seconds"] = round(time.perf_counter() - started, 3)
     stats["busy_s"] = round(sum(per_worker.values()), 3)
+    if kept is not None:
+        stats["paused"] = len(running)
+        return status, pair, kept
     return status, pair, [*cut, *running.values(), *queue]
 
 
