@@ -523,3 +523,67 @@ def test_paused_workers_are_killed_past_the_limit_on_paused_proofs_elsewhere_and
         assert ended(pids[1])  # killed once its proof went on without it
         assert stopped(pids[2])
     assert ended(pids[2])
+
+
+class _EndsOnFile(Deadline):
+    """A search deadline that passes once ``path`` exists (a worker writes it), so a test decides exactly
+    which cube comes back after the limit."""
+
+    def __init__(self, path) -> None:
+        super().__init__(60.0)
+        self.path = path
+
+    def expired(self) -> bool:
+        return self.path.exists() or super().expired()
+
+    def remaining(self):
+        return 0.0 if self.path.exists() else super().remaining()
+
+
+def logs_its_cubes(path, D, question, opts, cube, limit):
+    """A cube task that appends (phase, cube, status) to ``path`` once each cube ends. Before the file
+    ``path``.phase2 exists, the first cube waits 5 s, and a cube with a limit of its own (a tail cube) writes
+    ``path``.ended, which ends the search (:class:`_EndsOnFile`), and comes back at its limit; from then on
+    every cube is solved."""
+    phase = 2 if path.with_suffix(".phase2").exists() else 1
+    began = time.perf_counter()
+    if phase == 1 and cube == cubes.initial_cubes(question.model(D, opts))[0]:
+        time.sleep(5.0)
+    if phase == 1 and limit is not None:
+        path.with_suffix(".ended").write_text("")
+        result = {"status": "limit", "pair": None, "seconds": time.perf_counter() - began,
+                  "worker": f"{os.getpid()}:0", "calls": 1}
+    else:
+        result = cubes.run_cube(D, question, opts, cube, limit)
+    with open(path, "a") as out:
+        out.write(repr((phase, cube, result["status"])) + "\n")
+    return result
+
+
+def test_a_paused_proof_also_solves_the_cubes_that_came_back_at_its_limit(tmp_path):
+    """The open cubes of a paused proof are the running ones and also those waiting or come back at the
+    limit; resumed, it has every cube it had not refuted answered before it says none."""
+    _needs_paused_workers()
+    import ast
+
+    for D in (random_digraph(10, 0.5, 8), random_digraph(9, 0.6, 5)):
+        t = optimize(D, "r", engine="exhaustive").lower - 1  # D is (t+1)-robust: the answer is none
+        question = cubes.Question("r", t)
+        log = tmp_path / f"log-{D.n}-{len(D.arcs())}"
+        task = functools.partial(logs_its_cubes, log)
+        with cubes.resuming():
+            cut = cubes.solve_cubes(D, question, _EndsOnFile(log.with_suffix(".ended")), parallel=Parallel(workers=2),
+                                    task=task)
+            assert cut.status == "limit" and cut.stats["cubes"]["paused"] >= 1
+            log.with_suffix(".phase2").write_text("")
+            got = cubes.solve_cubes(D, question, Deadline(None), parallel=Parallel(workers=2), task=task)
+        assert got.status == "none" and got.stats["cubes"]["continued"] >= 1
+        ended_cubes = [ast.literal_eval(line) for line in log.read_text().splitlines()]
+        assert any(phase == 1 and status == "limit" for phase, _, status in ended_cubes)
+        refuted = {cube for _, cube, status in ended_cubes if status == "none"}
+
+        def covered(cube):  # refuted itself, or each part of its split (on its first free node) is
+            node = cubes.next_free(cube, D.n)
+            return cube in refuted or (node is not None and all(covered(p) for p in cubes.split(cube, node)))
+
+        assert all(covered(cube) for cube in cubes.initial_cubes(question.model(D, DEFAULTS)))

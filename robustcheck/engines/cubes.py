@@ -419,11 +419,11 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
     status, pair = "none", None
     kept: _Paused | None = None
     with ExitStack() as stack:
-        if paused is not None:  # its workers go on with the cubes they had; waiting ones are queued again
+        if paused is not None:  # its workers go on with the cubes they had; the others are queued again
             executor, capacity = paused.executor, paused.capacity
             stack.enter_context(paused.closer)
-            running, queue, cut, slices, paused_s = (paused.running, paused.queue, paused.cut, paused.slices,
-                                                     paused.paused_s)
+            running, slices, paused_s = paused.running, paused.slices, paused.paused_s
+            queue, cut = deque([*paused.cut, *paused.queue]), []
             stats["continued"] = len(running)
         else:
             remaining = deadline.remaining()
