@@ -423,7 +423,8 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
             executor, capacity = paused.executor, paused.capacity
             stack.enter_context(paused.closer)
             running, slices, paused_s = paused.running, paused.slices, paused.paused_s
-            queue, cut = deque([*paused.cut, *paused.queue]), []
+            queue = deque([*paused.cut, *paused.queue])
+            cut: list[Cube] = []
             stats["continued"] = len(running)
         else:
             remaining = deadline.remaining()
