@@ -56,6 +56,24 @@ except KeyboardInterrupt:
     sys.exit(130)
 """
 
+#: Cube workers paused by a cut proof (robustcheck/engines/cubes.py, *Resuming*): both spin on a whole cube,
+#: the proof's limit passes, and the driver waits with them stopped (SIGSTOP), as measure's climb would.
+PAUSED_DRIVER = SPIN + """
+from robustcheck.engines import Deadline, Parallel, cubes
+from robustcheck.families import random_digraph
+def spin_cube(D, question, opts, cube, limit):
+    spin()
+try:
+    with cubes.resuming():
+        cut = cubes.solve_cubes(random_digraph(10, 0.5, 8), cubes.Question("r", 1), Deadline(0.5),
+                                parallel=Parallel(workers=2), task=spin_cube)
+        assert cut.status == "limit" and cut.stats["cubes"]["paused"] == 2, cut.stats
+        open(PIDS + ".paused", "w").close()
+        time.sleep(600)
+except KeyboardInterrupt:
+    sys.exit(130)
+"""
+
 
 def alive(pid: int) -> bool:
     """Whether ``pid`` is a live process (a zombie, dead but not yet reaped, is not)."""
@@ -128,6 +146,29 @@ def test_ctrl_c_stops_the_children_and_no_child_prints_a_traceback(script, tmp_p
         assert driver.returncode == 130
         assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
         assert not any(alive(pid) for pid in pids)
+        assert list(tmpdir.iterdir()) == []
+    finally:
+        cleanup(driver, pids)
+
+
+@pytest.mark.parametrize("fault", (signal.SIGKILL, signal.SIGTERM, signal.SIGINT), ids=("KILL", "TERM", "INT"))
+def test_paused_cube_workers_die_with_their_parent(fault, tmp_path):
+    """Workers that a cut proof paused (SIGSTOP) still die with their parent, by its parent-death SIGKILL or,
+    on Ctrl-C, killed as resuming() ends; no traceback, no folder."""
+    if os.cpu_count() is None or len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("needs two worker processes (this process may use one core)")
+    driver, pids, tmpdir = start_driver(PAUSED_DRIVER, tmp_path, 2)
+    try:
+        assert wait_for(lambda: (tmp_path / "pids.paused").exists(), 60), driver.stderr
+        stopped = lambda: all(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "T"
+                              for pid in pids)
+        assert wait_for(stopped, 5)
+        driver.send_signal(fault)
+        _, err = driver.communicate(timeout=30)
+        if fault == signal.SIGINT:
+            assert driver.returncode == 130
+            assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+        assert wait_for(lambda: not any(alive(pid) for pid in pids), 2), [p for p in pids if alive(p)]
         assert list(tmpdir.iterdir()) == []
     finally:
         cleanup(driver, pids)
