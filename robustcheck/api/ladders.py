@@ -32,7 +32,9 @@ between the proved lower end lo and the upper end hi:
   a split proof keeps its open cubes (``measure`` runs inside
   :func:`robustcheck.engines.cubes.resuming`), so when the climb reaches
   hi - 1 and asks hi again, that step goes on from the cubes the first proof
-  had not refuted instead of starting over. No upper step is taken at the
+  had not refuted instead of starting over; the cubes that were running on
+  local workers at the cut go on where they were (their workers are paused
+  in between, using no CPU). No upper step is taken at the
   level of a cut top proof: on gnp_n60_p50 with a 400 s limit, after the top
   proof was cut at 300 s, eight upper steps there (capped at 0.05 s and
   doubling) took 56 s, each ending its cubes unfinished, and left the final

@@ -449,7 +449,8 @@ def _solve_on_executor(D: Digraph, question: Question, deadline: Deadline, opts:
                     cube = queue.popleft()
                     remaining = deadline.remaining()
                     # a cube fixing every node cannot be split, and under the "tail" rule a cube runs whole
-                    # while every worker still has a cube waiting after it: these get the time left
+                    # while every worker still has a cube waiting after it: these get the time left (none on
+                    # workers that the limit pauses)
                     whole = SLICES == "tail" and (capacity == 1 or len(queue) >= capacity)
                     if next_free(cube, n) is None or whole:
                         limit = None if pausable else remaining
