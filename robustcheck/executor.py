@@ -282,16 +282,22 @@ class _Pool(ProcessPoolExecutor):
         workers = self._workers()
         if not hasattr(signal, "SIGSTOP") or not workers or not all(p.is_alive() for p in workers):
             return False
-        for process in workers:
-            os.kill(process.pid, signal.SIGSTOP)
+        try:
+            for process in workers:
+                os.kill(process.pid, signal.SIGSTOP)
+        except ProcessLookupError:  # one ended meanwhile: the caller kills the rest, stopped or not
+            return False
         return True
 
     def resume_workers(self) -> bool:
         """SIGCONT every worker paused by :meth:`pause_workers`; False when one of them has ended."""
         workers = self._workers()
         for process in workers:
-            if process.is_alive():
-                os.kill(process.pid, signal.SIGCONT)
+            try:
+                if process.is_alive():  # never signal the pid of a worker already reaped
+                    os.kill(process.pid, signal.SIGCONT)
+            except ProcessLookupError:  # ended just now: reported below
+                pass
         return bool(workers) and all(p.is_alive() for p in workers)
 
 
