@@ -25,6 +25,7 @@ temporary folder that is removed when it ends.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import sys
@@ -78,8 +79,6 @@ def running_at(log: str, moment: float) -> list[float]:
 
 
 def run(spec: str, mode: str, cut: float, limit: float | None) -> dict:
-    import functools
-
     name, D, r = graph(spec)
     question = cubes.Question("r", r - 1)  # a pair in which neither set is r-reachable? (none: r-robust)
     saved = cubes.MAX_PAUSED

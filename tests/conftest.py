@@ -46,6 +46,14 @@ def child_pids(pid: int | None = None) -> set[int]:
     return found
 
 
+def process_state(pid: int) -> str | None:
+    """The state letter of ``pid`` in /proc (T: stopped, Z: a zombie), or None once it is gone."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return None
+
+
 def random_digraph(n: int, p: float, seed: int) -> Digraph:
     """G(n, p) digraph with labels 0..n-1 (robustcheck.families, so labels equal indices)."""
     return families.random_digraph(n, p, seed, first=0)

@@ -18,7 +18,7 @@ import pickle
 import time
 
 import pytest
-from conftest import random_cases, random_digraph
+from conftest import process_state, random_cases, random_digraph
 
 from robustcheck import definitions as defs
 from robustcheck.engines import Deadline, Parallel
@@ -264,14 +264,7 @@ def test_a_worker_still_on_a_whole_cube_is_killed_once_a_counterexample_is_found
     assert defs.is_robust_counterexample(D, t + 1, got.witness["S1"], got.witness["S2"])
     assert not path.with_suffix(".woke").exists()  # the answer did not wait for the sleeping cube
     pid = int(path.read_text())
-    for _ in range(100):  # reaped by the pool's shutdown; allow the kernel a moment
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            break
-        time.sleep(0.05)
-    else:
-        pytest.fail(f"worker {pid} still runs the first cube")
+    assert ended(pid), f"worker {pid} still runs the first cube"  # reaped by the pool's shutdown
 
 
 def waits_for_the_stop(path, D, question, opts, cube, limit, stop=None):
@@ -426,15 +419,6 @@ def slow_first_cube(path, seconds, D, question, opts, cube, limit):
         return {"status": "limit", "pair": None, "seconds": time.perf_counter() - began, "worker": f"{os.getpid()}:0",
                 "calls": 1}
     return cubes.run_cube(D, question, opts, cube, deadline.remaining())
-
-
-def process_state(pid):
-    """The state letter of ``pid`` in /proc (T: stopped), or None once it has ended."""
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0]
-    except FileNotFoundError:
-        return None
 
 
 def stopped(pid, seconds=5.0):

@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import ROOT, random_digraph
+from conftest import ROOT, process_state, random_digraph
 
 from robustcheck.engines import Deadline, Search, portfolio
 from robustcheck.errors import InvalidParameter
@@ -77,11 +77,7 @@ except KeyboardInterrupt:
 
 def alive(pid: int) -> bool:
     """Whether ``pid`` is a live process (a zombie, dead but not yet reaped, is not)."""
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except (OSError, IndexError):
-        return False
-    return state not in ("Z", "X")
+    return process_state(pid) not in (None, "Z", "X")
 
 
 def wait_for(condition, seconds: float) -> bool:
@@ -160,9 +156,7 @@ def test_paused_cube_workers_die_with_their_parent(fault, tmp_path):
     driver, pids, tmpdir = start_driver(PAUSED_DRIVER, tmp_path, 2)
     try:
         assert wait_for(lambda: (tmp_path / "pids.paused").exists(), 60), driver.stderr
-        stopped = lambda: all(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "T"
-                              for pid in pids)
-        assert wait_for(stopped, 5)
+        assert wait_for(lambda: all(process_state(pid) == "T" for pid in pids), 5)
         driver.send_signal(fault)
         _, err = driver.communicate(timeout=30)
         if fault == signal.SIGINT:
