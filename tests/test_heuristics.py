@@ -180,3 +180,80 @@ def test_api_certificates_are_shrunk_and_verdicts_unchanged():
             w = {k: D.indices(v) for k, v in bound.witness.items()}
             assert RRobust(r=bound.upper + 1).is_counterexample(D, w)
     assert smaller > 0  # shrinking does something on these graphs
+
+
+# -- rs_witness: one counterexample to (r, s)-robustness by a min-conflicts search -----------------
+
+def _rs_energy(D: Digraph, colour, r: int, bound: int) -> int:
+    """rs_witness's energy of a colouring, straight from the definitions (module docstring of
+    robustcheck/engines/heuristics.py): the members' excesses of outside in-neighbours over r - 1, less
+    the ``bound`` largest, plus a set's least excess when every member of it is in X (4n when empty)."""
+    excesses, penalty = [], 0
+    for k in (1, 2):
+        S = frozenset(i for i in range(D.n) if colour[i] == k)
+        if not S:
+            penalty += 4 * D.n
+            continue
+        mine = [max(0, defs.outside_in_degree(D, i, S) - (r - 1)) for i in S]
+        excesses += mine
+        penalty += min(mine)  # 0 unless every member of S is in X^r
+    excesses.sort(reverse=True)
+    return sum(excesses[bound:]) + penalty
+
+
+def test_rs_witness_scores_every_move_as_the_definitions_do():
+    """Every entry of the move table equals the energy recomputed from the definitions, and energy 0 is
+    exactly a pair in P_r of value <= bound."""
+    import numpy as np
+
+    rng = np.random.default_rng(5)
+    zeros = 0
+    for n, p, seed in random_cases(40, 8, seed=17, n_min=2):
+        D = random_digraph(n, p, seed)
+        a = P.arrays(D)
+        MT, deg = np.ascontiguousarray(a.M.T), a.deg.astype(np.int32)
+        moved = np.arange(3)[None, :] == np.array([1, 2])[:, None]
+        eye = np.eye(n, dtype=bool)
+        for _ in range(3):
+            colour = rng.integers(0, 3, size=n)
+            r, bound = int(rng.integers(1, n + 1)), int(rng.integers(0, n + 1))
+            table = H._rs_move_energies(MT, deg, colour, r, bound, moved, eye)
+            for j in range(n):
+                for t in range(3):
+                    after = colour.copy()
+                    after[j] = t
+                    want = _rs_energy(D, after, r, bound)
+                    assert table[j, t] == want, (D.arcs(), after.tolist(), r, bound)
+                    S1, S2 = (frozenset(np.flatnonzero(after == k).tolist()) for k in (1, 2))
+                    value = P.rs_value(D, r, S1, S2) if S1 and S2 else None
+                    assert (want == 0) == (value is not None and value <= bound)
+                    zeros += want == 0
+    assert zeros > 50  # the energy-0 side of the equivalence was exercised
+
+
+def test_rs_witness_finds_a_counterexample_wherever_brute_force_has_one():
+    """On small seeded graphs, for every r and bound: a pair in P_r of value <= bound exists (by a brute
+    force over all pairs) iff rs_witness returns one, and each pair it returns refutes (r, bound + 1)
+    by the definitions. Where none exists it stops at its move cap with nothing."""
+    from robustcheck.engines.base import Deadline
+
+    asked = found = 0
+    for n, p, seed in random_cases(24, 8, seed=29, n_min=2):
+        D = random_digraph(n, p, seed)
+        counts = [P.PairCounts.of(D, w["S1"], w["S2"]) for w in all_pairs(n)]
+        for r in range(1, n + 1):
+            values = [c.rs_value(r) for c in counts if c is not None]
+            least = min((v for v in values if v is not None), default=None)
+            for bound in {0, 1, 2, (least or 0), (least or 0) - 1}:
+                if bound < 0:
+                    continue
+                exists = least is not None and bound >= least
+                pair, stats = H.rs_witness(D, r, bound, Deadline(None), seed=seed, moves=2000 if exists else 100)
+                asked += 1
+                if not exists:
+                    assert pair is None and stats["moves"] == 100
+                else:
+                    assert pair is not None, (D.arcs(), r, bound)
+                    assert defs.is_rs_counterexample(D, r, bound + 1, *pair)
+                    found += 1
+    assert found > 100 and asked - found > 50

@@ -52,6 +52,17 @@ def raced(monkeypatch):
     return monkeypatch
 
 
+@pytest.fixture
+def search_raced(monkeypatch):
+    """Every question goes to a race at once; (r,s) questions race SAT against the local search (the default
+    route after the probe)."""
+    if not portfolio.can_race():
+        pytest.skip("this process cannot start racers (one core, or a daemon)")
+    monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    assert portfolio.RS_SEARCH and portfolio.RS_SAT_ONLY is not None
+    return monkeypatch
+
+
 def _s_star_matches_exhaustive(D, r: int):
     """The portfolio's s*(r) and s*(r + 1) have the exhaustive engine's bounds, and each witness re-checks;
     returns the exhaustive s*(r + 1)."""
@@ -64,10 +75,10 @@ def _s_star_matches_exhaustive(D, r: int):
     return want
 
 
-@pytest.mark.parametrize("forced", (False, True), ids=("probe", "race"))
+@pytest.mark.parametrize("forced", (None, "raced", "search_raced"), ids=("probe", "race", "race-search"))
 def test_verdicts_and_values_match_exhaustive(forced, request):
     if forced:
-        request.getfixturevalue("raced")
+        request.getfixturevalue(forced)
     for n, p, seed in CASES[::2] if forced else CASES:
         D = random_digraph(n, p, seed)
         want = optimize(D, "r", engine="exhaustive")
@@ -150,11 +161,13 @@ def test_the_result_names_the_winner_and_the_racers(raced):
 
 
 def test_open_rs_questions_go_on_with_sat_alone(monkeypatch):
-    """By default an (r,s) question (s >= 2) still open after the probe is not raced: SAT goes on in this
-    process and proves or refutes it; with the routing off it is raced. Both answers match exhaustive."""
+    """With the local search off (RS_SEARCH), an (r,s) question (s >= 2) still open after the probe is not
+    raced: SAT goes on in this process and proves or refutes it; with the routing off it is raced against
+    pb. Both answers match exhaustive."""
     if not portfolio.pb_available():
         pytest.skip("the pb extra (Exact) is not installed: without it there is no race to skip")
     monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    monkeypatch.setattr(portfolio, "RS_SEARCH", False)
     D = random_digraph(12, 0.5, 4)
     r = 2
     star = optimize(D, "s", engine="exhaustive", r=r).lower
@@ -170,9 +183,70 @@ def test_open_rs_questions_go_on_with_sat_alone(monkeypatch):
             monkeypatch.setattr(portfolio, "RS_SAT_ONLY", None)
             raced = verify(D, "rs-robust", r=r, s=s, engine="portfolio")
             assert (raced.verdict, raced.stats["raced"]) == (want, True)
+            assert raced.engine in ("portfolio(sat)", "portfolio(pb)")
             monkeypatch.undo()
             monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+            monkeypatch.setattr(portfolio, "RS_SEARCH", False)
     assert asked == 2  # a proof (s*) and a counterexample (s* + 1), neither with a linear-time answer
+
+
+@pytest.fixture
+def stalled_sat(monkeypatch):
+    """Every question is raced at once, and SAT's (r,s) solves never answer: each one sleeps until its
+    deadline (or until the race stops it) and says ``limit``. What the race then answers is the local
+    search's."""
+    if not portfolio.can_race():
+        pytest.skip("this process cannot start racers (one core, or a daemon)")
+    from robustcheck.engines.sat import pairs as sat_pairs
+
+    def stalled(self, assumptions, deadline):
+        remaining = deadline.remaining()
+        time.sleep(3600 if remaining is None else remaining)
+        return "limit", None
+
+    monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    monkeypatch.setattr(sat_pairs.RSFormula, "solve", stalled)
+    return monkeypatch
+
+
+def test_an_open_rs_question_races_sat_against_the_local_search(stalled_sat):
+    """By default SAT races heuristics.rs_witness on the second core. With SAT stalled, every refuted
+    question is refuted by the search, whose counterexample the front end re-checks like any other;
+    a question that holds is never answered by it (the search proves nothing), so it ends unknown."""
+    refuted = held = 0
+    for n, p, seed in CASES[:24]:
+        if n < 6:
+            continue
+        D = random_digraph(n, p, seed)
+        r = max(optimize(D, "r", engine="exhaustive").lower, 1)
+        star = optimize(D, "s", engine="exhaustive", r=r).lower
+        for s in (star, star + 1):
+            if not 2 <= s <= n or portfolio.linear.decide_pairs(D, r, s) is not None:
+                continue
+            want = verify(D, "rs-robust", r=r, s=s, engine="exhaustive").verdict
+            limit = 30 if want == Verdict.FAILS else 0.5  # the search finds its counterexamples in milliseconds
+            result = verify(D, "rs-robust", r=r, s=s, engine="portfolio", time_limit=limit)
+            assert result.stats["raced"] is True
+            if want == Verdict.FAILS:
+                assert (result.verdict, result.engine, result.stats["winner"]) == (Verdict.FAILS, "portfolio(search)", "search")
+                assert recheck(D, result.certificate, r, s)
+                refuted += 1
+            else:
+                assert result.verdict == Verdict.UNKNOWN
+                assert result.stats["racers"]["search"]["status"] == "limit"
+                held += 1
+    assert refuted >= 5 and held >= 3
+
+
+def test_without_a_race_an_open_rs_question_stays_with_sat(monkeypatch):
+    """Where no race is possible (one core, a daemon), RS_SEARCH changes nothing: SAT answers in-process."""
+    monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    monkeypatch.setattr(portfolio, "can_race", lambda: False)
+    D = random_digraph(12, 0.5, 4)
+    r = 2
+    star = optimize(D, "s", engine="exhaustive", r=r).lower
+    result = verify(D, "rs-robust", r=r, s=star + 1, engine="portfolio")
+    assert (result.verdict, result.engine, result.stats["raced"]) == (Verdict.FAILS, "portfolio(sat)", False)
 
 
 def test_one_formula_for_the_whole_s_star_descent_gives_the_same_values(monkeypatch):

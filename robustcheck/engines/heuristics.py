@@ -46,6 +46,15 @@ maximal extensions (docs/definitions.md, *Symmetry constraints*, 3: adding
 an outside node with fewer than r in-neighbours outside S_k to S_k keeps a
 counterexample and can only shrink X).
 
+:func:`rs_witness` looks for one pair of value at most a given bound (a
+counterexample to (r, bound + 1)-robustness): a min-conflicts tabu search
+over colourings, restarted from seeded random bisections, whose energy is the
+members' total excess of outside in-neighbours over r - 1, less the largest
+``bound`` excesses (the members allowed in X), plus, for a set whose every
+member is in X, its least excess. Energy 0 is such a pair. The portfolio
+races it against the SAT engine on the second core (reports/rs_encoding.md,
+round 7).
+
 All searches are deterministic for a given seed, bounded by an iteration
 count, and stop early when their deadline passes. They hold an n × n matrix,
 so above :data:`~robustcheck.pairs.MAX_NODES` nodes they do nothing.
@@ -58,6 +67,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from ..errors import InternalError
 from ..graph import Digraph
 
 # Re-exported: robustcheck.api.measurement and api.ledger take shrink_pair and the pair values from here.
@@ -78,7 +88,7 @@ from ..pairs import (  # noqa: F401
 from ..pairs import arrays as _arrays
 from .base import Deadline
 
-__all__ = ["min_reach_subset", "r_pairs", "rs_pairs"]
+__all__ = ["min_reach_subset", "r_pairs", "rs_pairs", "rs_witness"]
 
 _NEVER = Deadline(None)
 
@@ -436,3 +446,98 @@ def rs_pairs(D: Digraph, r: int, starts: Iterable[Pair], deadline: Deadline | No
                 found.append((result[0], (as_set(result[1]), as_set(result[2]))))
     found.sort(key=lambda item: (-item[0], len(item[1][0]) + len(item[1][1])))
     return [pair for _, pair in found]
+
+
+# -- one (r, s) counterexample: a min-conflicts search with exempt members -------------------------
+
+#: Moves without a new least energy before :func:`rs_witness` restarts from a fresh bisection.
+RS_STALE_MOVES = 2000
+
+
+def _rs_move_energies(MT: np.ndarray, deg: np.ndarray, colour: np.ndarray, r: int, bound: int,
+                      moved: np.ndarray, eye: np.ndarray) -> np.ndarray:
+    """The energy of every colouring one move from ``colour``: entry [j, t] is node j moved to colour t
+    (0 outside, 1 in S1, 2 in S2); [j, colour[j]] is ``colour`` itself.
+
+    For set k (index 0, 1 for S1, S2) and move (j, t), a member i's outside count is
+    out_k[i] + M[i, j] when j leaves S_k, out_k[i] - M[i, j] when j joins it, else out_k[i];
+    ``moved[k, t]`` is whether colour t puts a node in S_k. All 6 n^2 counts are built at once.
+    """
+    n = deg.shape[0]
+    member = np.stack([colour == 1, colour == 2])  # (2, n)
+    out = deg[None, :] - member.astype(np.int32) @ MT  # (2, n): out[k, i] = |V_i \ S_k|
+    sign = member[:, None, :].astype(np.int32) - moved[..., None].astype(np.int32)  # (2, 3, n): +1 leaves, -1 joins
+    counts = out[:, None, None, :] + sign[..., None] * MT[None, None, :, :]  # (2, 3, n, n): [k, t, j, i]
+    members = np.where(eye[None, None], moved[:, :, None, None], member[:, None, None, :])
+    excess = np.where(members, np.maximum(0, counts - (r - 1)), 0)
+    energy = excess.sum(axis=(0, 3))  # (3, n)
+    if bound == 1:
+        energy = energy - excess.max(axis=(0, 3))
+    elif bound > 1:
+        flat = np.moveaxis(excess, 0, 2).reshape(3, n, 2 * n)
+        keep = min(bound, 2 * n)
+        energy = energy - np.partition(flat, 2 * n - keep, axis=2)[:, :, 2 * n - keep:].sum(axis=2)
+    least = np.where(members, excess, _BIG).min(axis=3)  # (2, 3, n): a set's least excess (_BIG: empty)
+    # An empty set is far from a pair; a set all in X is as far as its least excess from leaving X.
+    energy = energy + np.where(least >= _BIG, 4 * n, least).sum(axis=0)
+    return energy.T
+
+
+def rs_witness(D: Digraph, r: int, bound: int, deadline: Deadline, *, seed: int = 0,
+               moves: int | None = None) -> tuple[Pair | None, dict[str, int]]:
+    """A pair in P_r with |X_S1^r| + |X_S2^r| <= ``bound`` (so D is not (r, bound + 1)-robust), or None.
+
+    Runs until it finds one, the deadline passes or ``moves`` moves were made (None: no cap; then a
+    deadline that never passes runs it forever, which is how the portfolio's racer uses it, stopped by
+    the race). A pair it returns has been checked with :func:`robustcheck.pairs.rs_value`; callers
+    re-check it by the definitions like any engine's. None proves nothing. Deterministic for a given
+    seed when the deadline does not pass. Also returns ``{"restarts", "moves"}``.
+    """
+    n = D.n
+    stats = {"restarts": 0, "moves": 0}
+    if n < 2 or r < 1 or bound < 0 or n > MAX_NODES:
+        return None, stats
+    a = _arrays(D)
+    MT = np.ascontiguousarray(a.M.T)
+    deg = a.deg.astype(np.int32)
+    moved = np.arange(3)[None, :] == np.array([1, 2])[:, None]  # (2, 3): colour t puts a node in S_k
+    eye = np.eye(n, dtype=bool)
+    rng = np.random.default_rng(seed)
+    rows = np.arange(n)
+    tenure = max(3, n // 10)
+    while moves is None or stats["moves"] < moves:
+        if deadline.expired():
+            break
+        stats["restarts"] += 1
+        colour = rng.integers(1, 3, size=n)
+        tabu_until = np.zeros(n, dtype=np.int64)
+        best, stale = float("inf"), 0
+        for it in range(1, RS_STALE_MOVES * 1000):
+            energy = _rs_move_energies(MT, deg, colour, r, bound, moved, eye).astype(np.float64)
+            now = float(energy[0, colour[0]])
+            if now == 0:
+                pair = (as_set(colour == 1), as_set(colour == 2))
+                value = rs_value(D, r, *pair)
+                if value is None or value > bound:  # the energy promised a pair of this value
+                    raise InternalError(f"rs_witness: a colouring of energy 0 has the value {value}, not <= {bound}")
+                return pair, stats
+            if (moves is not None and stats["moves"] >= moves) or (it % 16 == 0 and deadline.expired()):
+                return None, stats
+            energy[rows, colour] = np.inf
+            allowed = (tabu_until < it)[:, None] | (energy < best)  # aspiration: a tabu move to a new best
+            energy = np.where(allowed, energy, np.inf) + rng.random((n, 3)) * 0.5
+            j, t = divmod(int(energy.argmin()), 3)
+            if not np.isfinite(energy[j, t]):
+                if it == 1:
+                    return None, stats  # not one move from a fresh start (cannot happen: nothing is tabu yet)
+                break
+            colour[j] = t
+            tabu_until[j] = it + tenure + int(rng.integers(3))
+            stats["moves"] += 1
+            if now < best:
+                best, stale = now, 0
+            else:
+                stale += 1
+                if stale > RS_STALE_MOVES:
+                    break
+    return None, stats

@@ -6,10 +6,14 @@ it: the pb engine (Exact) for r-robustness, the SAT engine (CaDiCaL) for
 (r,s)-robustness (reports/pb.md: Exact was the fastest in-process engine on
 every small r-robust question measured, CaDiCaL the better one for (r,s)).
 Most questions end there, at no overhead. An (r,s) question (s >= 2) still
-open after the probe goes on with SAT alone in this process
-(:data:`RS_SAT_ONLY`): in reports/rs_encoding.md (issue 22) pb never won a
-raced (r,s) question and the race's second process slowed SAT on the
-shared two cores. An r-robustness question still open after the probe on a graph whose final proof
+open after the probe goes on with SAT, not pb (:data:`RS_SAT_ONLY`): in
+reports/rs_encoding.md (issue 22) pb never won a raced (r,s) question and
+the race's second process slowed SAT on the shared two cores. SAT is raced
+instead against the local search of
+:func:`robustcheck.engines.heuristics.rs_witness` (:data:`RS_SEARCH`), which
+can only find a counterexample and keeps the second core's work off SAT's
+(round 7 of that report); where no race is possible SAT goes on alone in
+this process. An r-robustness question still open after the probe on a graph whose final proof
 pb splits into cubes (``pb_model.uses_cubes``: dense, n >= 30, not a circulant) goes to pb's cubes on
 local worker processes, one per core (:data:`SPLIT_DENSE`; in reports/cubes.md, round 4, the second
 core proved 1.3-1.7 times more as a cube worker than as SAT's racer). Any other question still open
@@ -25,7 +29,8 @@ temporary files or folders, so a killed run leaves none behind.
 
 Racers
 ------
-``pb`` and ``sat``; ``ilp:highs`` (the published MILP) is not raced by
+``pb`` and ``sat``, and ``search`` (the local search, for (r,s) questions
+only; its counterexample is re-checked like every other); ``ilp:highs`` (the published MILP) is not raced by
 default: it was never the fastest on any benchmark question (reports/pb.md,
 reports/benchmarks.md), a third racer on two cores slows the winner two to
 three times, and HiGHS's global thread pool does not survive a fork. A
@@ -106,6 +111,10 @@ PROBE_S = 0.25
 #: engine goes on alone in this process (None: every open (r,s) question is raced). Every bound, as
 #: measured in reports/rs_encoding.md (issue 22).
 RS_SAT_ONLY: tuple[float, float] | None = (0.0, math.inf)
+#: Whether an (r,s) question that goes on with SAT alone (RS_SAT_ONLY) races SAT against the local search
+#: of heuristics.rs_witness on the second core, which can only find a counterexample (reports/rs_encoding.md,
+#: round 7: it found the counterexamples of dense G(n, 0.5) at small bounds that SAT and pb's cubes missed).
+RS_SEARCH = True
 #: Whether the s*(r) descent asks every bound of one SAT formula (learned clauses kept) instead of
 #: building one per bound. Off: no clear gain in reports/rs_encoding.md (round 3, s* runs).
 REUSE_RS_FORMULA = False
@@ -353,22 +362,35 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
         assumptions = formula.at_most(s - 1)
         status, pair = formula.solve(assumptions, _probe_deadline(deadline))
         probe = {"probe": "sat", "probe_s": round(time.perf_counter() - began, 4)}
-        if status != "limit" or deadline.expired() or not pb_available() or _sat_only(D.n, s):
-            if status == "limit" and not deadline.expired():
-                status, pair = formula.solve(assumptions, deadline)
-            witness = {"S1": pair[0], "S2": pair[1]} if pair else None
-            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
-        from . import pb
 
         def continue_sat(dl: Deadline) -> Search:
             status, pair = formula.solve(assumptions, dl)
             return Search(status, {"S1": pair[0], "S2": pair[1]} if pair else None, {"solver": formula.solver_name})
 
-        racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
-        return _run(racers, deadline, probe)
+        if status != "limit" or deadline.expired():
+            witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
+        if pb_available() and not _sat_only(D.n, s):
+            from . import pb
+
+            racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
+            return _run(racers, deadline, probe)
+        if RS_SEARCH and can_race() and D.n <= heuristics.MAX_NODES:
+            # SAT alone would leave the second core idle: the local search takes it, and may find a counterexample.
+            return _run([Racer("sat", continue_sat), Racer("search", lambda dl: _search_rs(D, r, s, dl))],
+                        deadline, probe)
+        return _answer(continue_sat(deadline), "sat", {**probe, "raced": False})
     finally:
         if formulas is None:
             formula.close()
+
+
+def _search_rs(D: Digraph, r: int, s: int, deadline: Deadline) -> Search:
+    """The local-search racer: a counterexample to (r, s)-robustness, or ``limit`` (it never proves one)."""
+    pair, stats = heuristics.rs_witness(D, r, s - 1, deadline)
+    if pair is None:
+        return Search("limit", stats=stats)
+    return Search("violation", {"S1": pair[0], "S2": pair[1]}, stats)
 
 
 def _sat_only(n: int, s: int) -> bool:
