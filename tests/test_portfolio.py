@@ -233,7 +233,8 @@ def test_an_open_rs_question_races_sat_against_the_local_search(stalled_sat):
                 refuted += 1
             else:
                 assert result.verdict == Verdict.UNKNOWN
-                assert result.stats["racers"]["search"]["status"] == "limit"
+                assert result.stats["winner"] == "none"  # the search, if it answered before it was stopped, said limit
+                assert result.stats["racers"].get("search", {"status": "limit"})["status"] == "limit"
                 held += 1
     assert refuted >= 5 and held >= 3
 
@@ -387,3 +388,35 @@ def test_nothing_imports_exact_unless_asked_and_auto_works_without_it():
     lines = done.stdout.splitlines()
     assert lines[0].startswith("EngineUnavailable") and "exact" in lines[0], done.stdout + done.stderr
     assert lines[1] == "portfolio(sat) True"
+
+
+def looker(dl: Deadline) -> Search:
+    """A counterexample search that finds nothing for a minute (a racer with proves=False)."""
+    time.sleep(60)
+    _finished("looker")
+    return Search("limit")
+
+
+def gives_up(dl: Deadline) -> Search:
+    return Search("limit")
+
+
+def finds(dl: Deadline) -> Search:
+    return Search("violation", {"S1": frozenset({0}), "S2": frozenset({1})}, {"who": "finds"})
+
+
+def test_a_race_ends_when_no_racer_that_can_prove_is_left(can_race, marks):
+    """Without a deadline, a counterexample search (proves=False) is not waited for once every prover has
+    ended: a prover's limit ends the race with limit, a prover's failure is an error, and the search is
+    stopped, not waited for (it leaves no mark). A non-prover's counterexample still wins."""
+    search, info = portfolio.race([portfolio.Racer("prover", gives_up),
+                                   portfolio.Racer("looker", looker, proves=False)], Deadline(None))
+    assert search.status == "limit" and info["winner"] is None and set(info["racers"]) == {"prover"}
+    with pytest.raises(InternalError, match="every racer that can prove the question failed: prover: RuntimeError"):
+        portfolio.race([portfolio.Racer("prover", broken), portfolio.Racer("looker", looker, proves=False)],
+                       Deadline(None))
+    assert list(marks.iterdir()) == []
+    search, info = portfolio.race([portfolio.Racer("prover", sleeper),
+                                   portfolio.Racer("finder", finds, proves=False)], Deadline(30))
+    assert (search.status, info["winner"], search.stats["who"]) == ("violation", "finder", "finds")
+    assert list(marks.iterdir()) == []

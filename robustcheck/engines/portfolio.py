@@ -160,10 +160,16 @@ def preload() -> None:
 
 @dataclass(frozen=True)
 class Racer:
-    """A named racer: ``run(deadline)`` answers the question in the child process."""
+    """A named racer: ``run(deadline)`` answers the question in the child process.
+
+    ``proves``: whether it can prove the question (``none``). A race ends once no such racer is left
+    running: the others (the local search) only look for a counterexample, and would otherwise run on
+    alone, without a deadline forever.
+    """
 
     name: str
     run: Callable[[Deadline], Search]
+    proves: bool = True
 
 
 def can_race() -> bool:
@@ -216,10 +222,13 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
     killed run leaves none behind, and a race needs no writable temporary
     folder.
 
+    The race also ends, with ``limit``, when every racer that can prove the question
+    (:attr:`Racer.proves`) has answered ``limit`` or failed.
+
     Raises
     ------
     InternalError
-        When every racer failed with an exception.
+        When every racer failed with an exception, or every racer that can prove the question did.
     """
     context = multiprocessing.get_context("fork")
     started = time.perf_counter()
@@ -239,7 +248,7 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
                 writer.close()
         pending = dict(readers)
         readers_of = {id(reader): reader for reader in readers}  # wait() returns them untyped
-        errors = []
+        errors: dict[str, str] = {}  # racer name -> its failure
         while pending and info["winner"] is None:
             remaining = deadline.remaining()
             ready = wait(list(pending), timeout=None if remaining is None else remaining + 0.05)
@@ -254,12 +263,17 @@ def race(racers: Sequence[Racer], deadline: Deadline, grace_s: float = GRACE_S) 
                 message["wall_s"] = round(time.perf_counter() - started, 4)
                 info["racers"][racer.name] = {k: v for k, v in message.items() if k not in ("witness", "stats")}
                 if message["status"] == "error":
-                    errors.append(f"{racer.name}: {message['error']}")
+                    errors[racer.name] = message["error"]
                 elif message["status"] in ("violation", "none") and info["winner"] is None:
                     info["winner"] = racer.name
                     result = Search(message["status"], message.get("witness"), message.get("stats", {}))
-        if info["winner"] is None and len(errors) == len(racers):
-            raise InternalError("every racer failed: " + "; ".join(errors))
+            if info["winner"] is None and not any(racer.proves for racer, _ in pending.values()):
+                break  # only counterexample searches are left, which the provers' end does not wait for
+        provers = {racer.name for racer in racers if racer.proves}
+        if info["winner"] is None and (len(errors) == len(racers) or (provers and provers <= set(errors))):
+            raise InternalError(("every racer failed: " if len(errors) == len(racers) else
+                                 "every racer that can prove the question failed: ")
+                                + "; ".join(f"{name}: {error}" for name, error in errors.items()))
     finally:
         stopping = time.perf_counter()
         _stop([process for _, process in readers.values()], grace_s)
@@ -377,7 +391,7 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
             return _run(racers, deadline, probe)
         if RS_SEARCH and can_race() and D.n <= heuristics.MAX_NODES:
             # SAT alone would leave the second core idle: the local search takes it, and may find a counterexample.
-            return _run([Racer("sat", continue_sat), Racer("search", lambda dl: _search_rs(D, r, s, dl))],
+            return _run([Racer("sat", continue_sat), Racer("search", lambda dl: _search_rs(D, r, s, dl), proves=False)],
                         deadline, probe)
         return _answer(continue_sat(deadline), "sat", {**probe, "raced": False})
     finally:
