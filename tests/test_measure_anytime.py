@@ -455,3 +455,47 @@ def test_no_upper_step_repeats_a_cut_top_proof_before_the_climb_reaches_it(monke
                 if upper == hi and activity.endswith(f" {hi}-robust"):
                     assert lo >= hi - 1, (activity, lo, steps)
     assert cut >= 2, cut  # the check ran on cut top proofs
+
+
+def test_s_upper_end_comes_from_the_min_conflicts_search_in_a_limited_run(monkeypatch):
+    """In a limited run, s*'s heuristic step lowers the upper end with heuristics.rs_witness, a bound at a
+    time (robustcheck/api/ladders.py, *Schedule*). With s's engine calls cut at once and the descent over
+    pairs taken away, its upper end is still the exhaustive s*(r(D)) on small graphs (where the search
+    finds a pair whenever one exists), and the witness re-checks; with the search's moves set to 0 the
+    upper end stays above it. Without a limit the heuristic step does not run the search."""
+    from robustcheck.api import ladders
+
+    decide = ladders._Search.decide
+
+    def cut_s_calls(self, name, prop, cap, step):
+        if name != "s":
+            return decide(self, name, prop, cap, step)
+        self.budget.call(cap)  # one call of the budget, cut at once
+        return "limit"
+
+    monkeypatch.setattr(ladders._Search, "decide", cut_s_calls)
+    monkeypatch.setattr(ladders, "rs_pairs", lambda *args, **kwargs: [])
+    lowered = 0
+    for n, p, seed in random_cases(16, 10, seed=61, n_min=6):
+        D = random_digraph(n, p, seed)
+        true = truth(D, ("s-search", n, p, seed))
+        monkeypatch.setattr(ladders, "RS_SEARCH_MOVES", 0)
+        cheap = measure(D, engine="sat", only=["s"], budget=CallBudget(40)).values["s"]
+        monkeypatch.setattr(ladders, "RS_SEARCH_MOVES", 4000)
+        b = measure(D, engine="sat", only=["s"], budget=CallBudget(40)).values["s"]
+        assert b.lower <= true["s"] <= b.upper and cheap.lower <= true["s"] <= cheap.upper, (b, cheap, true)
+        if cheap.upper > true["s"]:
+            assert b.upper == true["s"], (b, cheap, true)
+            assert "min-conflicts" in b.proofs["upper"], b.proofs
+            lowered += 1
+        if b.witness is not None:
+            witness = {k: D.indices(x) for k, x in b.witness.items()}
+            assert RSRobust(r=true["r"], s=b.upper + 1).is_counterexample(D, witness), b
+    assert lowered >= 4, lowered
+    monkeypatch.undo()
+    searched = []
+    monkeypatch.setattr(ladders, "rs_witness", lambda *args, **kwargs: searched.append(args) or (None, {}))
+    D = random_digraph(12, 0.5, 4)
+    assert measure(D, engine="sat", only=["s"]).values["s"].exact and searched == []
+    measure(D, engine="sat", only=["s"], budget=CallBudget(40))
+    assert searched  # the spy is where the ladder calls the search

@@ -20,7 +20,11 @@ between the proved lower end lo and the upper end hi:
   the graphs where the portfolio's optimizer runs it,
   :func:`~robustcheck.engines.portfolio.worth_searching`: elsewhere it took
   2-3 s where the exact answer took 0.3 s; for s*(r) and F_total: a descent
-  over pairs in P_r), within a fraction :data:`HEURISTIC_SHARE` of the
+  over pairs in P_r, and for s*(r) in a limited run then the min-conflicts
+  search of :func:`~robustcheck.engines.heuristics.rs_witness`, one bound
+  below the upper end at a time, each within :data:`RS_SEARCH_MOVES` moves:
+  the upper steps' short caps leave it no time, while the portfolio races it
+  in every uncapped step), within a fraction :data:`HEURISTIC_SHARE` of the
   quantity's share. It runs to its end: cut to the optimizer's 0.5 s on a
   loaded machine it missed the value of a G(50, 0.5) by one, which cost a
   50 s search for a counterexample;
@@ -68,7 +72,7 @@ from typing import Any, Protocol, cast
 
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
-from ..engines.heuristics import rs_pairs
+from ..engines.heuristics import rs_pairs, rs_witness
 from ..engines.portfolio import worth_searching
 from ..graph import Digraph
 from ..properties import QUANTITIES, PairProperty, Property, RRobust, RSRobust
@@ -89,6 +93,8 @@ class Budget(Protocol):
 #: (r's search runs only on the graphs where the portfolio's optimizer runs it: :func:`worth_searching`).
 HEURISTIC_SHARE = 0.15
 HEURISTIC_SECONDS = 10.0
+#: Moves of the min-conflicts search (heuristics.rs_witness) per bound in s*'s heuristic step of a limited run.
+RS_SEARCH_MOVES = 4000
 #: Seconds of the decision at r's upper end that comes before its search (module docstring, *Schedule*).
 PROBE_SECONDS = 0.25
 #: Fraction of the rest of r's share the first proof at the top level may use (module docstring, *Schedule*).
@@ -189,6 +195,8 @@ class _Ladder:
         self.spent_low = 0.0
         self.spent_up = 0.0
         self.heuristics_done = False
+        #: Whether this run has a time limit (set by :meth:`run`; the heuristics may use it).
+        self.limited = False
         self.top_tried = False
         #: The level whose first proof at the top was cut at its limit (None: not cut, or not tried).
         self.top_cut: int | None = None
@@ -226,6 +234,7 @@ class _Ladder:
         budget = s.budget
         calls = s.calls
         end = None if share is None else budget.now() + share
+        self.limited = share is not None
         left = lambda: None if end is None else end - budget.now()
         if not self.exact() and self.whole(budget.call(left())):
             return s.calls - calls
@@ -353,6 +362,18 @@ class _SLadder(_Ladder):
         starts = sorted(L.entries, key=lambda e: (e.rs_value(R) is None, e.rs_value(R) or 0, abs(e.r_value - R), e.size))
         for S1, S2 in rs_pairs(self.search.D, R, [e.pair for e in starts[:8]], deadline):
             L.add_pair(S1, S2, f"a descent over pairs in P_{R}", (R, 1))
+        if not self.limited:
+            return  # without a limit every upper step races this search against SAT, uncapped
+        # With a limit the upper steps get short caps, so the min-conflicts search lowers the upper end
+        # here, a bound at a time, each within RS_SEARCH_MOVES moves (reports/rs_encoding.md, round 7).
+        while not deadline.expired():
+            b = self.bounds()
+            if b.lower >= b.upper:
+                return
+            pair, _ = rs_witness(self.search.D, R, b.upper - 1, deadline, moves=RS_SEARCH_MOVES)
+            if pair is None:
+                return
+            L.add_pair(pair[0], pair[1], f"a min-conflicts search over pairs in P_{R}", (R, 1))
 
     def whole(self, deadline: Deadline) -> bool:
         s = self.search
