@@ -59,6 +59,7 @@ def search_raced(monkeypatch):
     if not portfolio.can_race():
         pytest.skip("this process cannot start racers (one core, or a daemon)")
     monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    monkeypatch.setattr(portfolio, "RS_SEARCH_AFTER_S", 0.0)
     assert portfolio.RS_SEARCH and portfolio.RS_SAT_ONLY is not None
     return monkeypatch
 
@@ -205,6 +206,7 @@ def stalled_sat(monkeypatch):
         return "limit", None
 
     monkeypatch.setattr(portfolio, "PROBE_S", 0.0)
+    monkeypatch.setattr(portfolio, "RS_SEARCH_AFTER_S", 0.0)
     monkeypatch.setattr(sat_pairs.RSFormula, "solve", stalled)
     return monkeypatch
 
@@ -213,11 +215,13 @@ def test_an_open_rs_question_races_sat_against_the_local_search(stalled_sat):
     """By default SAT races heuristics.rs_witness on the second core. With SAT stalled, every refuted
     question is refuted by the search, whose counterexample the front end re-checks like any other;
     a question that holds is never answered by it (the search proves nothing), so it ends unknown."""
+    from robustcheck.theorems import recognise_circulant
+
     refuted = held = 0
     for n, p, seed in CASES[:24]:
-        if n < 6:
-            continue
         D = random_digraph(n, p, seed)
+        if n < 6 or recognise_circulant(D) is not None:  # complete graphs are circulants: not raced
+            continue
         r = max(optimize(D, "r", engine="exhaustive").lower, 1)
         star = optimize(D, "s", engine="exhaustive", r=r).lower
         for s in (star, star + 1):
@@ -237,6 +241,31 @@ def test_an_open_rs_question_races_sat_against_the_local_search(stalled_sat):
                 assert result.stats["racers"].get("search", {"status": "limit"})["status"] == "limit"
                 held += 1
     assert refuted >= 5 and held >= 3
+
+
+def test_short_questions_and_circulants_are_not_raced_against_the_search(stalled_sat):
+    """SAT keeps an (r,s) question in this process for RS_SEARCH_AFTER_S before the race: one it answers
+    by then is not raced. A circulant's question is never raced against the search (with SAT stalled it
+    ends unknown even where a counterexample exists)."""
+    from robustcheck import families
+    from robustcheck.engines.sat import pairs as sat_pairs
+
+    C = families.circulant(13, 4)
+    r = max(optimize(C, "r", engine="exhaustive").lower, 1)
+    star = optimize(C, "s", engine="exhaustive", r=r).lower
+    assert 2 <= star + 1 <= C.n and portfolio.linear.decide_pairs(C, r, star + 1) is None
+    result = verify(C, "rs-robust", r=r, s=star + 1, engine="portfolio", time_limit=0.5)
+    assert (result.verdict, result.stats["raced"]) == (Verdict.UNKNOWN, False)
+    stalled_sat.undo()
+    stalled_sat.setattr(portfolio, "PROBE_S", 0.0)
+    calls = []
+    solve = sat_pairs.RSFormula.solve
+    stalled_sat.setattr(sat_pairs.RSFormula, "solve", lambda self, *a: calls.append(1) or solve(self, *a))
+    D = random_digraph(12, 0.5, 4)
+    star = optimize(D, "s", engine="exhaustive", r=2).lower
+    result = verify(D, "rs-robust", r=2, s=star + 1, engine="portfolio")
+    assert (result.verdict, result.engine, result.stats["raced"]) == (Verdict.FAILS, "portfolio(sat)", False)
+    assert len(calls) == 2  # the probe's solve (cut at once) and the in-process one that answered
 
 
 def test_without_a_race_an_open_rs_question_stays_with_sat(monkeypatch):

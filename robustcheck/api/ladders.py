@@ -21,8 +21,9 @@ between the proved lower end lo and the upper end hi:
   :func:`~robustcheck.engines.portfolio.worth_searching`: elsewhere it took
   2-3 s where the exact answer took 0.3 s; for s*(r) and F_total: a descent
   over pairs in P_r, and for s*(r) in a limited run then the min-conflicts
-  search of :func:`~robustcheck.engines.heuristics.rs_witness`, one bound
-  below the upper end at a time, each within :data:`RS_SEARCH_MOVES` moves:
+  search of :func:`~robustcheck.engines.heuristics.rs_witness` (not on
+  circulants), one bound below the upper end at a time, each within
+  :data:`RS_SEARCH_MOVES` moves:
   the upper steps' short caps leave it no time, while the portfolio races it
   in every uncapped step), within a fraction :data:`HEURISTIC_SHARE` of the
   quantity's share. It runs to its end: cut to the optimizer's 0.5 s on a
@@ -77,6 +78,7 @@ from ..engines.portfolio import worth_searching
 from ..graph import Digraph
 from ..properties import QUANTITIES, PairProperty, Property, RRobust, RSRobust
 from ..result import Bound
+from ..theorems import recognise_circulant
 from .core import check, optimize_indices
 from .ledger import _Bounds, _f_total_bounds, _Ledger, _level, _r_bounds, _s_bounds, _s_bounds_inexact
 
@@ -362,8 +364,10 @@ class _SLadder(_Ladder):
         starts = sorted(L.entries, key=lambda e: (e.rs_value(R) is None, e.rs_value(R) or 0, abs(e.r_value - R), e.size))
         for S1, S2 in rs_pairs(self.search.D, R, [e.pair for e in starts[:8]], deadline):
             L.add_pair(S1, S2, f"a descent over pairs in P_{R}", (R, 1))
-        if not self.limited:
-            return  # without a limit every upper step races this search against SAT, uncapped
+        if not self.limited or recognise_circulant(self.search.D) is not None:
+            # Without a limit every upper step races this search against SAT, uncapped; on circulants it
+            # found nothing (reports/rs_encoding.md, round 7), and the portfolio does not race it there.
+            return
         # With a limit the upper steps get short caps, so the min-conflicts search lowers the upper end
         # here, a bound at a time, each within RS_SEARCH_MOVES moves (reports/rs_encoding.md, round 7).
         while not deadline.expired():

@@ -8,12 +8,12 @@ every small r-robust question measured, CaDiCaL the better one for (r,s)).
 Most questions end there, at no overhead. An (r,s) question (s >= 2) still
 open after the probe goes on with SAT, not pb (:data:`RS_SAT_ONLY`): in
 reports/rs_encoding.md (issue 22) pb never won a raced (r,s) question and
-the race's second process slowed SAT on the shared two cores. SAT is raced
-instead against the local search of
+the race's second process slowed SAT on the shared two cores. SAT goes on
+in this process until :data:`RS_SEARCH_AFTER_S`; a question still open then
+is raced against the local search of
 :func:`robustcheck.engines.heuristics.rs_witness` (:data:`RS_SEARCH`), which
-can only find a counterexample and keeps the second core's work off SAT's
-(round 7 of that report); where no race is possible SAT goes on alone in
-this process. An r-robustness question still open after the probe on a graph whose final proof
+can only find a counterexample (round 7 of that report), except on
+circulants; where no race is possible SAT goes on alone in this process. An r-robustness question still open after the probe on a graph whose final proof
 pb splits into cubes (``pb_model.uses_cubes``: dense, n >= 30, not a circulant) goes to pb's cubes on
 local worker processes, one per core (:data:`SPLIT_DENSE`; in reports/cubes.md, round 4, the second
 core proved 1.3-1.7 times more as a cube worker than as SAT's racer). Any other question still open
@@ -115,6 +115,9 @@ RS_SAT_ONLY: tuple[float, float] | None = (0.0, math.inf)
 #: of heuristics.rs_witness on the second core, which can only find a counterexample (reports/rs_encoding.md,
 #: round 7: it found the counterexamples of dense G(n, 0.5) at small bounds that SAT and pb's cubes missed).
 RS_SEARCH = True
+#: ... once SAT has had this many seconds on it in this process (the probe's included): a race's fork and
+#: stop cost about a tenth of a second, more than short questions take (round 7).
+RS_SEARCH_AFTER_S = 2.0
 #: Whether the s*(r) descent asks every bound of one SAT formula (learned clauses kept) instead of
 #: building one per bound. Off: no clear gain in reports/rs_encoding.md (round 3, s* runs).
 REUSE_RS_FORMULA = False
@@ -389,14 +392,28 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
 
             racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
             return _run(racers, deadline, probe)
-        if RS_SEARCH and can_race() and D.n <= heuristics.MAX_NODES:
-            # SAT alone would leave the second core idle: the local search takes it, and may find a counterexample.
-            return _run([Racer("sat", continue_sat), Racer("search", lambda dl: _search_rs(D, r, s, dl), proves=False)],
-                        deadline, probe)
+        if _searches_rs(D) and can_race():
+            # SAT goes on in this process first: most questions end within seconds, where a race's fork and
+            # stop would cost more than it could gain. Then SAT alone would leave the second core idle: the
+            # local search takes it, and may find a counterexample. The forked SAT continues this solver.
+            remaining = deadline.remaining()
+            alone = RS_SEARCH_AFTER_S - PROBE_S
+            status, pair = formula.solve(assumptions, Deadline(alone if remaining is None else min(alone, remaining)))
+            if status == "limit" and not deadline.expired():
+                return _run([Racer("sat", continue_sat),
+                             Racer("search", lambda dl: _search_rs(D, r, s, dl), proves=False)], deadline, probe)
+            witness = {"S1": pair[0], "S2": pair[1]} if pair else None
+            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
         return _answer(continue_sat(deadline), "sat", {**probe, "raced": False})
     finally:
         if formulas is None:
             formula.close()
+
+
+def _searches_rs(D: Digraph) -> bool:
+    """Whether an open (r,s) question on D races SAT against the local search (:data:`RS_SEARCH`): not on
+    circulants, whose SAT formula has one pair per orbit and where the search found nothing in round 7."""
+    return RS_SEARCH and 2 <= D.n <= heuristics.MAX_NODES and recognise_circulant(D) is None
 
 
 def _search_rs(D: Digraph, r: int, s: int, deadline: Deadline) -> Search:
