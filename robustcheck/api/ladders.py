@@ -96,7 +96,7 @@ class Budget(Protocol):
 HEURISTIC_SHARE = 0.15
 HEURISTIC_SECONDS = 10.0
 #: Moves of the min-conflicts search (heuristics.rs_witness) per bound in s*'s heuristic step of a limited run.
-RS_SEARCH_MOVES = 4000
+RS_SEARCH_MOVES = 1000
 #: Seconds of the decision at r's upper end that comes before its search (module docstring, *Schedule*).
 PROBE_SECONDS = 0.25
 #: Fraction of the rest of r's share the first proof at the top level may use (module docstring, *Schedule*).
