@@ -257,3 +257,17 @@ def test_rs_witness_finds_a_counterexample_wherever_brute_force_has_one():
                     assert defs.is_rs_counterexample(D, r, bound + 1, *pair)
                     found += 1
     assert found > 100 and asked - found > 50
+
+
+def test_rs_witness_leaves_graphs_above_its_size_limit_alone(monkeypatch):
+    """Above RS_MAX_NODES (each move scores 6 n^2 counts at once) the search returns nothing at once,
+    and the portfolio does not race it there."""
+    from robustcheck.engines import portfolio
+    from robustcheck.engines.base import Deadline
+
+    D = random_digraph(8, 0.5, 3)
+    pair, _ = H.rs_witness(D, 1, D.n, Deadline(None), moves=100)
+    assert pair is not None and defs.is_rs_counterexample(D, 1, D.n + 1, *pair)  # value <= n: any pair in P_1
+    monkeypatch.setattr(H, "RS_MAX_NODES", 7)
+    assert H.rs_witness(D, 1, D.n, Deadline(None), moves=100) == (None, {"restarts": 0, "moves": 0})
+    assert not portfolio._searches_rs(D)

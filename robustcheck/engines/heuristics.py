@@ -51,7 +51,8 @@ counterexample to (r, bound + 1)-robustness): a min-conflicts tabu search
 over colourings, restarted from seeded random bisections, whose energy is the
 members' total excess of outside in-neighbours over r - 1, less the largest
 ``bound`` excesses (the members allowed in X), plus, for a set whose every
-member is in X, its least excess. Energy 0 is such a pair. The portfolio
+member is in X, its least excess (4n for an empty set). Energy 0 is such a
+pair. It searches graphs of at most :data:`RS_MAX_NODES` nodes. The portfolio
 races it against the SAT engine on the second core (reports/rs_encoding.md,
 round 7).
 
@@ -452,6 +453,9 @@ def rs_pairs(D: Digraph, r: int, starts: Iterable[Pair], deadline: Deadline | No
 
 #: Moves without a new least energy before :func:`rs_witness` restarts from a fresh bisection.
 RS_STALE_MOVES = 2000
+#: The most nodes :func:`rs_witness` searches: each move scores all 6 n^2 counts at once (about 4 MB of
+#: arrays per step at 300 nodes, 190 MB at 2000).
+RS_MAX_NODES = 300
 
 
 def _rs_move_energies(MT: np.ndarray, deg: np.ndarray, colour: np.ndarray, r: int, bound: int,
@@ -495,7 +499,7 @@ def rs_witness(D: Digraph, r: int, bound: int, deadline: Deadline, *, seed: int 
     """
     n = D.n
     stats = {"restarts": 0, "moves": 0}
-    if n < 2 or r < 1 or bound < 0 or n > MAX_NODES:
+    if n < 2 or r < 1 or bound < 0 or n > RS_MAX_NODES:
         return None, stats
     a = _arrays(D)
     MT = np.ascontiguousarray(a.M.T)

@@ -13,8 +13,9 @@ in this process until :data:`RS_SEARCH_AFTER_S`; a question still open then
 is raced against the local search of
 :func:`robustcheck.engines.heuristics.rs_witness` (:data:`RS_SEARCH`), which
 can only find a counterexample (round 7 of that report), except on
-circulants; where no race is possible SAT goes on alone in this process. An r-robustness question still open after the probe on a graph whose final proof
-pb splits into cubes (``pb_model.uses_cubes``: dense, n >= 30, not a circulant) goes to pb's cubes on
+circulants; where no race is possible SAT goes on alone in this process.
+An r-robustness question still open after the probe on a graph whose final
+proof pb splits into cubes (``pb_model.uses_cubes``: dense, n >= 30, not a circulant) goes to pb's cubes on
 local worker processes, one per core (:data:`SPLIT_DENSE`; in reports/cubes.md, round 4, the second
 core proved 1.3-1.7 times more as a cube worker than as SAT's racer). Any other question still open
 after the probe is *raced*: the racers of :data:`RACERS` run in separate processes
@@ -30,8 +31,8 @@ temporary files or folders, so a killed run leaves none behind.
 Racers
 ------
 ``pb`` and ``sat``, and ``search`` (the local search, for (r,s) questions
-only; its counterexample is re-checked like every other); ``ilp:highs`` (the published MILP) is not raced by
-default: it was never the fastest on any benchmark question (reports/pb.md,
+only; its counterexample is re-checked like every other); ``ilp:highs``
+(the published MILP) is not raced by default: it was never the fastest on any benchmark question (reports/pb.md,
 reports/benchmarks.md), a third racer on two cores slows the winner two to
 three times, and HiGHS's global thread pool does not survive a fork. A
 racer answers as its engine would in-process; the answer (the verdict) does
@@ -397,7 +398,7 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
             # stop would cost more than it could gain. Then SAT alone would leave the second core idle: the
             # local search takes it, and may find a counterexample. The forked SAT continues this solver.
             remaining = deadline.remaining()
-            alone = RS_SEARCH_AFTER_S - PROBE_S
+            alone = max(0.0, RS_SEARCH_AFTER_S - PROBE_S)
             status, pair = formula.solve(assumptions, Deadline(alone if remaining is None else min(alone, remaining)))
             if status == "limit" and not deadline.expired():
                 return _run([Racer("sat", continue_sat),
@@ -413,7 +414,7 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
 def _searches_rs(D: Digraph) -> bool:
     """Whether an open (r,s) question on D races SAT against the local search (:data:`RS_SEARCH`): not on
     circulants, whose SAT formula has one pair per orbit and where the search found nothing in round 7."""
-    return RS_SEARCH and 2 <= D.n <= heuristics.MAX_NODES and recognise_circulant(D) is None
+    return RS_SEARCH and 2 <= D.n <= heuristics.RS_MAX_NODES and recognise_circulant(D) is None
 
 
 def _search_rs(D: Digraph, r: int, s: int, deadline: Deadline) -> Search:
