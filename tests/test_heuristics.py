@@ -270,4 +270,4 @@ def test_rs_witness_leaves_graphs_above_its_size_limit_alone(monkeypatch):
     assert pair is not None and defs.is_rs_counterexample(D, 1, D.n + 1, *pair)  # value <= n: any pair in P_1
     monkeypatch.setattr(H, "RS_MAX_NODES", 7)
     assert H.rs_witness(D, 1, D.n, Deadline(None), moves=100) == (None, {"restarts": 0, "moves": 0})
-    assert not portfolio._searches_rs(D)
+    assert not portfolio.searches_rs(D)

@@ -74,11 +74,10 @@ from typing import Any, Protocol, cast
 from ..engines import Deadline, resolve_engine
 from ..engines.heuristics import r_pairs as heuristic_r_pairs
 from ..engines.heuristics import rs_pairs, rs_witness
-from ..engines.portfolio import worth_searching
+from ..engines.portfolio import searches_rs, worth_searching
 from ..graph import Digraph
 from ..properties import QUANTITIES, PairProperty, Property, RRobust, RSRobust
 from ..result import Bound
-from ..theorems import recognise_circulant
 from .core import check, optimize_indices
 from .ledger import _Bounds, _f_total_bounds, _Ledger, _level, _r_bounds, _s_bounds, _s_bounds_inexact
 
@@ -364,9 +363,10 @@ class _SLadder(_Ladder):
         starts = sorted(L.entries, key=lambda e: (e.rs_value(R) is None, e.rs_value(R) or 0, abs(e.r_value - R), e.size))
         for S1, S2 in rs_pairs(self.search.D, R, [e.pair for e in starts[:8]], deadline):
             L.add_pair(S1, S2, f"a descent over pairs in P_{R}", (R, 1))
-        if not self.limited or recognise_circulant(self.search.D) is not None:
-            # Without a limit every upper step races this search against SAT, uncapped; on circulants it
-            # found nothing (reports/rs_encoding.md, round 7), and the portfolio does not race it there.
+        if not self.limited or not searches_rs(self.search.D):
+            # Without a limit the portfolio (auto) races this search against SAT in every upper step,
+            # uncapped, and the other engines never ran it; searches_rs leaves out circulants, where it found
+            # nothing (reports/rs_encoding.md, round 7).
             return
         # With a limit the upper steps get short caps, so the min-conflicts search lowers the upper end
         # here, a bound at a time, each within RS_SEARCH_MOVES moves (reports/rs_encoding.md, round 7).

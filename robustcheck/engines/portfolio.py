@@ -94,10 +94,10 @@ from ..pairs import known, r_value, rs_value
 from ..properties import RRobust, RSRobust
 from ..theorems import recognise_circulant
 from . import define_engine, heuristics, linear
-from .base import Deadline, Extremum, Parallel, Search
+from .base import Deadline, Extremum, Parallel, Search, Status
 from .sat import pairs as sat_pairs
 
-__all__ = ["ENGINE", "RACERS", "PROBE_S", "GRACE_S", "SEARCH_S", "worth_searching", "race", "Racer", "can_race",
+__all__ = ["ENGINE", "RACERS", "PROBE_S", "GRACE_S", "SEARCH_S", "worth_searching", "searches_rs", "race", "Racer", "can_race",
            "pb_available", "decide_r_robust", "decide_rs_robust", "robustness", "s_star", "preload"]
 
 ENGINE = define_engine("portfolio", "probes, then races the exact engines (pb when installed, sat) in separate "
@@ -381,19 +381,20 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
         status, pair = formula.solve(assumptions, _probe_deadline(deadline))
         probe = {"probe": "sat", "probe_s": round(time.perf_counter() - began, 4)}
 
-        def continue_sat(dl: Deadline) -> Search:
-            status, pair = formula.solve(assumptions, dl)
+        def sat_search(status: Status, pair: Any) -> Search:
             return Search(status, {"S1": pair[0], "S2": pair[1]} if pair else None, {"solver": formula.solver_name})
 
+        def continue_sat(dl: Deadline) -> Search:
+            return sat_search(*formula.solve(assumptions, dl))
+
         if status != "limit" or deadline.expired():
-            witness = {"S1": pair[0], "S2": pair[1]} if pair else None
-            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
+            return _answer(sat_search(status, pair), "sat", {**probe, "raced": False})
         if pb_available() and not _sat_only(D.n, s):
             from . import pb
 
             racers = [Racer("sat", continue_sat), Racer("pb", lambda dl: pb.decide_rs_robust(D, prop, dl))]
             return _run(racers, deadline, probe)
-        if _searches_rs(D) and can_race():
+        if searches_rs(D) and can_race():
             # SAT goes on in this process first: most questions end within seconds, where a race's fork and
             # stop would cost more than it could gain. Then SAT alone would leave the second core idle: the
             # local search takes it, and may find a counterexample. The forked SAT continues this solver.
@@ -403,17 +404,17 @@ def _decide_rs(D: Digraph, r: int, s: int, deadline: Deadline, parallel: Paralle
             if status == "limit" and not deadline.expired():
                 return _run([Racer("sat", continue_sat),
                              Racer("search", lambda dl: _search_rs(D, r, s, dl), proves=False)], deadline, probe)
-            witness = {"S1": pair[0], "S2": pair[1]} if pair else None
-            return _answer(Search(status, witness, {"solver": formula.solver_name}), "sat", {**probe, "raced": False})
+            return _answer(sat_search(status, pair), "sat", {**probe, "raced": False})
         return _answer(continue_sat(deadline), "sat", {**probe, "raced": False})
     finally:
         if formulas is None:
             formula.close()
 
 
-def _searches_rs(D: Digraph) -> bool:
-    """Whether an open (r,s) question on D races SAT against the local search (:data:`RS_SEARCH`): not on
-    circulants, whose SAT formula has one pair per orbit and where the search found nothing in round 7."""
+def searches_rs(D: Digraph) -> bool:
+    """Whether the local search for (r,s) counterexamples runs on D (:data:`RS_SEARCH`): in the race
+    against SAT of an open question here, and in ``measure``'s s* ladder. Not on circulants, whose SAT
+    formula has one pair per orbit and where the search found nothing (reports/rs_encoding.md, round 7)."""
     return RS_SEARCH and 2 <= D.n <= heuristics.RS_MAX_NODES and recognise_circulant(D) is None
 
 
