@@ -492,10 +492,52 @@ def test_s_upper_end_comes_from_the_min_conflicts_search_in_a_limited_run(monkey
             witness = {k: D.indices(x) for k, x in b.witness.items()}
             assert RSRobust(r=true["r"], s=b.upper + 1).is_counterexample(D, witness), b
     assert lowered >= 4, lowered
-    monkeypatch.undo()
-    searched = []
-    monkeypatch.setattr(ladders, "rs_witness", lambda *args, **kwargs: searched.append(args) or (None, {}))
+
+
+def test_s_search_waits_until_the_engine_steps_have_spent_their_time(monkeypatch):
+    """s*'s min-conflicts search is deferred (robustcheck/api/ladders.py, *Schedule*): it runs only in a
+    limited run, only once the ladder's engine steps have spent DEFER_SECONDS without making s* exact, and
+    until then no step is given more than the time left before that point. (A CallBudget's clock counts
+    calls, so each step costs one unit.)"""
+    from robustcheck.api import ladders
+
+    events: list[tuple[str, float | None]] = []
+    decide = ladders._Search.decide
+    spy = lambda *args, **kwargs: events.append(("search", None)) or (None, {})
+    monkeypatch.setattr(ladders, "rs_witness", spy)
+
+    def recorded(self, name, prop, cap, step):
+        if name == "s":
+            events.append((step, cap))
+        return decide(self, name, prop, cap, step)
+
+    monkeypatch.setattr(ladders._Search, "decide", recorded)
     D = random_digraph(12, 0.5, 4)
-    assert measure(D, engine="sat", only=["s"]).values["s"].exact and searched == []
+    assert measure(D, engine="sat", only=["s"]).values["s"].exact
+    assert ("search", None) not in events  # no limit: never
+    events.clear()
+    monkeypatch.setattr(ladders, "DEFER_SECONDS", 1000.0)
+    assert measure(D, engine="sat", only=["s"], budget=CallBudget(40)).values["s"].exact
+    assert events and ("search", None) not in events  # the steps made s* exact first
+    events.clear()
+    monkeypatch.setattr(ladders, "DEFER_SECONDS", 0.0)
     measure(D, engine="sat", only=["s"], budget=CallBudget(40))
-    assert searched  # the spy is where the ladder calls the search
+    assert events[0] == ("search", None), events  # due at once: before any step
+
+    monkeypatch.setattr(ladders, "DEFER_SECONDS", 3.0)
+
+    def cut(self, name, prop, cap, step):
+        if name != "s":
+            return decide(self, name, prop, cap, step)
+        events.append((step, cap))
+        self.budget.call(cap)  # one unit of the clock, cut at once
+        return "limit"
+
+    monkeypatch.setattr(ladders._Search, "decide", cut)
+    monkeypatch.setattr(ladders, "rs_pairs", lambda *args, **kwargs: [])  # leave s* open for the steps
+    events.clear()
+    measure(D, engine="sat", only=["s"], budget=CallBudget(40))
+    first = events.index(("search", None))
+    assert first == 3, events  # three cut steps of one unit each, then the search
+    for k, (_, cap) in enumerate(events[:first]):
+        assert cap is not None and cap <= 3.0 - k, events  # no step past the point the search is due

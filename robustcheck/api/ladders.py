@@ -20,15 +20,21 @@ between the proved lower end lo and the upper end hi:
   the graphs where the portfolio's optimizer runs it,
   :func:`~robustcheck.engines.portfolio.worth_searching`: elsewhere it took
   2-3 s where the exact answer took 0.3 s; for s*(r) and F_total: a descent
-  over pairs in P_r, and for s*(r) in a limited run then the min-conflicts
-  search of :func:`~robustcheck.engines.heuristics.rs_witness` (not on
-  circulants), one bound below the upper end at a time, each within
-  :data:`RS_SEARCH_MOVES` moves:
-  the upper steps' short caps leave it no time, while the portfolio races it
-  in every uncapped step), within a fraction :data:`HEURISTIC_SHARE` of the
+  over pairs in P_r), within a fraction :data:`HEURISTIC_SHARE` of the
   quantity's share. It runs to its end: cut to the optimizer's 0.5 s on a
   loaded machine it missed the value of a G(50, 0.5) by one, which cost a
   50 s search for a counterexample;
+* for s*(r) in a limited run, a *deferred* search: once the ladder's engine
+  steps have spent :data:`DEFER_SECONDS` without making s*(r) exact, the
+  min-conflicts search of :func:`~robustcheck.engines.heuristics.rs_witness`
+  (where :func:`~robustcheck.engines.portfolio.searches_rs`: not on
+  circulants) lowers the upper end one bound at a time, each within
+  :data:`RS_SEARCH_MOVES` moves, with the heuristic step's time. Until then
+  every step is capped so that the ladder reaches that point. The upper
+  steps' short caps leave the portfolio's race of the same search no time;
+  without a limit the portfolio races it in every uncapped step. Run before
+  every step, it cost 0.3-1.7 s on graphs whose whole ladder took SAT 0.2 s
+  (the last bound, where no pair exists, always takes all its moves);
 * for r, one proof at the upper end hi first, with :data:`TOP_FRACTION` of
   the rest of the share: the heuristic's pair is usually the value, and this
   proof alone makes it exact, where climbing to it level by level first
@@ -94,8 +100,11 @@ class Budget(Protocol):
 #: (r's search runs only on the graphs where the portfolio's optimizer runs it: :func:`worth_searching`).
 HEURISTIC_SHARE = 0.15
 HEURISTIC_SECONDS = 10.0
-#: Moves of the min-conflicts search (heuristics.rs_witness) per bound in s*'s heuristic step of a limited run.
+#: Moves of the min-conflicts search (heuristics.rs_witness) per bound in s*'s deferred search of a limited run.
 RS_SEARCH_MOVES = 1000
+#: Seconds of engine steps after which a limited ladder runs its deferred search (module docstring, *Schedule*):
+#: the portfolio's wait before it races the same search (portfolio.RS_SEARCH_AFTER_S).
+DEFER_SECONDS = 2.0
 #: Seconds of the decision at r's upper end that comes before its search (module docstring, *Schedule*).
 PROBE_SECONDS = 0.25
 #: Fraction of the rest of r's share the first proof at the top level may use (module docstring, *Schedule*).
@@ -196,6 +205,7 @@ class _Ladder:
         self.spent_low = 0.0
         self.spent_up = 0.0
         self.heuristics_done = False
+        self.deferred_done = False
         #: Whether this run has a time limit (set by :meth:`run`; the heuristics may use it).
         self.limited = False
         self.top_tried = False
@@ -212,6 +222,13 @@ class _Ladder:
 
     def heuristics(self, deadline: Deadline) -> None:
         """Add heuristic pairs to the ledger."""
+
+    def defers(self) -> bool:
+        """Whether this ladder has a :meth:`deferred` search for a limited run on this graph."""
+        return False
+
+    def deferred(self, deadline: Deadline) -> None:
+        """Add the pairs of a search that waits until the engine steps have spent :data:`DEFER_SECONDS`."""
 
     def searches(self) -> bool:
         """Whether :meth:`heuristics` is worth its time on this graph."""
@@ -239,6 +256,14 @@ class _Ladder:
         left = lambda: None if end is None else end - budget.now()
         if not self.exact() and self.whole(budget.call(left())):
             return s.calls - calls
+        heuristic_time = lambda: HEURISTIC_SECONDS if share is None else min(HEURISTIC_SECONDS, share * HEURISTIC_SHARE)
+        waiting = lambda: self.limited and not self.deferred_done and self.defers()
+
+        def capped(cap: float) -> float:
+            # While the deferred search waits, no step may run past the point where it is due.
+            if not waiting():
+                return cap
+            return min(cap, max(MIN_CALL, DEFER_SECONDS - self.spent_low - self.spent_up))
         searching = not self.heuristics_done and not self.exact() and self.searches()
         if searching and self.probes_first:
             # A short look at the top level before the search: where the cheap pairs already give the
@@ -250,8 +275,7 @@ class _Ladder:
             self.heuristics_done = True
             start = budget.now()
             s.report(f"{self.name}: heuristic search")
-            self.heuristics(budget.call(HEURISTIC_SECONDS if share is None else
-                                        min(HEURISTIC_SECONDS, share * HEURISTIC_SHARE)))
+            self.heuristics(budget.call(heuristic_time()))
             s.charge(self.name, budget.now() - start)
             s.report()
         if self.top_first and not self.top_tried and not self.exact() and end is not None:
@@ -268,12 +292,24 @@ class _Ladder:
             rest = left()
             if rest is not None and rest <= 0:
                 break
+            if waiting() and self.spent_low + self.spent_up >= DEFER_SECONDS:
+                self.deferred_done = True
+                start = budget.now()
+                s.report(f"{self.name}: heuristic search")
+                self.deferred(budget.call(heuristic_time()))
+                s.charge(self.name, budget.now() - start)
+                s.report()
+                continue
             b = self.bounds()
             if rest is None:
                 s.decide(self.name, self.at(b.upper), None, "upper")  # descending only
                 continue
             if b.upper - b.lower == 1:
-                if s.decide(self.name, self.at(b.upper), rest, "lower") == "limit":
+                cap = capped(rest)
+                start = budget.now()
+                status = s.decide(self.name, self.at(b.upper), cap, "lower")
+                self.spent_low += budget.now() - start
+                if status == "limit" and cap >= rest:
                     break
                 continue
             allowance = UPPER_FRACTION * self.spent_low - self.spent_up
@@ -281,7 +317,7 @@ class _Ladder:
             # again and again; the climb goes first, and the step at hi = lo + 1 resumes those cubes.
             if b.upper != self.top_cut and (self.spent_up == 0 or allowance >= self.cap_up):
                 # An upper step, when the upper steps' part of the time allows its cap.
-                cap = min(rest, self.cap_up)
+                cap = capped(min(rest, self.cap_up))
                 start = budget.now()
                 status = s.decide(self.name, self.at(b.upper), cap, "upper")
                 self.spent_up += budget.now() - start
@@ -291,9 +327,10 @@ class _Ladder:
             # A lower step, with the rest of the share: a level costs more than the one below it,
             # and a step cut short proves nothing, so it is not retried with less.
             start = budget.now()
-            status = s.decide(self.name, self.at(b.lower + 1), rest, "lower")
+            cap = capped(rest)
+            status = s.decide(self.name, self.at(b.lower + 1), cap, "lower")
             self.spent_low += budget.now() - start
-            if status == "limit":
+            if status == "limit" and cap >= rest:
                 break
         return s.calls - calls
 
@@ -363,13 +400,18 @@ class _SLadder(_Ladder):
         starts = sorted(L.entries, key=lambda e: (e.rs_value(R) is None, e.rs_value(R) or 0, abs(e.r_value - R), e.size))
         for S1, S2 in rs_pairs(self.search.D, R, [e.pair for e in starts[:8]], deadline):
             L.add_pair(S1, S2, f"a descent over pairs in P_{R}", (R, 1))
-        if not self.limited or not searches_rs(self.search.D):
-            # Without a limit the portfolio (auto) races this search against SAT in every upper step,
-            # uncapped, and the other engines never ran it; searches_rs leaves out circulants, where it found
-            # nothing (reports/rs_encoding.md, round 7).
-            return
+
+    def defers(self) -> bool:
+        # Without a limit the portfolio (auto) races this search against SAT in every uncapped upper step;
+        # searches_rs leaves out circulants, where it found nothing (reports/rs_encoding.md, round 7).
+        return self.R() is not None and searches_rs(self.search.D)
+
+    def deferred(self, deadline: Deadline) -> None:
         # With a limit the upper steps get short caps, so the min-conflicts search lowers the upper end
         # here, a bound at a time, each within RS_SEARCH_MOVES moves (reports/rs_encoding.md, round 7).
+        R = self.R()
+        L = self.search.ledger
+        assert R is not None
         while not deadline.expired():
             b = self.bounds()
             if b.lower >= b.upper:
