@@ -458,11 +458,11 @@ def test_no_upper_step_repeats_a_cut_top_proof_before_the_climb_reaches_it(monke
 
 
 def test_s_upper_end_comes_from_the_min_conflicts_search_in_a_limited_run(monkeypatch):
-    """In a limited run, s*'s heuristic step lowers the upper end with heuristics.rs_witness, a bound at a
+    """In a limited run, s*'s deferred search lowers the upper end with heuristics.rs_witness, a bound at a
     time (robustcheck/api/ladders.py, *Schedule*). With s's engine calls cut at once and the descent over
     pairs taken away, its upper end is still the exhaustive s*(r(D)) on small graphs (where the search
     finds a pair whenever one exists), and the witness re-checks; with the search's moves set to 0 the
-    upper end stays above it. Without a limit the heuristic step does not run the search."""
+    upper end stays above it. Where the ends are one apart the single step left is not cut for it."""
     from robustcheck.api import ladders
 
     decide = ladders._Search.decide
@@ -484,7 +484,10 @@ def test_s_upper_end_comes_from_the_min_conflicts_search_in_a_limited_run(monkey
         monkeypatch.setattr(ladders, "RS_SEARCH_MOVES", 4000)
         b = measure(D, engine="sat", only=["s"], budget=CallBudget(40)).values["s"]
         assert b.lower <= true["s"] <= b.upper and cheap.lower <= true["s"] <= cheap.upper, (b, cheap, true)
-        if cheap.upper > true["s"]:
+        if cheap.upper > true["s"] and cheap.upper - cheap.lower == 1:
+            # The step at hi = lo + 1 asks the search's own question, so it is not cut for the search.
+            assert b.upper == cheap.upper, (b, cheap, true)
+        elif cheap.upper > true["s"]:
             assert b.upper == true["s"], (b, cheap, true)
             assert "min-conflicts" in b.proofs["upper"], b.proofs
             lowered += 1

@@ -30,11 +30,13 @@ between the proved lower end lo and the upper end hi:
   (where :func:`~robustcheck.engines.portfolio.searches_rs`: not on
   circulants) lowers the upper end one bound at a time, each within
   :data:`RS_SEARCH_MOVES` moves, with the heuristic step's time. Until then
-  every step is capped so that the ladder reaches that point. The upper
-  steps' short caps leave the portfolio's race of the same search no time;
-  without a limit the portfolio races it in every uncapped step. Run before
-  every step, it cost 0.3-1.7 s on graphs whose whole ladder took SAT 0.2 s
-  (the last bound, where no pair exists, always takes all its moves);
+  every upper and lower step is capped so that the ladder reaches that
+  point; the step at hi = lo + 1 is not (its question is the one the search
+  would ask, and under auto the portfolio races the search inside it). The
+  upper steps' short caps leave the portfolio's race no time; without a
+  limit the portfolio races it in every uncapped step. Run before every
+  step, it cost 0.3-1.7 s on graphs whose whole ladder took SAT 0.2 s (the
+  last bound, where no pair exists, always takes all its moves);
 * for r, one proof at the upper end hi first, with :data:`TOP_FRACTION` of
   the rest of the share: the heuristic's pair is usually the value, and this
   proof alone makes it exact, where climbing to it level by level first
@@ -305,11 +307,10 @@ class _Ladder:
                 s.decide(self.name, self.at(b.upper), None, "upper")  # descending only
                 continue
             if b.upper - b.lower == 1:
-                cap = capped(rest)
-                start = budget.now()
-                status = s.decide(self.name, self.at(b.upper), cap, "lower")
-                self.spent_low += budget.now() - start
-                if status == "limit" and cap >= rest:
+                # Not capped for the deferred search: this step's question (a pair of value <= lower?) is the
+                # one that search would ask, and under auto the portfolio races it inside the step after its
+                # own wait; a cut here threw away the proof's first seconds (reports/rs_encoding.md, round 8).
+                if s.decide(self.name, self.at(b.upper), rest, "lower") == "limit":
                     break
                 continue
             allowance = UPPER_FRACTION * self.spent_low - self.spent_up
