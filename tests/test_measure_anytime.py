@@ -544,3 +544,67 @@ def test_s_search_waits_until_the_engine_steps_have_spent_their_time(monkeypatch
     assert first == 3, events  # three cut steps of one unit each, then the search
     for k, (_, cap) in enumerate(events[:first]):
         assert cap is not None and cap <= 3.0 - k, events  # no step past the point the search is due
+
+
+class _ScriptedSearch:
+    """What a ladder needs of its _Search, with every step cut at once (one unit of a CallBudget each)."""
+
+    def __init__(self, budget):
+        self.budget = budget
+        self.calls = 0
+        self.steps: list[tuple[str, int, float | None]] = []
+
+    def decide(self, name, prop, cap, step):
+        self.steps.append((step, prop, cap))
+        self.budget.call(cap)
+        self.calls += 1
+        return "limit"
+
+    def report(self, activity=None):
+        pass
+
+    def charge(self, name, seconds):
+        pass
+
+
+@pytest.mark.parametrize("gap", [2, 3, 5])
+def test_s_lower_steps_are_cut_for_the_deferred_search_only_across_a_gap_of_three_or_more(gap, monkeypatch):
+    """While the deferred search waits, a lower step is capped to end where the search is due only when
+    the ends are at least 3 apart: across a gap of 2 the step's proof is needed whatever the search finds
+    short of a pair of value lo, and the portfolio races that search inside it (robustcheck/api/ladders.py,
+    *Schedule*). The ladder's bounds are fixed here, and every step hits its limit at once."""
+    from robustcheck.api import ladders
+    from robustcheck.api.ledger import _Bounds
+
+    monkeypatch.setattr(ladders, "DEFER_SECONDS", 5.0)
+    searched: list[int] = []
+
+    class Fixed(ladders._Ladder):
+        name = "s"
+
+        def bounds(self):
+            return _Bounds(1, 1 + gap, "", "")
+
+        def at(self, level):
+            return level
+
+        def defers(self):
+            return True
+
+        def deferred(self, deadline):
+            searched.append(len(search.steps))
+
+    search = _ScriptedSearch(CallBudget(100))
+    ladder = Fixed(search)
+    ladder.heuristics_done = True
+    ladder.run(50.0)
+    lower = [(level, cap) for step, level, cap in search.steps if step == "lower"]
+    assert lower, search.steps
+    if gap == 2:
+        assert lower[0][0] == 2 and lower[0][1] > 40.0, search.steps  # the rest of the share, uncut
+        assert searched == [] and len(lower) == 1  # and cut at its limit, it ends the share
+    else:
+        assert searched and searched[0] <= 5, (searched, search.steps)  # due after 5 units of steps
+        before = search.steps[:searched[0]]
+        assert any(step == "lower" for step, _, _ in before), search.steps
+        assert all(cap <= 5.0 - k for k, (_, _, cap) in enumerate(before)), search.steps  # none past it

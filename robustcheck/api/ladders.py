@@ -30,9 +30,12 @@ between the proved lower end lo and the upper end hi:
   (where :func:`~robustcheck.engines.portfolio.searches_rs`: not on
   circulants) lowers the upper end one bound at a time, each within
   :data:`RS_SEARCH_MOVES` moves, with the heuristic step's time. Until then
-  every upper and lower step is capped so that the ladder reaches that
-  point; the step at hi = lo + 1 is not (its question is the one the search
-  would ask, and under auto the portfolio races the search inside it). The
+  every upper step, and every lower step across a gap hi - lo >= 3, is
+  capped so that the ladder reaches that point. A lower step across a gap
+  of 2 or the step at hi = lo + 1 is not: its proof is needed whatever the
+  search finds short of a pair of value lo, which under auto the portfolio's
+  race inside the step looks for, and a step cut there started again from
+  scratch after the search (a held-out G(34, 0.35): 5.9-6.4 s against 2-4 s). The
   upper steps' short caps leave the portfolio's race no time; without a
   limit the portfolio races it in every uncapped step. Run before every
   step, it cost 0.3-1.7 s on graphs whose whole ladder took SAT 0.2 s (the
@@ -327,8 +330,11 @@ class _Ladder:
                 continue
             # A lower step, with the rest of the share: a level costs more than the one below it,
             # and a step cut short proves nothing, so it is not retried with less.
+            # Cut for the deferred search only where it could lower the upper end past a level still to
+            # prove: with hi = lo + 2 this step's proof is needed whatever it finds short of a pair of value
+            # lo, which the portfolio's race inside the step looks for too (reports/rs_encoding.md, round 8).
             start = budget.now()
-            cap = capped(rest)
+            cap = capped(rest) if b.upper - b.lower >= 3 else rest
             status = s.decide(self.name, self.at(b.lower + 1), cap, "lower")
             self.spent_low += budget.now() - start
             if status == "limit" and cap >= rest:
