@@ -269,6 +269,13 @@ class _Ladder:
             if not waiting():
                 return cap
             return min(cap, max(MIN_CALL, DEFER_SECONDS - self.spent_low - self.spent_up))
+        def heuristic(search: Callable[[Deadline], None]) -> None:
+            # A heuristic search within its share, its time charged to the quantity.
+            start = budget.now()
+            s.report(f"{self.name}: heuristic search")
+            search(budget.call(heuristic_time()))
+            s.charge(self.name, budget.now() - start)
+            s.report()
         searching = not self.heuristics_done and not self.exact() and self.searches()
         if searching and self.probes_first:
             # A short look at the top level before the search: where the cheap pairs already give the
@@ -278,11 +285,7 @@ class _Ladder:
                      PROBE_SECONDS if rest is None else min(PROBE_SECONDS, rest), "upper")
         if searching and not self.exact():
             self.heuristics_done = True
-            start = budget.now()
-            s.report(f"{self.name}: heuristic search")
-            self.heuristics(budget.call(heuristic_time()))
-            s.charge(self.name, budget.now() - start)
-            s.report()
+            heuristic(self.heuristics)
         if self.top_first and not self.top_tried and not self.exact() and end is not None:
             # The top level first, with part of the share: usually the heuristic's end is the value, and
             # one proof there makes it exact without the climb below it (module docstring, *Schedule*).
@@ -299,11 +302,7 @@ class _Ladder:
                 break
             if waiting() and self.spent_low + self.spent_up >= DEFER_SECONDS:
                 self.deferred_done = True
-                start = budget.now()
-                s.report(f"{self.name}: heuristic search")
-                self.deferred(budget.call(heuristic_time()))
-                s.charge(self.name, budget.now() - start)
-                s.report()
+                heuristic(self.deferred)
                 continue
             b = self.bounds()
             if rest is None:
