@@ -261,7 +261,6 @@ class _Ladder:
         left = lambda: None if end is None else end - budget.now()
         if not self.exact() and self.whole(budget.call(left())):
             return s.calls - calls
-        heuristic_time = lambda: HEURISTIC_SECONDS if share is None else min(HEURISTIC_SECONDS, share * HEURISTIC_SHARE)
         waiting = lambda: self.limited and not self.deferred_done and self.defers()
 
         def capped(cap: float) -> float:
@@ -269,13 +268,15 @@ class _Ladder:
             if not waiting():
                 return cap
             return min(cap, max(MIN_CALL, DEFER_SECONDS - self.spent_low - self.spent_up))
+
         def heuristic(search: Callable[[Deadline], None]) -> None:
             # A heuristic search within its share, its time charged to the quantity.
             start = budget.now()
             s.report(f"{self.name}: heuristic search")
-            search(budget.call(heuristic_time()))
+            search(budget.call(HEURISTIC_SECONDS if share is None else min(HEURISTIC_SECONDS, share * HEURISTIC_SHARE)))
             s.charge(self.name, budget.now() - start)
             s.report()
+
         searching = not self.heuristics_done and not self.exact() and self.searches()
         if searching and self.probes_first:
             # A short look at the top level before the search: where the cheap pairs already give the
